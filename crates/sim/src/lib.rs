@@ -1,0 +1,61 @@
+//! # ares-sim: the ARSim robot simulator core
+//!
+//! A headless re-creation of ARSim, Mattias Wahde's simulator for two-wheeled, differentially
+//! steered robots: a circular body driven by two DC motors with gears, ray-traced IR proximity
+//! sensors, wheel odometry, a compass, light sensors, a laser range finder and bumpers, in an
+//! arena of polygons. Two physics profiles: `textbook` (the chapter's equations) and
+//! `arsim-1.1.9` (exactly what ARSim v1.1.9 computes).
+//!
+//! A [`World`] is built once and stepped many times; [`World::step`] allocates nothing.
+//!
+//! ```
+//! use ares_sim::{Scenario, run};
+//! use std::path::Path;
+//!
+//! let toml = r#"
+//!     physics = "arsim-1.1.9"
+//!     [brain]
+//!     kind = "constant"
+//!     signals = [0.5, 0.5]
+//! "#;
+//! let scenario = Scenario::from_toml(toml, Path::new("example.toml")).unwrap();
+//! let mut world = scenario.world();
+//! let mut brain = scenario.brain();
+//! let summary = run(&mut world, &mut brain, 1000, None);
+//! assert!(summary.collided); // straight ahead into the east wall
+//! ```
+
+pub mod angle;
+pub mod arena;
+pub mod benchmark;
+pub mod body;
+pub mod brain;
+pub mod brains;
+pub mod error;
+pub mod export;
+pub mod geometry;
+pub mod motor;
+pub mod profile;
+pub mod record;
+pub mod rng;
+pub mod robot;
+pub mod run;
+pub mod scenario;
+pub mod sensors;
+pub mod timing;
+pub mod world;
+
+pub use arena::{Arena, ArenaPreset, Light};
+pub use body::Body;
+pub use brain::Brain;
+pub use brains::BrainConfig;
+pub use error::ScenarioError;
+pub use geometry::{Pose, Vec2};
+pub use motor::DcMotor;
+pub use profile::PhysicsProfile;
+pub use record::MotionRecord;
+pub use rng::{Purpose, RngKey};
+pub use robot::RobotConfig;
+pub use run::{RunSummary, run};
+pub use scenario::{Scenario, ScenarioConfig};
+pub use world::{StepOutcome, World, WorldConfig};

@@ -1,0 +1,107 @@
+//! Seeded, named random streams.
+//!
+//! Every random draw in ares comes from a [`ChaCha8Rng`] whose key and stream are a pure
+//! function of (master seed, generation, individual, trial) and a [`Purpose`]. A world draws each
+//! noise source from its own stream, so adding noise to one sensor never changes the draws of
+//! another, and results never depend on threads or scheduling.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// What a random stream is used for; each purpose has its own ChaCha stream number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u64)]
+#[non_exhaustive]
+pub enum Purpose {
+    /// IR proximity sensor noise.
+    IrNoise = 1,
+    /// Odometer (wheel encoder) noise.
+    OdometerNoise = 2,
+    /// Compass noise.
+    CompassNoise = 3,
+    /// Motor torque noise.
+    MotorNoise = 4,
+    /// Light (homing) sensor noise.
+    LightNoise = 5,
+    /// Laser range finder noise.
+    LaserNoise = 6,
+    /// A stochastic brain (the random walk).
+    Brain = 7,
+    /// Start poses and other per-trial set-up.
+    StartPose = 8,
+    /// Genetic operators (selection, crossover, mutation).
+    Breeding = 9,
+    /// Initial population.
+    Initialisation = 10,
+}
+
+/// The coordinates of one unit of work: a master seed and where in a run the work sits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct RngKey {
+    /// The run's master seed.
+    pub seed: u64,
+    /// Generation number (0 outside evolution).
+    pub generation: u64,
+    /// Individual index in the population (0 outside evolution).
+    pub individual: u64,
+    /// Trial index within an evaluation (0 for a single simulation).
+    pub trial: u64,
+}
+
+impl RngKey {
+    /// The key of a single simulation with this master seed.
+    pub fn from_seed(seed: u64) -> Self {
+        Self {
+            seed,
+            ..Self::default()
+        }
+    }
+
+    /// The stream for `purpose`: the ChaCha key is the four coordinates (little endian), the
+    /// stream number the purpose. Portable and stable across platforms.
+    pub fn stream(&self, purpose: Purpose) -> ChaCha8Rng {
+        let mut key = [0u8; 32];
+        for (chunk, word) in key
+            .chunks_exact_mut(8)
+            .zip([self.seed, self.generation, self.individual, self.trial])
+        {
+            chunk.copy_from_slice(&word.to_le_bytes());
+        }
+        let mut rng = ChaCha8Rng::from_seed(key);
+        rng.set_stream(purpose as u64);
+        rng
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::RngExt;
+
+    #[test]
+    fn streams_are_pure_functions_of_key_and_purpose() {
+        let k = RngKey {
+            seed: 7,
+            generation: 3,
+            individual: 11,
+            trial: 2,
+        };
+        let a: u64 = k.stream(Purpose::IrNoise).random();
+        let b: u64 = k.stream(Purpose::IrNoise).random();
+        let c: u64 = k.stream(Purpose::OdometerNoise).random();
+        let d: u64 = RngKey { trial: 3, ..k }.stream(Purpose::IrNoise).random();
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        assert_ne!(a, d);
+    }
+
+    #[test]
+    fn stream_values_are_stable() {
+        // A golden value: if this changes, every recorded run changes too.
+        let v: u64 = RngKey::from_seed(1).stream(Purpose::IrNoise).random();
+        assert_eq!(v, GOLDEN);
+    }
+
+    const GOLDEN: u64 = 1_909_849_311_801_240_084;
+}

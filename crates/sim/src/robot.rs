@@ -1,0 +1,91 @@
+//! The `[robot]` table: start pose, body, motors and sensors. Omitted keys take ARSim's values.
+
+use crate::body::Body;
+use crate::motor::DcMotor;
+use crate::sensors::{
+    BumperConfig, CompassConfig, IrSensorConfig, LaserConfig, LightSensorConfig, OdometerConfig,
+};
+use serde::{Deserialize, Serialize};
+
+/// A robot as declared in a scenario file.
+///
+/// The brain's inputs are, in this order: the IR sensors, the light sensors, the laser's rays,
+/// the compass, the bumpers (each in declared order), then the odometer's x, y and heading if
+/// `odometer.brain_input` is set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotConfig {
+    /// Start x (m). Default -0.2 (TestRunRobot's).
+    pub x: f64,
+    /// Start y (m). Default 0.
+    pub y: f64,
+    /// Start heading (rad, anticlockwise from +x). Default 0.
+    pub heading: f64,
+    /// Mass, size and damping.
+    pub body: Body,
+    /// Both DC motors and their gears.
+    pub motors: DcMotor,
+    /// IR proximity sensors. Default: ARSim's two, at +0.7854 and -0.7854 rad.
+    pub ir_sensors: Vec<IrSensorConfig>,
+    /// Light (homing) sensors. Default none.
+    pub light_sensors: Vec<LightSensorConfig>,
+    /// A laser range finder, if fitted. Default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub laser: Option<LaserConfig>,
+    /// A compass, if fitted. Default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compass: Option<CompassConfig>,
+    /// Bumpers. Default none.
+    pub bumpers: Vec<BumperConfig>,
+    /// The odometer (always fitted).
+    pub odometer: OdometerConfig,
+}
+
+impl Default for RobotConfig {
+    fn default() -> Self {
+        Self {
+            x: -0.2,
+            y: 0.0,
+            heading: 0.0,
+            body: Body::default(),
+            motors: DcMotor::default(),
+            ir_sensors: vec![
+                IrSensorConfig {
+                    angle: 0.7854,
+                    ..IrSensorConfig::default()
+                },
+                IrSensorConfig {
+                    angle: -0.7854,
+                    ..IrSensorConfig::default()
+                },
+            ],
+            light_sensors: Vec::new(),
+            laser: None,
+            compass: None,
+            bumpers: Vec::new(),
+            odometer: OdometerConfig::default(),
+        }
+    }
+}
+
+impl RobotConfig {
+    /// Names of the brain's inputs, in order: ir1.., light1.., laser1.., compass, bumper1..,
+    /// then odo_x, odo_y, odo_heading when the odometer is a brain input.
+    pub fn input_names(&self) -> Vec<String> {
+        let mut names = Vec::new();
+        let numbered = |names: &mut Vec<String>, prefix: &str, n: usize| {
+            names.extend((1..=n).map(|i| format!("{prefix}{i}")));
+        };
+        numbered(&mut names, "ir", self.ir_sensors.len());
+        numbered(&mut names, "light", self.light_sensors.len());
+        numbered(&mut names, "laser", self.laser.map_or(0, |l| l.rays as usize));
+        if self.compass.is_some() {
+            names.push("compass".into());
+        }
+        numbered(&mut names, "bumper", self.bumpers.len());
+        if self.odometer.brain_input {
+            names.extend(["odo_x", "odo_y", "odo_heading"].map(String::from));
+        }
+        names
+    }
+}

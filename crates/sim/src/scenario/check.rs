@@ -1,0 +1,343 @@
+//! Validation of a scenario: every number in range, every part consistent with the others.
+
+use super::{MAX_STEPS, Scenario, ScenarioConfig};
+use crate::brains::BrainConfig;
+use crate::geometry::Vec2;
+use crate::sensors::schedule::whole_steps;
+use crate::sensors::{SensorTiming, UpdateSchedule};
+use crate::timing::{TimedEvent, busiest_step};
+use crate::world::WorldConfig;
+use std::f64::consts::PI;
+
+/// The first thing wrong with a scenario: the key path and what is allowed there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    /// Key path, e.g. `robot.ir_sensors[1].rays`.
+    pub key: String,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+type Check = Result<(), Problem>;
+
+fn problem(key: impl Into<String>, message: impl Into<String>) -> Problem {
+    Problem {
+        key: key.into(),
+        message: message.into(),
+    }
+}
+
+fn finite(key: &str, v: f64) -> Check {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(problem(key, format!("{v} is not allowed: give a finite number")))
+    }
+}
+
+fn positive(key: &str, v: f64) -> Check {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(problem(key, format!("{v} is out of range: allowed are finite numbers > 0")))
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Check {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(problem(key, format!("{v} is out of range: allowed are finite numbers >= 0")))
+    }
+}
+
+fn within(key: &str, v: f64, lo: f64, hi: f64, allowed: &str) -> Check {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(problem(key, format!("{v} is out of range: allowed are {allowed}")))
+    }
+}
+
+fn count(key: &str, n: u64, lo: u64, hi: u64) -> Check {
+    if (lo..=hi).contains(&n) {
+        Ok(())
+    } else {
+        Err(problem(key, format!("{n} is out of range: allowed are whole numbers from {lo} to {hi}")))
+    }
+}
+
+/// Checks a sensor's timing against dt and returns its schedule.
+fn timing(key: &str, t: &SensorTiming, dt: f64) -> Result<UpdateSchedule, Problem> {
+    let period_steps = match t.period {
+        None => 1,
+        Some(p) => {
+            positive(&format!("{key}.timing.period"), p)?;
+            whole_steps(p, dt).filter(|&n| n >= 1).ok_or_else(|| {
+                problem(
+                    format!("{key}.timing.period"),
+                    format!("{p} s is not allowed: the period must be a whole multiple of dt = {dt} s"),
+                )
+            })?
+        }
+    };
+    non_negative(&format!("{key}.timing.phase"), t.phase)?;
+    let phase_steps = whole_steps(t.phase, dt)
+        .filter(|&n| n < period_steps)
+        .ok_or_else(|| {
+            problem(
+                format!("{key}.timing.phase"),
+                format!(
+                    "{} s is not allowed: the phase must be a whole multiple of dt = {dt} s below the period",
+                    t.phase
+                ),
+            )
+        })?;
+    non_negative(&format!("{key}.timing.read_time"), t.read_time)?;
+    Ok(UpdateSchedule {
+        period_steps,
+        phase_steps,
+    })
+}
+
+impl ScenarioConfig {
+    /// Validates every value and the consistency of the parts; returns the first problem found.
+    pub fn check(&self) -> Result<Scenario, Problem> {
+        count("steps", self.steps, 1, MAX_STEPS)?;
+        within("dt", self.dt, f64::MIN_POSITIVE, 1.0, "finite numbers > 0 and <= 1 (s)")?;
+        self.check_arena()?;
+        let events = self.check_robot()?;
+        self.check_timing(events)?;
+        self.check_brain()?;
+        let world = WorldConfig {
+            dt: self.dt,
+            physics: self.physics,
+            stop_on_collision: self.stop_on_collision,
+            arena: self.arena.build(),
+            robot: self.robot.clone(),
+        };
+        self.check_start(&world)?;
+        Ok(Scenario {
+            config: self.clone(),
+            world,
+        })
+    }
+
+    fn check_arena(&self) -> Check {
+        for (i, poly) in self.arena.polygons.iter().enumerate() {
+            let key = format!("arena.polygons[{i}]");
+            if poly.len() < 3 {
+                return Err(problem(
+                    key,
+                    format!(
+                        "a polygon of {} point(s) is not allowed: give at least 3 [x, y] vertices",
+                        poly.len()
+                    ),
+                ));
+            }
+            for (j, p) in poly.iter().enumerate() {
+                finite(&format!("{key}[{j}]"), p[0])?;
+                finite(&format!("{key}[{j}]"), p[1])?;
+            }
+        }
+        for (i, l) in self.arena.lights.iter().enumerate() {
+            finite(&format!("arena.lights[{i}].x"), l.x)?;
+            finite(&format!("arena.lights[{i}].y"), l.y)?;
+            non_negative(&format!("arena.lights[{i}].intensity"), l.intensity)?;
+        }
+        Ok(())
+    }
+
+    /// Checks the robot and returns its timed events (sensor reads).
+    fn check_robot(&self) -> Result<Vec<TimedEvent>, Problem> {
+        let r = &self.robot;
+        let dt = self.dt;
+        finite("robot.x", r.x)?;
+        finite("robot.y", r.y)?;
+        finite("robot.heading", r.heading)?;
+        let b = &r.body;
+        positive("robot.body.mass", b.mass)?;
+        positive("robot.body.inertia", b.inertia)?;
+        positive("robot.body.radius", b.radius)?;
+        positive("robot.body.wheel_radius", b.wheel_radius)?;
+        non_negative("robot.body.wheel_mass", b.wheel_mass)?;
+        non_negative("robot.body.wheel_inertia", b.wheel_inertia)?;
+        non_negative("robot.body.alpha", b.alpha)?;
+        non_negative("robot.body.beta", b.beta)?;
+        let m = &r.motors;
+        non_negative("robot.motors.max_voltage", m.max_voltage)?;
+        non_negative("robot.motors.torque_constant", m.torque_constant)?;
+        non_negative("robot.motors.emf_constant", m.emf_constant)?;
+        positive("robot.motors.resistance", m.resistance)?;
+        non_negative("robot.motors.coulomb_friction", m.coulomb_friction)?;
+        non_negative("robot.motors.viscous_friction", m.viscous_friction)?;
+        positive("robot.motors.gear_ratio", m.gear_ratio)?;
+        within(
+            "robot.motors.gear_efficiency",
+            m.gear_efficiency,
+            f64::MIN_POSITIVE,
+            1.0,
+            "numbers > 0 and <= 1",
+        )?;
+        positive("robot.motors.max_wheel_torque", m.max_wheel_torque)?;
+        non_negative("robot.motors.torque_noise", m.torque_noise)?;
+
+        let mut events = Vec::new();
+        let mut event = |name: String, t: &SensorTiming, schedule| {
+            events.push(TimedEvent {
+                name,
+                duration: t.read_time,
+                schedule: Some(schedule),
+            });
+        };
+        for (i, s) in r.ir_sensors.iter().enumerate() {
+            let key = format!("robot.ir_sensors[{i}]");
+            finite(&format!("{key}.angle"), s.angle)?;
+            count(&format!("{key}.rays"), u64::from(s.rays), 1, 1000)?;
+            within(&format!("{key}.opening"), s.opening, 0.0, PI, "numbers from 0 to pi (rad)")?;
+            positive(&format!("{key}.range"), s.range)?;
+            non_negative(&format!("{key}.a"), s.a)?;
+            non_negative(&format!("{key}.b"), s.b)?;
+            non_negative(&format!("{key}.noise"), s.noise)?;
+            let sched = timing(&key, &s.timing, dt)?;
+            event(format!("ir{} read", i + 1), &s.timing, sched);
+        }
+        for (i, s) in r.light_sensors.iter().enumerate() {
+            let key = format!("robot.light_sensors[{i}]");
+            finite(&format!("{key}.angle"), s.angle)?;
+            non_negative(&format!("{key}.noise"), s.noise)?;
+            positive(&format!("{key}.max_reading"), s.max_reading)?;
+            let sched = timing(&key, &s.timing, dt)?;
+            event(format!("light{} read", i + 1), &s.timing, sched);
+        }
+        if let Some(l) = &r.laser {
+            finite("robot.laser.angle", l.angle)?;
+            count("robot.laser.rays", u64::from(l.rays), 1, 10_000)?;
+            within("robot.laser.opening", l.opening, 0.0, 2.0 * PI, "numbers from 0 to 2 pi (rad)")?;
+            positive("robot.laser.range", l.range)?;
+            non_negative("robot.laser.noise", l.noise)?;
+            let sched = timing("robot.laser", &l.timing, dt)?;
+            event("laser read".into(), &l.timing, sched);
+        }
+        if let Some(c) = &r.compass {
+            non_negative("robot.compass.noise", c.noise)?;
+            let sched = timing("robot.compass", &c.timing, dt)?;
+            event("compass read".into(), &c.timing, sched);
+        }
+        for (i, s) in r.bumpers.iter().enumerate() {
+            let key = format!("robot.bumpers[{i}]");
+            finite(&format!("{key}.angle"), s.angle)?;
+            within(&format!("{key}.width"), s.width, f64::MIN_POSITIVE, 2.0 * PI, "numbers > 0 and <= 2 pi (rad)")?;
+            non_negative(&format!("{key}.margin"), s.margin)?;
+            let sched = timing(&key, &s.timing, dt)?;
+            event(format!("bumper{} read", i + 1), &s.timing, sched);
+        }
+        non_negative("robot.odometer.noise", r.odometer.noise)?;
+        let sched = timing("robot.odometer", &r.odometer.timing, dt)?;
+        event("odometer read".into(), &r.odometer.timing, sched);
+        Ok(events)
+    }
+
+    fn check_timing(&self, mut events: Vec<TimedEvent>) -> Check {
+        let t = &self.timing;
+        non_negative("timing.brain", t.brain)?;
+        non_negative("timing.motor_transfer", t.motor_transfer)?;
+        for (name, duration) in [("brain", t.brain), ("motor transfer", t.motor_transfer)] {
+            events.push(TimedEvent {
+                name: name.into(),
+                duration,
+                schedule: None,
+            });
+        }
+        let busiest = busiest_step(&events);
+        if busiest.total > self.dt * (1.0 + 1e-9) && !t.accept_unrealistic {
+            let list: Vec<String> = busiest
+                .events
+                .iter()
+                .map(|(name, d)| format!("{name} {d} s"))
+                .collect();
+            return Err(problem(
+                "timing",
+                format!(
+                    "unrealistic timing: the events of step {} take {:.6} s on the robot ({}), more than dt = {} s; \
+                     spread the sensor updates (timing.period and timing.phase of each sensor), \
+                     lengthen dt, or set timing.accept_unrealistic = true",
+                    busiest.step,
+                    busiest.total,
+                    list.join(", "),
+                    self.dt
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn check_brain(&self) -> Check {
+        let inputs = self.robot.input_names().len();
+        match &self.brain {
+            BrainConfig::Linear(c) => {
+                finite("brain.bias", c.bias[0])?;
+                finite("brain.bias", c.bias[1])?;
+                let shape: Vec<usize> = c.weights.iter().map(Vec::len).collect();
+                if c.weights.len() != 2 || shape.iter().any(|&n| n != inputs) {
+                    return Err(problem(
+                        "brain.weights",
+                        format!(
+                            "rows of lengths {shape:?} do not match the sensors: give 2 rows (left, right motor) \
+                             of {inputs} weights each, one per brain input ({})",
+                            self.robot.input_names().join(", ")
+                        ),
+                    ));
+                }
+                for (m, row) in c.weights.iter().enumerate() {
+                    for (i, &w) in row.iter().enumerate() {
+                        finite(&format!("brain.weights[{m}][{i}]"), w)?;
+                    }
+                }
+            }
+            BrainConfig::RandomWalk(c) => {
+                finite("brain.forward", c.forward)?;
+                finite("brain.turn", c.turn)?;
+                within("brain.turn_probability", c.turn_probability, 0.0, 1.0, "numbers from 0 to 1")?;
+                within(
+                    "brain.stop_turn_probability",
+                    c.stop_turn_probability,
+                    0.0,
+                    1.0,
+                    "numbers from 0 to 1",
+                )?;
+            }
+            BrainConfig::Constant(c) => {
+                finite("brain.signals", c.signals[0])?;
+                finite("brain.signals", c.signals[1])?;
+            }
+        }
+        Ok(())
+    }
+
+    fn check_start(&self, world: &WorldConfig) -> Check {
+        let start = Vec2::new(self.robot.x, self.robot.y);
+        let radius = self.robot.body.radius;
+        let clearance = world.arena.clearance(start);
+        if clearance < radius {
+            return Err(problem(
+                "robot.x",
+                format!(
+                    "the robot starts overlapping an edge: its centre ({}, {}) is {clearance:.4} m from the nearest edge, \
+                     less than its radius {radius} m; move it to where it is clear of every wall",
+                    self.robot.x, self.robot.y
+                ),
+            ));
+        }
+        if let Some(i) = world.arena.polygon_containing(start) {
+            return Err(problem(
+                "robot.x",
+                format!(
+                    "the robot starts inside arena polygon {i} at ({}, {}); start it in free space",
+                    self.robot.x, self.robot.y
+                ),
+            ));
+        }
+        Ok(())
+    }
+}

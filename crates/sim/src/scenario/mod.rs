@@ -1,0 +1,176 @@
+//! Scenario files: one simulation described in TOML, checked into a ready world and brain.
+//!
+//! Every key is optional and takes ARSim's value when omitted; unknown keys are refused. The
+//! raw file is read into [`ScenarioConfig`] (serde), then [`ScenarioConfig::check`] validates it
+//! into a [`Scenario`], so that every later stage works with valid values only.
+
+mod check;
+pub mod locate;
+
+pub use check::Problem;
+
+use crate::arena::{Arena, ArenaPreset, Light};
+use crate::brain::Brain;
+use crate::brains::BrainConfig;
+use crate::error::ScenarioError;
+use crate::geometry::Vec2;
+use crate::profile::PhysicsProfile;
+use crate::rng::RngKey;
+use crate::robot::RobotConfig;
+use crate::world::{World, WorldConfig};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The most steps a scenario may ask for.
+pub const MAX_STEPS: u64 = 10_000_000;
+
+/// A scenario file as written (every field defaulted).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScenarioConfig {
+    /// At most this many steps (1 to 10 000 000). Default 1000.
+    pub steps: u64,
+    /// Time step (s), in (0, 1]. Default 0.01.
+    pub dt: f64,
+    /// Physics profile: "textbook" (default) or "arsim-1.1.9".
+    pub physics: PhysicsProfile,
+    /// Master seed of every noise source and stochastic brain. Default 0.
+    pub seed: u64,
+    /// Whether a collision ends the run (ARSim's behaviour). Default true.
+    pub stop_on_collision: bool,
+    /// The arena.
+    pub arena: ArenaConfig,
+    /// The robot.
+    pub robot: RobotConfig,
+    /// The brain. Default: ARSim's random walk.
+    pub brain: BrainConfig,
+    /// Hardware durations of the per-step events.
+    pub timing: TimingConfig,
+}
+
+impl Default for ScenarioConfig {
+    fn default() -> Self {
+        Self {
+            steps: 1000,
+            dt: 0.01,
+            physics: PhysicsProfile::default(),
+            seed: 0,
+            stop_on_collision: true,
+            arena: ArenaConfig::default(),
+            robot: RobotConfig::default(),
+            brain: BrainConfig::default(),
+            timing: TimingConfig::default(),
+        }
+    }
+}
+
+/// The `[arena]` table.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArenaConfig {
+    /// A named arena ("arsim-default" or "epuck"). Default "arsim-default" when no polygons are
+    /// given; with polygons, the preset's polygons come first.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<ArenaPreset>,
+    /// Closed polygons, each at least 3 [x, y] vertices (m); the last joins the first.
+    pub polygons: Vec<Vec<[f64; 2]>>,
+    /// Light sources, for light sensors.
+    pub lights: Vec<Light>,
+}
+
+impl ArenaConfig {
+    /// The arena this table describes.
+    pub fn build(&self) -> Arena {
+        let preset = match (self.preset, self.polygons.is_empty()) {
+            (Some(p), _) => Some(p),
+            (None, true) => Some(ArenaPreset::ArsimDefault),
+            (None, false) => None,
+        };
+        let mut polygons = preset.map(ArenaPreset::polygons).unwrap_or_default();
+        polygons.extend(
+            self.polygons
+                .iter()
+                .map(|poly| poly.iter().map(|&[x, y]| Vec2::new(x, y)).collect()),
+        );
+        Arena::new(polygons, self.lights.clone())
+    }
+}
+
+/// The `[timing]` table: hardware durations of the events of each step besides sensor reads
+/// (which each sensor declares in its own `timing`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimingConfig {
+    /// Time the brain takes per step on the robot (s). Default 0.
+    pub brain: f64,
+    /// Time to transfer the motor signals (s). Default 0.
+    pub motor_transfer: f64,
+    /// Run even if a step's events take longer than dt. Default false.
+    pub accept_unrealistic: bool,
+}
+
+/// A checked scenario, ready to run.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// The configuration with every default filled in.
+    pub config: ScenarioConfig,
+    /// What the world is built from.
+    pub world: WorldConfig,
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let src = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&src, path)
+    }
+
+    /// Parses and checks scenario text; `file` names it in errors.
+    pub fn from_toml(src: &str, file: &Path) -> Result<Self, ScenarioError> {
+        let config: ScenarioConfig = toml::from_str(src).map_err(|e| {
+            let at = e.span().map(|s| s.start);
+            let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
+            ScenarioError::Invalid {
+                file: file.to_path_buf(),
+                line,
+                column,
+                key: at.and_then(|o| locate::path_at(src, o)).unwrap_or_default(),
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        config.check().map_err(|p| {
+            let at = locate::offset_of(src, &p.key);
+            let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
+            ScenarioError::Invalid {
+                file: file.to_path_buf(),
+                line,
+                column,
+                key: p.key,
+                message: p.message,
+            }
+        })
+    }
+
+    /// A new world at the start pose, with noise streams from the scenario's seed.
+    pub fn world(&self) -> World {
+        World::new(&self.world, &self.rng_key())
+    }
+
+    /// A new brain, reset for the scenario's seed.
+    pub fn brain(&self) -> Box<dyn Brain + Send> {
+        let mut brain = self
+            .config
+            .brain
+            .build(self.config.robot.input_names().len());
+        brain.reset(&self.rng_key());
+        brain
+    }
+
+    /// The random-stream key of this scenario's single run.
+    pub fn rng_key(&self) -> RngKey {
+        RngKey::from_seed(self.config.seed)
+    }
+}

@@ -1,0 +1,79 @@
+//! A bumper: a binary contact sensor over an arc of the body's rim.
+
+use super::schedule::SensorTiming;
+use crate::angle::wrap;
+use crate::geometry::{Edge, Vec2};
+use serde::{Deserialize, Serialize};
+
+/// A bumper as declared in a scenario file.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BumperConfig {
+    /// Centre of the arc it covers, relative to the heading (rad). Default 0.
+    pub angle: f64,
+    /// Width of that arc (rad), in (0, 2 pi]. Default 2 pi (the whole rim).
+    pub width: f64,
+    /// It reads 1 when an edge is closer than this to the rim within the arc (m). Default 0.005.
+    pub margin: f64,
+    /// Update period and hardware read time.
+    pub timing: SensorTiming,
+}
+
+impl Default for BumperConfig {
+    fn default() -> Self {
+        Self {
+            angle: 0.0,
+            width: 2.0 * std::f64::consts::PI,
+            margin: 0.005,
+            timing: SensorTiming::default(),
+        }
+    }
+}
+
+impl BumperConfig {
+    /// 1 if an edge touches the rim (within the margin) inside the arc, else 0.
+    #[inline]
+    pub fn read(&self, centre: Vec2, heading: f64, radius: f64, edges: &[Edge], near: &[u32]) -> f64 {
+        let reach = radius + self.margin;
+        let full_ring = self.width >= 2.0 * std::f64::consts::PI;
+        for &i in near {
+            let Some(edge) = edges.get(i as usize) else {
+                continue;
+            };
+            let contact = edge.closest_point(centre);
+            let offset = contact - centre;
+            if offset.norm_sq() >= reach * reach {
+                continue;
+            }
+            if full_ring {
+                return 1.0;
+            }
+            let bearing = wrap(offset.y.atan2(offset.x) - heading - self.angle);
+            if bearing.abs() <= self.width / 2.0 {
+                return 1.0;
+            }
+        }
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn front_bumper_feels_only_what_is_in_front() {
+        let front = BumperConfig {
+            width: 1.0,
+            ..BumperConfig::default()
+        };
+        let wall_ahead = [Edge::new(Vec2::new(0.203, -1.0), Vec2::new(0.203, 1.0))];
+        let wall_behind = [Edge::new(Vec2::new(-0.203, -1.0), Vec2::new(-0.203, 1.0))];
+        let c = Vec2::new(0.0, 0.0);
+        assert_eq!(front.read(c, 0.0, 0.2, &wall_ahead, &[0]), 1.0);
+        assert_eq!(front.read(c, 0.0, 0.2, &wall_behind, &[0]), 0.0);
+        assert_eq!(BumperConfig::default().read(c, 0.0, 0.2, &wall_behind, &[0]), 1.0);
+        let far = [Edge::new(Vec2::new(0.21, -1.0), Vec2::new(0.21, 1.0))];
+        assert_eq!(front.read(c, 0.0, 0.2, &far, &[0]), 0.0);
+    }
+}

@@ -1,0 +1,184 @@
+//! Ray-traced IR proximity sensors, eqs. 1.48 to 1.52 of the chapter.
+
+use super::ray::{fan, nearest_hit, rotate};
+use super::schedule::SensorTiming;
+use crate::geometry::{Edge, Vec2};
+use serde::{Deserialize, Serialize};
+
+/// How noise enters an IR reading.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IrNoiseKind {
+    /// ARSim's: s (1 + sigma n), then clipped to [0, 1].
+    #[default]
+    Multiplicative,
+    /// The chapter's suggestion: s + sigma n, then clipped to [0, 1].
+    Additive,
+}
+
+/// An IR sensor as declared in a scenario file. Defaults are ARSim's.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IrSensorConfig {
+    /// Direction relative to the heading (rad); the sensor sits on the body's rim there.
+    pub angle: f64,
+    /// Number of rays N (>= 1). Default 3.
+    pub rays: u32,
+    /// Opening angle gamma (rad), in [0, pi]. Default 0.5.
+    pub opening: f64,
+    /// Range r (m): rays meeting nothing nearer contribute 0. Default 1.
+    pub range: f64,
+    /// The constant a of eq. 1.50 (m^2). Default 0.03.
+    pub a: f64,
+    /// The constant b of eq. 1.50. Default 0.1.
+    pub b: f64,
+    /// Noise standard deviation sigma (relative for multiplicative noise). Default 0.
+    pub noise: f64,
+    /// How the noise enters. Default multiplicative (ARSim's).
+    pub noise_kind: IrNoiseKind,
+    /// Update period and hardware read time.
+    pub timing: SensorTiming,
+}
+
+impl Default for IrSensorConfig {
+    fn default() -> Self {
+        Self {
+            angle: 0.0,
+            rays: 3,
+            opening: 0.5,
+            range: 1.0,
+            a: 0.03,
+            b: 0.1,
+            noise: 0.0,
+            noise_kind: IrNoiseKind::Multiplicative,
+            timing: SensorTiming::default(),
+        }
+    }
+}
+
+/// One ray of an IR sensor, precomputed in the body frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct IrRay {
+    /// Unit direction in the body frame (heading along +x).
+    dir: Vec2,
+    /// cos(kappa_i) of eq. 1.50.
+    cos_kappa: f64,
+}
+
+/// A checked IR sensor with its rays precomputed relative to the body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IrSensor {
+    config: IrSensorConfig,
+    /// Mounting point in the body frame (m).
+    mount: Vec2,
+    rays: Vec<IrRay>,
+}
+
+impl IrSensor {
+    /// Builds the sensor for a body of radius `body_radius`.
+    pub fn new(config: IrSensorConfig, body_radius: f64) -> Self {
+        let rays = fan(0.0, config.opening, config.rays)
+            .map(|kappa| IrRay {
+                dir: Vec2::from_angle(config.angle + kappa),
+                cos_kappa: kappa.cos(),
+            })
+            .collect();
+        Self {
+            config,
+            mount: Vec2::from_angle(config.angle) * body_radius,
+            rays,
+        }
+    }
+
+    /// The sensor's configuration.
+    pub fn config(&self) -> &IrSensorConfig {
+        &self.config
+    }
+
+    /// The sensor's position in the world for a robot at `centre` with heading cosine and sine.
+    #[inline]
+    pub fn position(&self, centre: Vec2, cos_h: f64, sin_h: f64) -> Vec2 {
+        centre + rotate(self.mount, cos_h, sin_h)
+    }
+
+    /// World-frame unit directions of the rays.
+    pub fn ray_directions(&self, cos_h: f64, sin_h: f64) -> impl Iterator<Item = Vec2> + '_ {
+        self.rays.iter().map(move |r| rotate(r.dir, cos_h, sin_h))
+    }
+
+    /// The noise-free reading s of eq. 1.52 (the mean of the rays' rho_i, eq. 1.50).
+    #[inline]
+    pub fn read(&self, centre: Vec2, cos_h: f64, sin_h: f64, edges: &[Edge], near: &[u32]) -> f64 {
+        let origin = self.position(centre, cos_h, sin_h);
+        let c = &self.config;
+        let mut sum = 0.0;
+        for ray in &self.rays {
+            let d = nearest_hit(origin, rotate(ray.dir, cos_h, sin_h), edges, near);
+            sum += if d <= 0.0 {
+                1.0
+            } else if d < c.range {
+                (ray.cos_kappa * (c.a / (d * d) + c.b)).min(1.0)
+            } else {
+                0.0
+            };
+        }
+        sum / self.rays.len() as f64
+    }
+
+    /// Applies the sensor's noise to a reading, given a standard normal draw.
+    #[inline]
+    pub fn add_noise(&self, reading: f64, normal: f64) -> f64 {
+        let noisy = match self.config.noise_kind {
+            IrNoiseKind::Multiplicative => reading * (1.0 + self.config.noise * normal),
+            IrNoiseKind::Additive => reading + self.config.noise * normal,
+        };
+        noisy.clamp(0.0, 1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wall_at(x: f64) -> Vec<Edge> {
+        vec![Edge::new(Vec2::new(x, -5.0), Vec2::new(x, 5.0))]
+    }
+
+    #[test]
+    fn reading_against_a_wall_at_known_distance() {
+        // Robot at the origin facing +x, sensor straight ahead on a rim of radius 0.2; the wall is
+        // 0.5 m from the sensor. Rays at kappa = -0.25, 0, 0.25 travel 0.5 / cos(kappa).
+        let s = IrSensor::new(IrSensorConfig::default(), 0.2);
+        let edges = wall_at(0.7);
+        let reading = s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &edges, &[0]);
+        let rho = |k: f64| {
+            let d = 0.5 / k.cos();
+            (k.cos() * (0.03 / (d * d) + 0.1)).min(1.0)
+        };
+        let expected = (rho(-0.25) + rho(0.0) + rho(0.25)) / 3.0;
+        assert!((reading - expected).abs() < 1e-15, "{reading} vs {expected}");
+        // By hand: (0.22 + 2 * 0.96891 * (0.03 / 0.51603^2 + 0.1)) / 3 = 0.21070.
+        assert!((expected - 0.21070).abs() < 1e-5, "{expected}");
+    }
+
+    #[test]
+    fn reading_saturates_close_and_vanishes_beyond_range() {
+        let s = IrSensor::new(IrSensorConfig::default(), 0.2);
+        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(0.21), &[0]), 1.0);
+        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(1.3), &[0]), 0.0);
+    }
+
+    #[test]
+    fn noise_is_clipped() {
+        let s = IrSensor::new(
+            IrSensorConfig {
+                noise: 0.5,
+                ..IrSensorConfig::default()
+            },
+            0.2,
+        );
+        assert_eq!(s.add_noise(0.8, 1.0), 1.0);
+        assert_eq!(s.add_noise(0.4, 1.0), 0.6000000000000001);
+        assert_eq!(s.add_noise(0.4, -3.0), 0.0);
+    }
+}

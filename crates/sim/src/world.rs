@@ -1,0 +1,493 @@
+//! The world: one robot in one arena, advanced one time step at a time in ARSim's order.
+
+use crate::angle::wrap_once;
+use crate::arena::Arena;
+use crate::body::Body;
+use crate::brain::Brain;
+use crate::geometry::{Pose, Vec2};
+use crate::motor::DcMotor;
+use crate::profile::PhysicsProfile;
+use crate::rng::{Purpose, RngKey};
+use crate::robot::RobotConfig;
+use crate::sensors::schedule::whole_steps;
+use crate::sensors::{
+    BumperConfig, CompassConfig, IrSensor, Laser, LightSensor, Odometer, SensorTiming,
+    UpdateSchedule,
+};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+/// Everything a world is built from (already checked, see [`crate::scenario`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldConfig {
+    /// Time step (s).
+    pub dt: f64,
+    /// Physics profile.
+    pub physics: PhysicsProfile,
+    /// Whether a collision ends the run. If not, the robot stops at the wall: its position is
+    /// kept from before the colliding step and its speed V set to 0 (it may still turn).
+    pub stop_on_collision: bool,
+    /// The arena.
+    pub arena: Arena,
+    /// The robot, with its start pose.
+    pub robot: RobotConfig,
+}
+
+/// The true state of the robot's body.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RobotState {
+    /// Position and heading.
+    pub pose: Pose,
+    /// Forward speed V (m/s).
+    pub v: f64,
+    /// Turn rate phi-dot (rad/s).
+    pub phidot: f64,
+    /// Velocity components V cos(phi), V sin(phi) (m/s).
+    pub velocity: Vec2,
+    /// Wheel-axis speeds (left, right) fed back to the motors in the next step (rad/s).
+    pub wheel_speeds: [f64; 2],
+    /// cos and sin of the heading, kept from the move for the next step's sensors.
+    cos_h: f64,
+    sin_h: f64,
+}
+
+/// A sensor together with when it updates.
+#[derive(Clone, Debug, PartialEq)]
+struct Timed<S> {
+    sensor: S,
+    schedule: UpdateSchedule,
+}
+
+/// The per-source noise streams of one run.
+#[derive(Clone, Debug)]
+struct NoiseStreams {
+    ir: ChaCha8Rng,
+    odometer: ChaCha8Rng,
+    compass: ChaCha8Rng,
+    motor: ChaCha8Rng,
+    light: ChaCha8Rng,
+    laser: ChaCha8Rng,
+}
+
+impl NoiseStreams {
+    fn new(key: &RngKey) -> Self {
+        Self {
+            ir: key.stream(Purpose::IrNoise),
+            odometer: key.stream(Purpose::OdometerNoise),
+            compass: key.stream(Purpose::CompassNoise),
+            motor: key.stream(Purpose::MotorNoise),
+            light: key.stream(Purpose::LightNoise),
+            laser: key.stream(Purpose::LaserNoise),
+        }
+    }
+}
+
+#[inline]
+fn normal(rng: &mut ChaCha8Rng) -> f64 {
+    StandardNormal.sample(rng)
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StepOutcome {
+    /// Whether the body touched an edge after the move.
+    pub collided: bool,
+    /// Whether the run should end here (a collision with `stop_on_collision`).
+    pub terminated: bool,
+}
+
+/// One robot in one arena. Build it once, then [`World::reset`] and [`World::step`] as often as
+/// needed: neither allocates.
+#[derive(Clone, Debug)]
+pub struct World {
+    dt: f64,
+    profile: PhysicsProfile,
+    stop_on_collision: bool,
+    arena: Arena,
+    robot: RobotConfig,
+    body: Body,
+    coeff_a: f64,
+    coeff_b: f64,
+    motor: DcMotor,
+    ir: Vec<Timed<IrSensor>>,
+    light: Vec<Timed<LightSensor>>,
+    laser: Option<Timed<Laser>>,
+    compass: Option<Timed<CompassConfig>>,
+    bumpers: Vec<Timed<BumperConfig>>,
+    odometer: Odometer,
+    odometer_schedule: UpdateSchedule,
+    odometer_reading: Pose,
+    state: RobotState,
+    /// Brain inputs in [`RobotConfig::input_names`] order; held between sensor updates.
+    readings: Vec<f64>,
+    /// Indices of the edges within reach of the sensors at the current pose.
+    near: Vec<u32>,
+    reach_sq: f64,
+    streams: NoiseStreams,
+    steps: u64,
+    collided: bool,
+    signals: [f64; 2],
+    torques: [f64; 2],
+}
+
+fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
+    let period_steps = timing
+        .period
+        .and_then(|p| whole_steps(p, dt))
+        .unwrap_or(1)
+        .max(1);
+    let phase_steps = whole_steps(timing.phase, dt).unwrap_or(0) % period_steps;
+    UpdateSchedule {
+        period_steps,
+        phase_steps,
+    }
+}
+
+impl World {
+    /// Builds the world at its start pose with noise streams from `key`.
+    pub fn new(config: &WorldConfig, key: &RngKey) -> Self {
+        let robot = config.robot.clone();
+        let dt = config.dt;
+        let radius = robot.body.radius;
+        fn timed<S>(sensor: S, timing: &SensorTiming, dt: f64) -> Timed<S> {
+            Timed {
+                sensor,
+                schedule: schedule(timing, dt),
+            }
+        }
+        let ir: Vec<_> = robot
+            .ir_sensors
+            .iter()
+            .map(|c| timed(IrSensor::new(*c, radius), &c.timing, dt))
+            .collect();
+        let light = robot
+            .light_sensors
+            .iter()
+            .map(|c| timed(LightSensor::new(*c, radius), &c.timing, dt))
+            .collect();
+        let laser = robot.laser.map(|c| timed(Laser::new(c), &c.timing, dt));
+        let compass = robot.compass.map(|c| timed(c, &c.timing, dt));
+        let bumpers = robot.bumpers.iter().map(|c| timed(*c, &c.timing, dt)).collect();
+        let reach = robot
+            .ir_sensors
+            .iter()
+            .map(|c| radius + c.range)
+            .chain(robot.laser.map(|l| l.range))
+            .chain(robot.bumpers.iter().map(|b| radius + b.margin))
+            .fold(radius, f64::max);
+        let start = Pose {
+            x: robot.x,
+            y: robot.y,
+            heading: robot.heading,
+        };
+        let mut world = Self {
+            dt,
+            profile: config.physics,
+            stop_on_collision: config.stop_on_collision,
+            arena: config.arena.clone(),
+            body: robot.body,
+            coeff_a: robot.body.a(),
+            coeff_b: robot.body.b(),
+            motor: robot.motors,
+            ir,
+            light,
+            laser,
+            compass,
+            bumpers,
+            odometer: Odometer::new(robot.odometer, start),
+            odometer_schedule: schedule(&robot.odometer.timing, dt),
+            odometer_reading: start,
+            readings: vec![0.0; robot.input_names().len()],
+            near: Vec::with_capacity(config.arena.edges().len()),
+            reach_sq: reach * reach,
+            robot,
+            state: RobotState::default(),
+            streams: NoiseStreams::new(key),
+            steps: 0,
+            collided: false,
+            signals: [0.0; 2],
+            torques: [0.0; 2],
+        };
+        world.reset(start, key);
+        world
+    }
+
+    /// Puts the robot at rest at `start`, clears every reading and restarts the noise streams
+    /// from `key`. Allocates nothing.
+    pub fn reset(&mut self, start: Pose, key: &RngKey) {
+        let (sin_h, cos_h) = start.heading.sin_cos();
+        self.state = RobotState {
+            pose: start,
+            cos_h,
+            sin_h,
+            ..RobotState::default()
+        };
+        self.odometer.reset(start);
+        self.odometer_reading = start;
+        self.readings.fill(0.0);
+        self.streams = NoiseStreams::new(key);
+        self.steps = 0;
+        self.signals = [0.0; 2];
+        self.torques = [0.0; 2];
+        self.collided = self.survey();
+    }
+
+    /// Advances the world by one time step, in ARSim's order: read the sensors, run the brain,
+    /// compute the motor torques, move the robot, check for collisions.
+    pub fn step<B: Brain + ?Sized>(&mut self, brain: &mut B) -> StepOutcome {
+        self.read_sensors();
+        let signals = brain.step(&self.readings, self.dt);
+        self.signals = signals.map(|s| if s.is_finite() { s } else { 0.0 });
+        self.torques = self.motor_torques();
+        let before = self.state.pose;
+        self.advance();
+        self.steps += 1;
+        self.collided = self.survey();
+        if self.collided && !self.stop_on_collision {
+            self.stop_at_wall(before);
+        }
+        StepOutcome {
+            collided: self.collided,
+            terminated: self.collided && self.stop_on_collision,
+        }
+    }
+
+    /// Step 1 of the flow: every sensor that is due takes a reading at the current pose.
+    fn read_sensors(&mut self) {
+        let k = self.steps;
+        let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
+        let (c, s) = (self.state.cos_h, self.state.sin_h);
+        let edges = self.arena.edges();
+        let mut slot = 0;
+        for t in &self.ir {
+            if t.schedule.is_due(k) {
+                let mut r = t.sensor.read(centre, c, s, edges, &self.near);
+                if t.sensor.config().noise > 0.0 {
+                    r = t.sensor.add_noise(r, normal(&mut self.streams.ir));
+                }
+                self.readings[slot] = r;
+            }
+            slot += 1;
+        }
+
+        let sigma = self.odometer.config().noise;
+        let noise = if sigma > 0.0 {
+            let left = normal(&mut self.streams.odometer);
+            [left, normal(&mut self.streams.odometer)]
+        } else {
+            [0.0; 2]
+        };
+        let st = self.state;
+        self.odometer
+            .integrate(st.v, st.phidot, self.body.radius, self.dt, noise);
+        if self.odometer_schedule.is_due(k) {
+            self.odometer_reading = self.odometer.estimate();
+        }
+
+        let lights = self.arena.lights();
+        for t in &self.light {
+            if t.schedule.is_due(k) {
+                let mut r = t.sensor.read(centre, c, s, lights, edges);
+                if t.sensor.config().noise > 0.0 {
+                    r = t.sensor.add_noise(r, normal(&mut self.streams.light));
+                }
+                self.readings[slot] = r;
+            }
+            slot += 1;
+        }
+        if let Some(t) = &self.laser {
+            let n = t.sensor.config().rays as usize;
+            if t.schedule.is_due(k) {
+                let out = &mut self.readings[slot..slot + n];
+                t.sensor.read(centre, c, s, edges, &self.near, out);
+                if t.sensor.config().noise > 0.0 {
+                    for d in out.iter_mut() {
+                        *d = t.sensor.add_noise(*d, normal(&mut self.streams.laser));
+                    }
+                }
+            }
+            slot += n;
+        }
+        if let Some(t) = &self.compass {
+            if t.schedule.is_due(k) {
+                let n = if t.sensor.noise > 0.0 {
+                    normal(&mut self.streams.compass)
+                } else {
+                    0.0
+                };
+                self.readings[slot] = t.sensor.read(st.pose.heading, n);
+            }
+            slot += 1;
+        }
+        for t in &self.bumpers {
+            if t.schedule.is_due(k) {
+                self.readings[slot] = t.sensor.read(
+                    centre,
+                    st.pose.heading,
+                    self.body.radius,
+                    edges,
+                    &self.near,
+                );
+            }
+            slot += 1;
+        }
+        if self.robot.odometer.brain_input {
+            let o = self.odometer_reading;
+            self.readings[slot..slot + 3].copy_from_slice(&[o.x, o.y, o.heading]);
+        }
+    }
+
+    /// Steps 4 and 5: signals to volts, volts to clamped wheel torques (eqs. 1.9 to 1.11).
+    fn motor_torques(&mut self) -> [f64; 2] {
+        let m = self.motor;
+        let mut torques = [0.0; 2];
+        for ((tau, &signal), &omega) in torques
+            .iter_mut()
+            .zip(&self.signals)
+            .zip(&self.state.wheel_speeds)
+        {
+            let mut t = m.wheel_torque(signal * m.max_voltage, omega);
+            if m.torque_noise > 0.0 {
+                t += m.torque_noise * normal(&mut self.streams.motor);
+            }
+            *tau = m.clamp(t);
+        }
+        torques
+    }
+
+    /// Euler integration of eqs. 1.40 and 1.41, then eqs. 1.55 to 1.61, in ARSim's order.
+    fn advance(&mut self) {
+        let st = &mut self.state;
+        let (dt, b) = (self.dt, &self.body);
+        let [tau_l, tau_r] = self.torques;
+        let v_dot = (-b.alpha * st.v + self.coeff_a * (tau_l + tau_r)) / b.mass;
+        let phi_ddot = (-b.beta * st.phidot + self.coeff_b * (-tau_l + tau_r)) / b.inertia;
+        st.v += v_dot * dt;
+        st.phidot += phi_ddot * dt;
+        let heading = wrap_once(st.pose.heading + st.phidot * dt);
+        let (sin_h, cos_h) = heading.sin_cos();
+        st.velocity = Vec2::new(st.v * cos_h, st.v * sin_h);
+        st.pose = Pose {
+            x: st.pose.x + st.velocity.x * dt,
+            y: st.pose.y + st.velocity.y * dt,
+            heading,
+        };
+        st.cos_h = cos_h;
+        st.sin_h = sin_h;
+        self.update_wheel_speeds();
+    }
+
+    /// The wheel-axis speeds for the next step's torques, by the profile's kinematics.
+    fn update_wheel_speeds(&mut self) {
+        let st = &mut self.state;
+        let k = self.profile.wheel_speed_factor();
+        let (big_r, r) = (self.body.radius, self.body.wheel_radius);
+        st.wheel_speeds = [
+            (st.v - k * big_r * st.phidot) / r,
+            (st.v + k * big_r * st.phidot) / r,
+        ];
+    }
+
+    /// Without `stop_on_collision`: the robot stays where it was before the step, at rest.
+    fn stop_at_wall(&mut self, before: Pose) {
+        let st = &mut self.state;
+        st.pose.x = before.x;
+        st.pose.y = before.y;
+        st.v = 0.0;
+        st.velocity = Vec2::default();
+        self.update_wheel_speeds();
+        self.survey();
+    }
+
+    /// Step 7: checks the body (circle) against every edge, and notes the edges close enough to
+    /// matter to the sensors at this pose. Returns whether an edge is closer than the radius.
+    fn survey(&mut self) -> bool {
+        let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
+        let r_sq = self.body.radius * self.body.radius;
+        let mut collided = false;
+        self.near.clear();
+        for (i, edge) in self.arena.edges().iter().enumerate() {
+            let d_sq = edge.distance_sq(centre);
+            collided |= d_sq < r_sq;
+            if d_sq <= self.reach_sq {
+                self.near.push(i as u32);
+            }
+        }
+        collided
+    }
+
+    /// The true state of the robot.
+    pub fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    /// The brain inputs as last read (held between sensor updates).
+    pub fn readings(&self) -> &[f64] {
+        &self.readings
+    }
+
+    /// The odometer's estimate as last read by the robot.
+    pub fn odometer_reading(&self) -> Pose {
+        self.odometer_reading
+    }
+
+    /// The motor signals of the last step (non-finite ones replaced by 0).
+    pub fn signals(&self) -> [f64; 2] {
+        self.signals
+    }
+
+    /// The wheel torques of the last step (N m).
+    pub fn torques(&self) -> [f64; 2] {
+        self.torques
+    }
+
+    /// Whether the body touched an edge at the current pose.
+    pub fn collided(&self) -> bool {
+        self.collided
+    }
+
+    /// Steps taken since the last reset.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time since the last reset (s): steps times dt.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The arena.
+    pub fn arena(&self) -> &Arena {
+        &self.arena
+    }
+
+    /// The robot's configuration.
+    pub fn robot(&self) -> &RobotConfig {
+        &self.robot
+    }
+
+    /// Names of the brain inputs, in order.
+    pub fn input_names(&self) -> Vec<String> {
+        self.robot.input_names()
+    }
+
+    /// The IR sensors' world-frame positions and ray directions at the current pose, for drawing.
+    pub fn ir_rays(&self) -> Vec<(Vec2, Vec<Vec2>)> {
+        let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
+        let (c, s) = (self.state.cos_h, self.state.sin_h);
+        self.ir
+            .iter()
+            .map(|t| {
+                (
+                    t.sensor.position(centre, c, s),
+                    t.sensor.ray_directions(c, s).collect(),
+                )
+            })
+            .collect()
+    }
+}
