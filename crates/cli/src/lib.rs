@@ -1,2 +1,59 @@
-//! placeholder
-pub fn main() -> std::process::ExitCode { std::process::ExitCode::SUCCESS }
+//! # ares-cli: the `ares` command
+//!
+//! A thin layer over the ares library crates: arguments are parsed by clap, files are read and
+//! checked by the libraries, and every failure is reported once, on stderr. Bad input (a
+//! scenario that does not check, a file that cannot be read, bad arguments) exits with code 2,
+//! any other failure with code 1.
+//!
+//! ```text
+//! ares simulate experiments/arsim-default.toml --svg run.svg
+//! ares bench
+//! ```
+
+mod bench;
+mod failure;
+mod output;
+mod simulate;
+
+pub use failure::{BadInput, Failure};
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// ares, the Autonomous Robot Evolution Simulator.
+#[derive(Debug, Parser)]
+#[command(name = "ares", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run one scenario file and write its trajectory (CSV, JSON, SVG) or print a summary.
+    Simulate(simulate::SimulateArgs),
+    /// Measure robot-steps per second on one core for the fixed benchmark workloads.
+    Bench(bench::BenchArgs),
+}
+
+/// Runs the `ares` command with the process's arguments.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match cli.command {
+        Command::Simulate(args) => simulate::run(&args),
+        Command::Bench(args) => bench::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("error: {failure}");
+            ExitCode::from(failure.exit_code())
+        }
+    }
+}

@@ -1,0 +1,32 @@
+//! Robot-steps per second for the two fixed workloads (the same loops as `ares bench`): each
+//! iteration runs 1000-step evaluations from 20 start poses, resetting the world in between.
+
+use ares_sim::World;
+use ares_sim::benchmark::{Workload, evaluate_all};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn workloads(c: &mut Criterion) {
+    let mut group = c.benchmark_group("evaluations");
+    for w in Workload::ALL {
+        let poses = w.start_poses(20, 2026);
+        let mut world = World::new(&w.world_config(), &Default::default());
+        let mut brain = w.brain();
+        let steps = evaluate_all(&mut world, &mut brain, &poses, 1000).steps;
+        group.throughput(Throughput::Elements(steps));
+        group.bench_function(w.name(), |b| {
+            b.iter(|| {
+                black_box(evaluate_all(
+                    &mut world,
+                    &mut brain,
+                    black_box(&poses),
+                    1000,
+                ))
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, workloads);
+criterion_main!(benches);

@@ -122,7 +122,9 @@ impl Arena {
 
     /// The index of a polygon that contains `p`, if any.
     pub fn polygon_containing(&self, p: Vec2) -> Option<usize> {
-        self.polygons.iter().position(|poly| point_in_polygon(p, poly))
+        self.polygons
+            .iter()
+            .position(|poly| point_in_polygon(p, poly))
     }
 
     /// The bounding box (min, max) of all polygons and lights, or None if the arena is empty.
@@ -154,7 +156,10 @@ mod tests {
         assert_eq!(arena.edges().len(), 24);
         // The start pose of TestRunRobot is 0.2 m from nothing: its clearance is large.
         let c = arena.clearance(Vec2::new(-0.2, 0.0));
-        assert!((c - (0.5f64.powi(2) + 0.7f64.powi(2)).sqrt()).abs() < 1e-12, "{c}");
+        assert!(
+            (c - (0.5f64.powi(2) + 0.7f64.powi(2)).sqrt()).abs() < 1e-12,
+            "{c}"
+        );
         assert_eq!(arena.polygon_containing(Vec2::new(-0.8, 0.8)), Some(0));
         assert_eq!(arena.polygon_containing(Vec2::new(0.0, 0.0)), None);
     }

@@ -66,9 +66,10 @@ impl Workload {
     /// The workload's brain.
     pub fn brain(self) -> LinearBrain {
         match self {
-            // ir1 looks left, ir2 right: each inhibits the opposite motor, turning away.
+            // ir1 looks left, ir2 right: each slows both motors, the opposite one more, so the
+            // robot slows down and turns away.
             Workload::ArsimDefault => {
-                LinearBrain::new([0.5, 0.5], &[vec![0.3, -1.5], vec![-1.5, 0.3]], 2)
+                LinearBrain::new([0.3, 0.3], &[vec![-1.0, -1.5], vec![-1.5, -1.0]], 2)
             }
             Workload::Epuck => {
                 // Sensors at +0.314, -0.314, +0.785, -0.785, +1.571, -1.571, +2.478, -2.478 rad:
@@ -125,8 +126,8 @@ pub fn epuck_robot() -> RobotConfig {
             beta: 0.002,
         },
         motors: DcMotor {
-            max_voltage: 1.0,
-            max_wheel_torque: 0.01,
+            max_voltage: 6.0,
+            max_wheel_torque: 0.05,
             ..DcMotor::default()
         },
         ir_sensors: angles
@@ -152,6 +153,8 @@ pub struct LoopTotals {
     pub steps: u64,
     /// Evaluations that ended in a collision.
     pub collisions: u64,
+    /// Distance travelled, summed over evaluations (m).
+    pub distance: f64,
 }
 
 /// Runs one evaluation of `steps` steps from each start pose, resetting the world in between.
@@ -173,6 +176,7 @@ pub fn evaluate_all(
         let summary = run(world, brain, steps, None);
         totals.steps += summary.steps;
         totals.collisions += u64::from(summary.collided);
+        totals.distance += summary.distance;
     }
     totals
 }

@@ -44,7 +44,12 @@ impl Default for Body {
 impl Body {
     /// The coefficient A of eq. 1.34 (1/m): eq. 1.35, or 1/r (eq. 1.42) for massless wheels.
     pub fn a(&self) -> f64 {
-        let (m, iw, r, big_m) = (self.wheel_mass, self.wheel_inertia, self.wheel_radius, self.mass);
+        let (m, iw, r, big_m) = (
+            self.wheel_mass,
+            self.wheel_inertia,
+            self.wheel_radius,
+            self.mass,
+        );
         if m == 0.0 && iw == 0.0 {
             1.0 / r
         } else {

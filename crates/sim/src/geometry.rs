@@ -183,7 +183,10 @@ mod tests {
         let wall = Edge::new(Vec2::new(1.0, -1.0), Vec2::new(1.0, 1.0));
         let d = wall.cast_ray(Vec2::new(0.25, 0.0), Vec2::new(1.0, 0.0));
         assert_eq!(d, Some(0.75));
-        assert_eq!(wall.cast_ray(Vec2::new(0.25, 0.0), Vec2::new(-1.0, 0.0)), None);
+        assert_eq!(
+            wall.cast_ray(Vec2::new(0.25, 0.0), Vec2::new(-1.0, 0.0)),
+            None
+        );
         let diag = Vec2::from_angle(std::f64::consts::FRAC_PI_4);
         let d = wall.cast_ray(Vec2::new(0.0, 0.0), diag).unwrap();
         assert!((d - 2f64.sqrt()).abs() < 1e-12);

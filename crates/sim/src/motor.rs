@@ -72,7 +72,9 @@ impl DcMotor {
                 }
             }
         } else {
-            tau = tau - wheel_speed.signum() * self.coulomb_friction - self.viscous_friction * shaft_speed;
+            tau = tau
+                - wheel_speed.signum() * self.coulomb_friction
+                - self.viscous_friction * shaft_speed;
         }
         self.gear_efficiency * self.gear_ratio * tau
     }

@@ -20,14 +20,24 @@ pub struct MotionRecord {
 impl MotionRecord {
     /// An empty record with the columns of `world`, room reserved for `rows` rows.
     pub fn new(world: &World, rows: usize) -> Self {
-        let mut columns: Vec<String> = ["step", "time", "x", "y", "heading", "V", "phidot", "vx", "vy"]
-            .map(String::from)
-            .into();
+        let mut columns: Vec<String> = [
+            "step", "time", "x", "y", "heading", "V", "phidot", "vx", "vy",
+        ]
+        .map(String::from)
+        .into();
         columns.extend(world.input_names());
         columns.extend(
             [
-                "odo_x", "odo_y", "odo_heading", "sigL", "sigR", "tauL", "tauR", "omegaL",
-                "omegaR", "collided",
+                "odo_x",
+                "odo_y",
+                "odo_heading",
+                "sigL",
+                "sigR",
+                "tauL",
+                "tauR",
+                "omegaL",
+                "omegaR",
+                "collided",
             ]
             .map(String::from),
         );

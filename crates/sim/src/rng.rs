@@ -62,9 +62,9 @@ impl RngKey {
     /// stream number the purpose. Portable and stable across platforms.
     pub fn stream(&self, purpose: Purpose) -> ChaCha8Rng {
         let mut key = [0u8; 32];
-        for (chunk, word) in key
-            .chunks_exact_mut(8)
-            .zip([self.seed, self.generation, self.individual, self.trial])
+        for (chunk, word) in
+            key.chunks_exact_mut(8)
+                .zip([self.seed, self.generation, self.individual, self.trial])
         {
             chunk.copy_from_slice(&word.to_le_bytes());
         }

@@ -42,6 +42,8 @@ pub struct RobotConfig {
 }
 
 impl Default for RobotConfig {
+    // ARSim's sensor angles are the literal 0.7854, not pi/4.
+    #[allow(clippy::approx_constant)]
     fn default() -> Self {
         Self {
             x: -0.2,
@@ -78,7 +80,11 @@ impl RobotConfig {
         };
         numbered(&mut names, "ir", self.ir_sensors.len());
         numbered(&mut names, "light", self.light_sensors.len());
-        numbered(&mut names, "laser", self.laser.map_or(0, |l| l.rays as usize));
+        numbered(
+            &mut names,
+            "laser",
+            self.laser.map_or(0, |l| l.rays as usize),
+        );
         if self.compass.is_some() {
             names.push("compass".into());
         }

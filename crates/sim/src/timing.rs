@@ -37,7 +37,9 @@ pub fn busiest_step(events: &[TimedEvent]) -> BusiestStep {
     let cycle = events
         .iter()
         .filter_map(|e| e.schedule.map(|s| s.period_steps))
-        .fold(1u64, |acc, p| (acc / gcd(acc, p)).saturating_mul(p).min(1_000_000));
+        .fold(1u64, |acc, p| {
+            (acc / gcd(acc, p)).saturating_mul(p).min(1_000_000)
+        });
     let mut best = BusiestStep {
         step: 0,
         total: -1.0,

@@ -167,7 +167,11 @@ impl World {
             .collect();
         let laser = robot.laser.map(|c| timed(Laser::new(c), &c.timing, dt));
         let compass = robot.compass.map(|c| timed(c, &c.timing, dt));
-        let bumpers = robot.bumpers.iter().map(|c| timed(*c, &c.timing, dt)).collect();
+        let bumpers = robot
+            .bumpers
+            .iter()
+            .map(|c| timed(*c, &c.timing, dt))
+            .collect();
         let reach = robot
             .ir_sensors
             .iter()
@@ -321,13 +325,9 @@ impl World {
         }
         for t in &self.bumpers {
             if t.schedule.is_due(k) {
-                self.readings[slot] = t.sensor.read(
-                    centre,
-                    st.pose.heading,
-                    self.body.radius,
-                    edges,
-                    &self.near,
-                );
+                self.readings[slot] =
+                    t.sensor
+                        .read(centre, st.pose.heading, self.body.radius, edges, &self.near);
             }
             slot += 1;
         }

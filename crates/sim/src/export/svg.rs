@@ -52,7 +52,12 @@ pub fn to_svg(world: &World, record: &MotionRecord, options: SvgOptions) -> Stri
         w,
         h
     );
-    let _ = writeln!(s, r#"<rect x="{}" y="{}" width="{w}" height="{h}" fill="white"/>"#, lo.x - margin, -(hi.y + margin));
+    let _ = writeln!(
+        s,
+        r#"<rect x="{}" y="{}" width="{w}" height="{h}" fill="white"/>"#,
+        lo.x - margin,
+        -(hi.y + margin)
+    );
     let _ = writeln!(s, r#"<g transform="scale(1,-1)" stroke-width="{stroke}">"#);
     s.push_str("<g id=\"arena\" fill=\"#9a9a9a\" stroke=\"#333\">\n");
     for poly in arena.polygons() {
@@ -62,7 +67,13 @@ pub fn to_svg(world: &World, record: &MotionRecord, options: SvgOptions) -> Stri
     }
     s.push_str("</g>\n");
     for l in arena.lights() {
-        let _ = writeln!(s, r##"<circle class="light" cx="{}" cy="{}" r="{}" fill="#f5c400"/>"##, l.x, l.y, 2.0 * radius / 3.0);
+        let _ = writeln!(
+            s,
+            r##"<circle class="light" cx="{}" cy="{}" r="{}" fill="#f5c400"/>"##,
+            l.x,
+            l.y,
+            2.0 * radius / 3.0
+        );
     }
     if options.odometric_ghost {
         let ox = record.column("odo_x").unwrap_or_default();
@@ -75,7 +86,11 @@ pub fn to_svg(world: &World, record: &MotionRecord, options: SvgOptions) -> Stri
             3.0 * stroke
         );
     }
-    let _ = writeln!(s, r##"<polyline id="path" points="{}" fill="none" stroke="#1f5fbf"/>"##, points(&xs, &ys));
+    let _ = writeln!(
+        s,
+        r##"<polyline id="path" points="{}" fill="none" stroke="#1f5fbf"/>"##,
+        points(&xs, &ys)
+    );
     if options.sensor_rays {
         s.push_str("<g id=\"rays\" stroke=\"#000\">\n");
         for ((origin, dirs), cfg) in world.ir_rays().iter().zip(&world.robot().ir_sensors) {
@@ -86,14 +101,22 @@ pub fn to_svg(world: &World, record: &MotionRecord, options: SvgOptions) -> Stri
                     .filter_map(|e| e.cast_ray(*origin, *d))
                     .fold(cfg.range, f64::min);
                 let end = *origin + *d * hit;
-                let _ = writeln!(s, r#"<line x1="{}" y1="{}" x2="{}" y2="{}"/>"#, origin.x, origin.y, end.x, end.y);
+                let _ = writeln!(
+                    s,
+                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}"/>"#,
+                    origin.x, origin.y, end.x, end.y
+                );
             }
         }
         s.push_str("</g>\n");
     }
     let pose = world.state().pose;
     let nose = Vec2::new(pose.x, pose.y) + Vec2::from_angle(pose.heading) * radius;
-    let collided = if world.collided() { "#c0392b" } else { "#2e8b57" };
+    let collided = if world.collided() {
+        "#c0392b"
+    } else {
+        "#2e8b57"
+    };
     let _ = writeln!(
         s,
         r##"<g id="robot"><circle cx="{}" cy="{}" r="{radius}" fill="none" stroke="{collided}"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{collided}"/></g>"##,

@@ -31,7 +31,10 @@ fn finite(key: &str, v: f64) -> Check {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(problem(key, format!("{v} is not allowed: give a finite number")))
+        Err(problem(
+            key,
+            format!("{v} is not allowed: give a finite number"),
+        ))
     }
 }
 
@@ -39,7 +42,10 @@ fn positive(key: &str, v: f64) -> Check {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(problem(key, format!("{v} is out of range: allowed are finite numbers > 0")))
+        Err(problem(
+            key,
+            format!("{v} is out of range: allowed are finite numbers > 0"),
+        ))
     }
 }
 
@@ -47,7 +53,10 @@ fn non_negative(key: &str, v: f64) -> Check {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(problem(key, format!("{v} is out of range: allowed are finite numbers >= 0")))
+        Err(problem(
+            key,
+            format!("{v} is out of range: allowed are finite numbers >= 0"),
+        ))
     }
 }
 
@@ -55,7 +64,10 @@ fn within(key: &str, v: f64, lo: f64, hi: f64, allowed: &str) -> Check {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
-        Err(problem(key, format!("{v} is out of range: allowed are {allowed}")))
+        Err(problem(
+            key,
+            format!("{v} is out of range: allowed are {allowed}"),
+        ))
     }
 }
 
@@ -63,7 +75,10 @@ fn count(key: &str, n: u64, lo: u64, hi: u64) -> Check {
     if (lo..=hi).contains(&n) {
         Ok(())
     } else {
-        Err(problem(key, format!("{n} is out of range: allowed are whole numbers from {lo} to {hi}")))
+        Err(problem(
+            key,
+            format!("{n} is out of range: allowed are whole numbers from {lo} to {hi}"),
+        ))
     }
 }
 
@@ -76,7 +91,9 @@ fn timing(key: &str, t: &SensorTiming, dt: f64) -> Result<UpdateSchedule, Proble
             whole_steps(p, dt).filter(|&n| n >= 1).ok_or_else(|| {
                 problem(
                     format!("{key}.timing.period"),
-                    format!("{p} s is not allowed: the period must be a whole multiple of dt = {dt} s"),
+                    format!(
+                        "{p} s is not allowed: the period must be a whole multiple of dt = {dt} s"
+                    ),
                 )
             })?
         }
@@ -104,7 +121,13 @@ impl ScenarioConfig {
     /// Validates every value and the consistency of the parts; returns the first problem found.
     pub fn check(&self) -> Result<Scenario, Problem> {
         count("steps", self.steps, 1, MAX_STEPS)?;
-        within("dt", self.dt, f64::MIN_POSITIVE, 1.0, "finite numbers > 0 and <= 1 (s)")?;
+        within(
+            "dt",
+            self.dt,
+            f64::MIN_POSITIVE,
+            1.0,
+            "finite numbers > 0 and <= 1 (s)",
+        )?;
         self.check_arena()?;
         let events = self.check_robot()?;
         self.check_timing(events)?;
@@ -194,7 +217,13 @@ impl ScenarioConfig {
             let key = format!("robot.ir_sensors[{i}]");
             finite(&format!("{key}.angle"), s.angle)?;
             count(&format!("{key}.rays"), u64::from(s.rays), 1, 1000)?;
-            within(&format!("{key}.opening"), s.opening, 0.0, PI, "numbers from 0 to pi (rad)")?;
+            within(
+                &format!("{key}.opening"),
+                s.opening,
+                0.0,
+                PI,
+                "numbers from 0 to pi (rad)",
+            )?;
             positive(&format!("{key}.range"), s.range)?;
             non_negative(&format!("{key}.a"), s.a)?;
             non_negative(&format!("{key}.b"), s.b)?;
@@ -213,7 +242,13 @@ impl ScenarioConfig {
         if let Some(l) = &r.laser {
             finite("robot.laser.angle", l.angle)?;
             count("robot.laser.rays", u64::from(l.rays), 1, 10_000)?;
-            within("robot.laser.opening", l.opening, 0.0, 2.0 * PI, "numbers from 0 to 2 pi (rad)")?;
+            within(
+                "robot.laser.opening",
+                l.opening,
+                0.0,
+                2.0 * PI,
+                "numbers from 0 to 2 pi (rad)",
+            )?;
             positive("robot.laser.range", l.range)?;
             non_negative("robot.laser.noise", l.noise)?;
             let sched = timing("robot.laser", &l.timing, dt)?;
@@ -227,7 +262,13 @@ impl ScenarioConfig {
         for (i, s) in r.bumpers.iter().enumerate() {
             let key = format!("robot.bumpers[{i}]");
             finite(&format!("{key}.angle"), s.angle)?;
-            within(&format!("{key}.width"), s.width, f64::MIN_POSITIVE, 2.0 * PI, "numbers > 0 and <= 2 pi (rad)")?;
+            within(
+                &format!("{key}.width"),
+                s.width,
+                f64::MIN_POSITIVE,
+                2.0 * PI,
+                "numbers > 0 and <= 2 pi (rad)",
+            )?;
             non_negative(&format!("{key}.margin"), s.margin)?;
             let sched = timing(&key, &s.timing, dt)?;
             event(format!("bumper{} read", i + 1), &s.timing, sched);
@@ -298,7 +339,13 @@ impl ScenarioConfig {
             BrainConfig::RandomWalk(c) => {
                 finite("brain.forward", c.forward)?;
                 finite("brain.turn", c.turn)?;
-                within("brain.turn_probability", c.turn_probability, 0.0, 1.0, "numbers from 0 to 1")?;
+                within(
+                    "brain.turn_probability",
+                    c.turn_probability,
+                    0.0,
+                    1.0,
+                    "numbers from 0 to 1",
+                )?;
                 within(
                     "brain.stop_turn_probability",
                     c.stop_turn_probability,

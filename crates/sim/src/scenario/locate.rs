@@ -165,7 +165,10 @@ mod tests {
     #[test]
     fn offsets_map_back_to_paths() {
         let at = SRC.find("rays = 0").unwrap() + 7;
-        assert_eq!(path_at(SRC, at).as_deref(), Some("robot.ir_sensors[1].rays"));
+        assert_eq!(
+            path_at(SRC, at).as_deref(),
+            Some("robot.ir_sensors[1].rays")
+        );
         assert_eq!(path_at(SRC, 2).as_deref(), Some("steps"));
     }
 }

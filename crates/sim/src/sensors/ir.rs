@@ -156,7 +156,10 @@ mod tests {
             (k.cos() * (0.03 / (d * d) + 0.1)).min(1.0)
         };
         let expected = (rho(-0.25) + rho(0.0) + rho(0.25)) / 3.0;
-        assert!((reading - expected).abs() < 1e-15, "{reading} vs {expected}");
+        assert!(
+            (reading - expected).abs() < 1e-15,
+            "{reading} vs {expected}"
+        );
         // By hand: (0.22 + 2 * 0.96891 * (0.03 / 0.51603^2 + 0.1)) / 3 = 0.21070.
         assert!((expected - 0.21070).abs() < 1e-5, "{expected}");
     }
@@ -164,8 +167,14 @@ mod tests {
     #[test]
     fn reading_saturates_close_and_vanishes_beyond_range() {
         let s = IrSensor::new(IrSensorConfig::default(), 0.2);
-        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(0.21), &[0]), 1.0);
-        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(1.3), &[0]), 0.0);
+        assert_eq!(
+            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(0.21), &[0]),
+            1.0
+        );
+        assert_eq!(
+            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(1.3), &[0]),
+            0.0
+        );
     }
 
     #[test]

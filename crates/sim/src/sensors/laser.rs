@@ -64,9 +64,18 @@ impl Laser {
 
     /// Writes the noise-free distance of each ray (capped at the range) into `out`.
     #[inline]
-    pub fn read(&self, centre: Vec2, cos_h: f64, sin_h: f64, edges: &[Edge], near: &[u32], out: &mut [f64]) {
+    pub fn read(
+        &self,
+        centre: Vec2,
+        cos_h: f64,
+        sin_h: f64,
+        edges: &[Edge],
+        near: &[u32],
+        out: &mut [f64],
+    ) {
         for (slot, &d) in out.iter_mut().zip(&self.dirs) {
-            *slot = nearest_hit(centre, rotate(d, cos_h, sin_h), edges, near).min(self.config.range);
+            *slot =
+                nearest_hit(centre, rotate(d, cos_h, sin_h), edges, near).min(self.config.range);
         }
     }
 

@@ -49,7 +49,7 @@ impl UpdateSchedule {
 pub fn whole_steps(time: f64, dt: f64) -> Option<u64> {
     let steps = time / dt;
     let rounded = steps.round();
-    (steps.is_finite() && rounded >= 0.0 && rounded < 1e12 && (steps - rounded).abs() < 1e-6)
+    (steps.is_finite() && (0.0..1e12).contains(&rounded) && (steps - rounded).abs() < 1e-6)
         .then_some(rounded as u64)
 }
 

@@ -1,0 +1,46 @@
+//! How a command fails: bad input (exit code 2) or anything else (exit code 1).
+
+use std::fmt;
+
+/// A failure of a command, reported once on stderr.
+#[derive(Debug)]
+pub enum Failure {
+    /// The user's input is wrong; nothing was written.
+    BadInput(BadInput),
+    /// Something else went wrong (e.g. an output file could not be written).
+    Other(anyhow::Error),
+}
+
+/// The message of a bad-input failure.
+#[derive(Debug)]
+pub struct BadInput(pub String);
+
+impl Failure {
+    /// A bad-input failure with this message.
+    pub fn bad_input(message: impl fmt::Display) -> Self {
+        Failure::BadInput(BadInput(message.to_string()))
+    }
+
+    /// The process exit code: 2 for bad input, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Failure::BadInput(_) => 2,
+            Failure::Other(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::BadInput(BadInput(m)) => f.write_str(m),
+            Failure::Other(e) => write!(f, "{e:#}"),
+        }
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure::Other(e)
+    }
+}
