@@ -1,0 +1,139 @@
+//! The world step allocates nothing: a counting global allocator sees zero allocations across
+//! thousands of steps and resets, with every kind of sensor, noise on every source, and both
+//! benchmark workloads.
+
+// A global allocator can only be written with `unsafe impl`; it forwards to the system one.
+#![allow(unsafe_code)]
+
+use ares_sim::benchmark::Workload;
+use ares_sim::{Brain, Pose, RngKey, Scenario, World};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+struct Counting;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made while stepping `world` with `brain` for `steps` steps from `starts`.
+fn allocations_while_stepping(
+    world: &mut World,
+    brain: &mut dyn Brain,
+    starts: &[Pose],
+    steps: usize,
+) -> usize {
+    ALLOCATIONS.store(0, Ordering::Relaxed);
+    COUNTING.store(true, Ordering::Relaxed);
+    let mut taken = 0;
+    for (i, &start) in starts.iter().enumerate() {
+        let key = RngKey {
+            trial: i as u64,
+            ..RngKey::default()
+        };
+        world.reset(start, &key);
+        brain.reset(&key);
+        for _ in 0..steps {
+            taken += 1;
+            if world.step(brain).terminated {
+                break;
+            }
+        }
+    }
+    COUNTING.store(false, Ordering::Relaxed);
+    assert!(taken > steps, "the loop must really step ({taken} steps)");
+    ALLOCATIONS.load(Ordering::Relaxed)
+}
+
+// One test only: the counter is global, and tests in one binary run on parallel threads.
+#[test]
+fn stepping_and_resetting_allocate_nothing() {
+    // The harness itself: a deliberate allocation is counted.
+    ALLOCATIONS.store(0, Ordering::Relaxed);
+    COUNTING.store(true, Ordering::Relaxed);
+    drop(std::hint::black_box(vec![1u8; 16]));
+    COUNTING.store(false, Ordering::Relaxed);
+    assert_eq!(ALLOCATIONS.load(Ordering::Relaxed), 1);
+
+    for w in Workload::ALL {
+        let mut world = World::new(&w.world_config(), &RngKey::default());
+        let mut brain = w.brain();
+        let starts = w.start_poses(5, 1);
+        let n = allocations_while_stepping(&mut world, &mut brain, &starts, 1000);
+        assert_eq!(n, 0, "{}: {n} allocations", w.name());
+    }
+
+    let toml = r#"
+        seed = 4
+        stop_on_collision = false
+        [arena]
+        preset = "arsim-default"
+        lights = [{ x = 1.0, y = 1.0, intensity = 0.5 }]
+        [robot]
+        x = 0.0
+        y = 0.0
+        [robot.motors]
+        torque_noise = 0.01
+        [[robot.ir_sensors]]
+        angle = 0.5
+        noise = 0.05
+        timing = { period = 0.02 }
+        [[robot.ir_sensors]]
+        angle = -0.5
+        noise = 0.05
+        noise_kind = "additive"
+        [[robot.light_sensors]]
+        angle = 0.3
+        noise = 0.01
+        [robot.laser]
+        rays = 31
+        noise = 0.01
+        [robot.compass]
+        noise = 0.05
+        [[robot.bumpers]]
+        width = 1.5
+        [robot.odometer]
+        noise = 0.001
+        brain_input = true
+        [brain]
+        kind = "random-walk"
+    "#;
+    let scenario = Scenario::from_toml(toml, Path::new("all-sensors.toml")).unwrap();
+    let mut world = scenario.world();
+    let mut brain = scenario.brain();
+    let starts = [
+        Pose {
+            x: 0.0,
+            y: 0.0,
+            heading: 0.0,
+        },
+        Pose {
+            x: 1.0,
+            y: -1.2,
+            heading: 2.0,
+        },
+    ];
+    let n = allocations_while_stepping(&mut world, &mut *brain, &starts, 3000);
+    assert_eq!(n, 0, "all sensors: {n} allocations");
+}
