@@ -191,7 +191,7 @@ fn summary_text(
     );
     let _ = writeln!(
         text,
-        "path      {:.4} m travelled; odometer estimate ({:.4}, {:.4}), {:.2e} m from the truth",
+        "path      {:.4} m travelled; the odometer, read before the last move, estimates ({:.4}, {:.4}) ({:.2e} m from the final pose)",
         s.distance, odo.x, odo.y, odo_error
     );
     let _ = writeln!(

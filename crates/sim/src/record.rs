@@ -41,7 +41,7 @@ impl MotionRecord {
             ]
             .map(String::from),
         );
-        let values = Vec::with_capacity(rows.saturating_mul(columns.len()).min(1 << 26));
+        let values = Vec::with_capacity(rows.saturating_mul(columns.len()).min(1 << 22));
         Self { columns, values }
     }
 

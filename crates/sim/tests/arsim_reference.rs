@@ -5,7 +5,9 @@ use ares_sim::{MotionRecord, Scenario, run};
 use std::path::Path;
 
 fn read_reference(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name);
     let text = std::fs::read_to_string(&path).expect("reference file");
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();

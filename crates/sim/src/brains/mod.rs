@@ -30,30 +30,52 @@ impl Default for BrainConfig {
 }
 
 /// Parameters of the linear brain.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LinearBrainConfig {
-    /// Biases of the left and right motor signals. Default [0, 0].
-    pub bias: [f64; 2],
-    /// Two rows (left, right motor), each with one weight per brain input. Default: all zero.
+    /// Biases of the left and right motor signals (two numbers). Default [0, 0].
+    pub bias: Vec<f64>,
+    /// Two rows (left, right motor), each with one weight per brain input. Omitted: all zero.
     pub weights: Vec<Vec<f64>>,
 }
 
+impl Default for LinearBrainConfig {
+    fn default() -> Self {
+        Self {
+            bias: vec![0.0; 2],
+            weights: Vec::new(),
+        }
+    }
+}
+
 /// Parameters of the constant brain.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ConstantBrainConfig {
-    /// The left and right motor signals. Default [0, 0].
-    pub signals: [f64; 2],
+    /// The left and right motor signals (two numbers). Default [0, 0].
+    pub signals: Vec<f64>,
+}
+
+impl Default for ConstantBrainConfig {
+    fn default() -> Self {
+        Self {
+            signals: vec![0.0; 2],
+        }
+    }
+}
+
+/// The first two numbers of `values`, missing ones 0 (the scenario check demands exactly two).
+fn pair(values: &[f64]) -> [f64; 2] {
+    [0, 1].map(|i| values.get(i).copied().unwrap_or(0.0))
 }
 
 impl BrainConfig {
     /// Builds the brain for `inputs` brain inputs. Missing linear weights count as zero.
     pub fn build(&self, inputs: usize) -> Box<dyn Brain + Send> {
         match self {
-            BrainConfig::Linear(c) => Box::new(LinearBrain::new(c.bias, &c.weights, inputs)),
+            BrainConfig::Linear(c) => Box::new(LinearBrain::new(pair(&c.bias), &c.weights, inputs)),
             BrainConfig::RandomWalk(c) => Box::new(RandomWalkBrain::new(*c)),
-            BrainConfig::Constant(c) => Box::new(ConstantBrain(c.signals)),
+            BrainConfig::Constant(c) => Box::new(ConstantBrain(pair(&c.signals))),
         }
     }
 

@@ -82,6 +82,20 @@ fn count(key: &str, n: u64, lo: u64, hi: u64) -> Check {
     }
 }
 
+/// Two finite numbers, one per motor (left, right).
+fn pair(key: &str, values: &[f64]) -> Check {
+    if values.len() != 2 {
+        return Err(problem(
+            key,
+            format!(
+                "an array of length {} is not allowed: give exactly 2 numbers, [left, right]",
+                values.len()
+            ),
+        ));
+    }
+    values.iter().try_for_each(|&v| finite(key, v))
+}
+
 /// Checks a sensor's timing against dt and returns its schedule.
 fn timing(key: &str, t: &SensorTiming, dt: f64) -> Result<UpdateSchedule, Problem> {
     let period_steps = match t.period {
@@ -141,9 +155,33 @@ impl ScenarioConfig {
         };
         self.check_start(&world)?;
         Ok(Scenario {
-            config: self.clone(),
+            config: self.resolved(),
             world,
         })
+    }
+
+    /// This configuration with every implicit default written out: the arena preset and each
+    /// sensor's update period.
+    fn resolved(&self) -> ScenarioConfig {
+        let mut c = self.clone();
+        if c.arena.preset.is_none() && c.arena.polygons.is_empty() {
+            c.arena.preset = Some(crate::arena::ArenaPreset::ArsimDefault);
+        }
+        let dt = Some(c.dt);
+        let r = &mut c.robot;
+        let timings = r
+            .ir_sensors
+            .iter_mut()
+            .map(|s| &mut s.timing)
+            .chain(r.light_sensors.iter_mut().map(|s| &mut s.timing))
+            .chain(r.laser.iter_mut().map(|s| &mut s.timing))
+            .chain(r.compass.iter_mut().map(|s| &mut s.timing))
+            .chain(r.bumpers.iter_mut().map(|s| &mut s.timing))
+            .chain([&mut r.odometer.timing]);
+        for t in timings {
+            t.period = t.period.or(dt);
+        }
+        c
     }
 
     fn check_arena(&self) -> Check {
@@ -317,10 +355,10 @@ impl ScenarioConfig {
         let inputs = self.robot.input_names().len();
         match &self.brain {
             BrainConfig::Linear(c) => {
-                finite("brain.bias", c.bias[0])?;
-                finite("brain.bias", c.bias[1])?;
+                pair("brain.bias", &c.bias)?;
                 let shape: Vec<usize> = c.weights.iter().map(Vec::len).collect();
-                if c.weights.len() != 2 || shape.iter().any(|&n| n != inputs) {
+                let all_zero = c.weights.is_empty();
+                if !all_zero && (c.weights.len() != 2 || shape.iter().any(|&n| n != inputs)) {
                     return Err(problem(
                         "brain.weights",
                         format!(
@@ -355,8 +393,7 @@ impl ScenarioConfig {
                 )?;
             }
             BrainConfig::Constant(c) => {
-                finite("brain.signals", c.signals[0])?;
-                finite("brain.signals", c.signals[1])?;
+                pair("brain.signals", &c.signals)?;
             }
         }
         Ok(())

@@ -109,6 +109,12 @@ pub struct TimingConfig {
     pub accept_unrealistic: bool,
 }
 
+/// The name in serde's "unknown field `name`, expected ..." message.
+fn unknown_field(message: &str) -> Option<&str> {
+    let rest = message.strip_prefix("unknown field `")?;
+    rest.split('`').next()
+}
+
 /// A checked scenario, ready to run.
 #[derive(Clone, Debug)]
 pub struct Scenario {
@@ -131,14 +137,31 @@ impl Scenario {
     /// Parses and checks scenario text; `file` names it in errors.
     pub fn from_toml(src: &str, file: &Path) -> Result<Self, ScenarioError> {
         let config: ScenarioConfig = toml::from_str(src).map_err(|e| {
-            let at = e.span().map(|s| s.start);
+            let message = e.message().trim().to_string();
+            let mut at = e.span().map(|s| s.start);
+            let mut key = at.and_then(|o| locate::path_at(src, o)).unwrap_or_default();
+            // An unknown key inside a table read as a whole (the brain) is reported at the
+            // table; point at the key itself when it can be found.
+            if let Some(field) = unknown_field(&message) {
+                let inner = if key.is_empty() || key.ends_with(field) {
+                    key.clone()
+                } else {
+                    format!("{key}.{field}")
+                };
+                if let Some(offset) =
+                    locate::offset_of(src, &inner).filter(|_| inner.ends_with(field))
+                {
+                    at = Some(offset);
+                    key = inner;
+                }
+            }
             let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
             ScenarioError::Invalid {
                 file: file.to_path_buf(),
                 line,
                 column,
-                key: at.and_then(|o| locate::path_at(src, o)).unwrap_or_default(),
-                message: e.message().trim().to_string(),
+                key,
+                message,
             }
         })?;
         config.check().map_err(|p| {
