@@ -829,11 +829,11 @@ fn eight_ir_sensors_read_every_step() -> String {
 #[test]
 fn unrealistic_timing_is_refused_unless_accepted() {
     let sensors = eight_ir_sensors_read_every_step();
-    // No [timing] table: the key is not in the file.
+    // No [timing] table: the error points at the first read time of the busiest step.
     assert_bad_scenario(
         &sensors,
-        "timing",
-        At::NoLine,
+        "robot.ir_sensors[0].timing.read_time",
+        At::Line(6),
         &["accept_unrealistic", "ir1 read", "ir8 read", "unrealistic"],
     );
     // With a [timing] table, its line is named.

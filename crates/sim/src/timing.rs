@@ -10,6 +10,8 @@ use crate::sensors::UpdateSchedule;
 pub struct TimedEvent {
     /// What the event is, e.g. "ir1 read".
     pub name: String,
+    /// Where it is declared in a scenario file, e.g. `robot.ir_sensors[0].timing.read_time`.
+    pub key: String,
     /// Duration on the real robot (s).
     pub duration: f64,
     /// When it happens; None for events of every step.
@@ -23,8 +25,8 @@ pub struct BusiestStep {
     pub step: u64,
     /// Sum of its events' durations (s).
     pub total: f64,
-    /// The events of that step with a non-zero duration.
-    pub events: Vec<(String, f64)>,
+    /// The events of that step with a non-zero duration: name, key and duration.
+    pub events: Vec<(String, String, f64)>,
 }
 
 fn gcd(a: u64, b: u64) -> u64 {
@@ -56,7 +58,7 @@ pub fn busiest_step(events: &[TimedEvent]) -> BusiestStep {
                     .iter()
                     .filter(due)
                     .filter(|e| e.duration > 0.0)
-                    .map(|e| (e.name.clone(), e.duration))
+                    .map(|e| (e.name.clone(), e.key.clone(), e.duration))
                     .collect(),
             };
         }
@@ -71,6 +73,7 @@ mod tests {
     fn ir(i: u64, phase: u64) -> TimedEvent {
         TimedEvent {
             name: format!("ir{i} read"),
+            key: String::new(),
             duration: 0.0025,
             schedule: Some(UpdateSchedule {
                 period_steps: 2,
@@ -83,6 +86,7 @@ mod tests {
     fn staggered_sensors_halve_the_busiest_step() {
         let brain = TimedEvent {
             name: "brain".into(),
+            key: String::new(),
             duration: 0.001,
             schedule: None,
         };

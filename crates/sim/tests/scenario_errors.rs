@@ -286,10 +286,16 @@ fn timing_over_budget_without_a_timing_table_still_names_the_events() {
     let src = four_ir(0.003, "");
     let err = Scenario::from_toml(&src, Path::new(FILE)).expect_err("accepted");
     let shown = err.to_string();
-    let ScenarioError::Invalid { key, message, .. } = &err else {
+    let ScenarioError::Invalid {
+        key, message, line, ..
+    } = &err
+    else {
         panic!("{err:?}");
     };
-    assert_eq!(key, "timing");
+    // Without a [timing] table the error points at the first sensor's read time.
+    assert_eq!(key, "robot.ir_sensors[0].timing.read_time");
+    let expected_line = src.lines().position(|l| l.contains("read_time")).unwrap() + 1;
+    assert_eq!(*line, Some(expected_line), "{shown}");
     assert!(shown.starts_with(FILE), "{shown}");
     for i in 1..=4 {
         assert!(message.contains(&format!("ir{i} read 0.003 s")), "{shown}");

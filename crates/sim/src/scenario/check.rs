@@ -16,6 +16,8 @@ pub struct Problem {
     pub key: String,
     /// What is wrong and what is allowed.
     pub message: String,
+    /// A key to point at instead when `key` is not written in the file.
+    pub fallback: Option<String>,
 }
 
 type Check = Result<(), Problem>;
@@ -24,6 +26,7 @@ fn problem(key: impl Into<String>, message: impl Into<String>) -> Problem {
     Problem {
         key: key.into(),
         message: message.into(),
+        fallback: None,
     }
 }
 
@@ -244,9 +247,10 @@ impl ScenarioConfig {
         non_negative("robot.motors.torque_noise", m.torque_noise)?;
 
         let mut events = Vec::new();
-        let mut event = |name: String, t: &SensorTiming, schedule| {
+        let mut event = |name: String, key: &str, t: &SensorTiming, schedule| {
             events.push(TimedEvent {
                 name,
+                key: format!("{key}.timing.read_time"),
                 duration: t.read_time,
                 schedule: Some(schedule),
             });
@@ -267,7 +271,7 @@ impl ScenarioConfig {
             non_negative(&format!("{key}.b"), s.b)?;
             non_negative(&format!("{key}.noise"), s.noise)?;
             let sched = timing(&key, &s.timing, dt)?;
-            event(format!("ir{} read", i + 1), &s.timing, sched);
+            event(format!("ir{} read", i + 1), &key, &s.timing, sched);
         }
         for (i, s) in r.light_sensors.iter().enumerate() {
             let key = format!("robot.light_sensors[{i}]");
@@ -275,7 +279,7 @@ impl ScenarioConfig {
             non_negative(&format!("{key}.noise"), s.noise)?;
             positive(&format!("{key}.max_reading"), s.max_reading)?;
             let sched = timing(&key, &s.timing, dt)?;
-            event(format!("light{} read", i + 1), &s.timing, sched);
+            event(format!("light{} read", i + 1), &key, &s.timing, sched);
         }
         if let Some(l) = &r.laser {
             finite("robot.laser.angle", l.angle)?;
@@ -290,12 +294,12 @@ impl ScenarioConfig {
             positive("robot.laser.range", l.range)?;
             non_negative("robot.laser.noise", l.noise)?;
             let sched = timing("robot.laser", &l.timing, dt)?;
-            event("laser read".into(), &l.timing, sched);
+            event("laser read".into(), "robot.laser", &l.timing, sched);
         }
         if let Some(c) = &r.compass {
             non_negative("robot.compass.noise", c.noise)?;
             let sched = timing("robot.compass", &c.timing, dt)?;
-            event("compass read".into(), &c.timing, sched);
+            event("compass read".into(), "robot.compass", &c.timing, sched);
         }
         for (i, s) in r.bumpers.iter().enumerate() {
             let key = format!("robot.bumpers[{i}]");
@@ -309,11 +313,16 @@ impl ScenarioConfig {
             )?;
             non_negative(&format!("{key}.margin"), s.margin)?;
             let sched = timing(&key, &s.timing, dt)?;
-            event(format!("bumper{} read", i + 1), &s.timing, sched);
+            event(format!("bumper{} read", i + 1), &key, &s.timing, sched);
         }
         non_negative("robot.odometer.noise", r.odometer.noise)?;
         let sched = timing("robot.odometer", &r.odometer.timing, dt)?;
-        event("odometer read".into(), &r.odometer.timing, sched);
+        event(
+            "odometer read".into(),
+            "robot.odometer",
+            &r.odometer.timing,
+            sched,
+        );
         Ok(events)
     }
 
@@ -321,9 +330,13 @@ impl ScenarioConfig {
         let t = &self.timing;
         non_negative("timing.brain", t.brain)?;
         non_negative("timing.motor_transfer", t.motor_transfer)?;
-        for (name, duration) in [("brain", t.brain), ("motor transfer", t.motor_transfer)] {
+        for (name, key, duration) in [
+            ("brain", "timing.brain", t.brain),
+            ("motor transfer", "timing.motor_transfer", t.motor_transfer),
+        ] {
             events.push(TimedEvent {
                 name: name.into(),
+                key: key.into(),
                 duration,
                 schedule: None,
             });
@@ -333,20 +346,24 @@ impl ScenarioConfig {
             let list: Vec<String> = busiest
                 .events
                 .iter()
-                .map(|(name, d)| format!("{name} {d} s"))
+                .map(|(name, _, d)| format!("{name} {d} s"))
                 .collect();
-            return Err(problem(
-                "timing",
-                format!(
-                    "unrealistic timing: the events of step {} take {:.6} s on the robot ({}), more than dt = {} s; \
+            let first = busiest.events.first().map(|(_, key, _)| key.clone());
+            return Err(Problem {
+                fallback: first,
+                ..problem(
+                    "timing",
+                    format!(
+                        "unrealistic timing: the events of step {} take {:.6} s on the robot ({}), more than dt = {} s; \
                      spread the sensor updates (timing.period and timing.phase of each sensor), \
                      lengthen dt, or set timing.accept_unrealistic = true",
-                    busiest.step,
-                    busiest.total,
-                    list.join(", "),
-                    self.dt
-                ),
-            ));
+                        busiest.step,
+                        busiest.total,
+                        list.join(", "),
+                        self.dt
+                    ),
+                )
+            });
         }
         Ok(())
     }

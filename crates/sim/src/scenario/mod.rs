@@ -109,6 +109,18 @@ pub struct TimingConfig {
     pub accept_unrealistic: bool,
 }
 
+/// The text at `span` if it reads as a key (for errors such as a duplicate key, where the
+/// file cannot be parsed far enough to know the key's path).
+fn written_key(src: &str, span: std::ops::Range<usize>) -> Option<String> {
+    let text = src.get(span)?.trim();
+    let is_key = !text.is_empty()
+        && text.len() < 100
+        && text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+    is_key.then(|| text.to_string())
+}
+
 /// The name in serde's "unknown field `name`, expected ..." message.
 fn unknown_field(message: &str) -> Option<&str> {
     let rest = message.strip_prefix("unknown field `")?;
@@ -139,7 +151,10 @@ impl Scenario {
         let config: ScenarioConfig = toml::from_str(src).map_err(|e| {
             let message = e.message().trim().to_string();
             let mut at = e.span().map(|s| s.start);
-            let mut key = at.and_then(|o| locate::path_at(src, o)).unwrap_or_default();
+            let mut key = at
+                .and_then(|o| locate::path_at(src, o))
+                .or_else(|| e.span().and_then(|span| written_key(src, span)))
+                .unwrap_or_default();
             // An unknown key inside a table read as a whole (the brain) is reported at the
             // table; point at the key itself when it can be found.
             if let Some(field) = unknown_field(&message) {
@@ -165,13 +180,16 @@ impl Scenario {
             }
         })?;
         config.check().map_err(|p| {
-            let at = locate::offset_of(src, &p.key);
+            let (at, key) = match (locate::offset_of(src, &p.key), p.fallback) {
+                (None, Some(fallback)) => (locate::offset_of(src, &fallback), fallback),
+                (at, _) => (at, p.key),
+            };
             let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
             ScenarioError::Invalid {
                 file: file.to_path_buf(),
                 line,
                 column,
-                key: p.key,
+                key,
                 message: p.message,
             }
         })
