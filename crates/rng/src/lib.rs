@@ -1,9 +1,19 @@
-//! Seeded, named random streams.
+//! # ares-rng: seeded, named random streams
 //!
 //! Every random draw in ares comes from a [`ChaCha8Rng`] whose key and stream are a pure
 //! function of (master seed, generation, individual, trial) and a [`Purpose`]. A world draws each
 //! noise source from its own stream, so adding noise to one sensor never changes the draws of
 //! another, and results never depend on threads or scheduling.
+//!
+//! ```
+//! use ares_rng::{Purpose, RngKey};
+//! use rand::RngExt;
+//!
+//! let key = RngKey { seed: 7, generation: 3, individual: 11, trial: 0 };
+//! let a: f64 = key.stream(Purpose::Breeding).random();
+//! let b: f64 = key.stream(Purpose::Breeding).random();
+//! assert_eq!(a, b);
+//! ```
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
