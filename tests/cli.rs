@@ -123,7 +123,7 @@ fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("read {}: {e}", path.display()))
 }
 
-const DEFAULT_SCENARIO: &str = "experiments/arsim-default.toml";
+const DEFAULT_SCENARIO: &str = "experiments/scenarios/arsim-default.toml";
 
 /// A parsed CSV file: the header and the rows, as text.
 struct Csv {
@@ -929,10 +929,10 @@ fn bench_small_run_reports_both_workloads() {
 // ---------------------------------------------------------------------------------------------
 
 #[test]
-fn every_shipped_experiment_runs() {
-    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+fn every_shipped_scenario_runs() {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/scenarios");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&folder)
-        .expect("list experiments/")
+        .expect("list experiments/scenarios/")
         .map(|e| e.expect("a folder entry").path())
         .filter(|p| p.extension() == Some(OsStr::new("toml")))
         .collect();
@@ -943,7 +943,7 @@ fn every_shipped_experiment_runs() {
     );
     for file in &files {
         let name = file.file_name().unwrap().to_string_lossy();
-        let relative = format!("experiments/{name}");
+        let relative = format!("experiments/scenarios/{name}");
         let out = ares_ok(["simulate", relative.as_str()]);
         assert!(out.contains(&format!("scenario  {relative}")), "{out}");
         assert!(out.contains(" of "), "{out}");

@@ -6,11 +6,14 @@
 //! any other failure with code 1.
 //!
 //! ```text
-//! ares simulate experiments/arsim-default.toml --svg run.svg
+//! ares simulate experiments/scenarios/arsim-default.toml --svg run.svg
+//! ares evolve experiments/obstacle-avoidance.toml
 //! ares bench
 //! ```
 
 mod bench;
+mod clock;
+mod evolve;
 mod failure;
 mod output;
 mod simulate;
@@ -32,6 +35,8 @@ struct Cli {
 enum Command {
     /// Run one scenario file and write its trajectory (CSV, JSON, SVG) or print a summary.
     Simulate(simulate::SimulateArgs),
+    /// Evolve a brain for an experiment file (or resume a run) and write its run folder.
+    Evolve(evolve::EvolveArgs),
     /// Measure robot-steps per second on one core for the fixed benchmark workloads.
     Bench(bench::BenchArgs),
 }
@@ -47,6 +52,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
+        Command::Evolve(args) => evolve::run(&args),
         Command::Bench(args) => bench::run(&args),
     };
     match result {

@@ -8,17 +8,22 @@
 use ares_sim::benchmark::Workload;
 use ares_sim::{Brain, Pose, RngKey, Scenario, World};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 
-static COUNTING: AtomicBool = AtomicBool::new(false);
+thread_local! {
+    /// Counting is switched on for the measuring thread only: the test harness's own threads
+    /// may allocate at any time.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
+        if COUNTING.with(Cell::get) {
             ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
         }
         unsafe { System.alloc(layout) }
@@ -27,7 +32,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
+        if COUNTING.with(Cell::get) {
             ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
         }
         unsafe { System.realloc(ptr, layout, new_size) }
@@ -45,7 +50,7 @@ fn allocations_while_stepping(
     steps: usize,
 ) -> usize {
     ALLOCATIONS.store(0, Ordering::Relaxed);
-    COUNTING.store(true, Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
     let mut taken = 0;
     for (i, &start) in starts.iter().enumerate() {
         let key = RngKey {
@@ -61,7 +66,7 @@ fn allocations_while_stepping(
             }
         }
     }
-    COUNTING.store(false, Ordering::Relaxed);
+    COUNTING.with(|c| c.set(false));
     assert!(taken > steps, "the loop must really step ({taken} steps)");
     ALLOCATIONS.load(Ordering::Relaxed)
 }
@@ -71,9 +76,9 @@ fn allocations_while_stepping(
 fn stepping_and_resetting_allocate_nothing() {
     // The harness itself: a deliberate allocation is counted.
     ALLOCATIONS.store(0, Ordering::Relaxed);
-    COUNTING.store(true, Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
     drop(std::hint::black_box(vec![1u8; 16]));
-    COUNTING.store(false, Ordering::Relaxed);
+    COUNTING.with(|c| c.set(false));
     assert_eq!(ALLOCATIONS.load(Ordering::Relaxed), 1);
 
     for w in Workload::ALL {

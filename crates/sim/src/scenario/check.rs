@@ -137,6 +137,18 @@ fn timing(key: &str, t: &SensorTiming, dt: f64) -> Result<UpdateSchedule, Proble
 impl ScenarioConfig {
     /// Validates every value and the consistency of the parts; returns the first problem found.
     pub fn check(&self) -> Result<Scenario, Problem> {
+        let world = self.check_world()?;
+        self.check_brain()?;
+        self.check_start(&world)?;
+        Ok(Scenario {
+            config: self.resolved(),
+            world,
+        })
+    }
+
+    /// Validates what the world is built from (steps, dt, arena, robot, timing), but neither the
+    /// brain nor the start pose: an experiment draws its own start poses and brains.
+    pub fn check_world(&self) -> Result<WorldConfig, Problem> {
         count("steps", self.steps, 1, MAX_STEPS)?;
         within(
             "dt",
@@ -148,24 +160,18 @@ impl ScenarioConfig {
         self.check_arena()?;
         let events = self.check_robot()?;
         self.check_timing(events)?;
-        self.check_brain()?;
-        let world = WorldConfig {
+        Ok(WorldConfig {
             dt: self.dt,
             physics: self.physics,
             stop_on_collision: self.stop_on_collision,
             arena: self.arena.build(),
             robot: self.robot.clone(),
-        };
-        self.check_start(&world)?;
-        Ok(Scenario {
-            config: self.resolved(),
-            world,
         })
     }
 
     /// This configuration with every implicit default written out: the arena preset and each
     /// sensor's update period.
-    fn resolved(&self) -> ScenarioConfig {
+    pub fn resolved(&self) -> ScenarioConfig {
         let mut c = self.clone();
         if c.arena.preset.is_none() && c.arena.polygons.is_empty() {
             c.arena.preset = Some(crate::arena::ArenaPreset::ArsimDefault);
@@ -416,7 +422,8 @@ impl ScenarioConfig {
         Ok(())
     }
 
-    fn check_start(&self, world: &WorldConfig) -> Check {
+    /// Refuses a start pose that overlaps an edge or lies inside a polygon.
+    pub fn check_start(&self, world: &WorldConfig) -> Check {
         let start = Vec2::new(self.robot.x, self.robot.y);
         let radius = self.robot.body.radius;
         let clearance = world.arena.clearance(start);

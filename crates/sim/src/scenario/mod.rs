@@ -109,6 +109,61 @@ pub struct TimingConfig {
     pub accept_unrealistic: bool,
 }
 
+/// Reads a TOML file's text into `T`; a syntax error, an unknown key or a wrong type becomes
+/// one [`ScenarioError::Invalid`] naming `file`, the line and the key.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(
+    src: &str,
+    file: &Path,
+) -> Result<T, ScenarioError> {
+    toml::from_str(src).map_err(|e| {
+        let message = e.message().trim().to_string();
+        let mut at = e.span().map(|s| s.start);
+        let mut key = at
+            .and_then(|o| locate::path_at(src, o))
+            .or_else(|| e.span().and_then(|span| written_key(src, span)))
+            .unwrap_or_default();
+        // An unknown key inside a table read as a whole (the brain) is reported at the
+        // table; point at the key itself when it can be found.
+        if let Some(field) = unknown_field(&message) {
+            let inner = if key.is_empty() || key.ends_with(field) {
+                key.clone()
+            } else {
+                format!("{key}.{field}")
+            };
+            if let Some(offset) = locate::offset_of(src, &inner).filter(|_| inner.ends_with(field))
+            {
+                at = Some(offset);
+                key = inner;
+            }
+        }
+        let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
+        ScenarioError::Invalid {
+            file: file.to_path_buf(),
+            line,
+            column,
+            key,
+            message,
+        }
+    })
+}
+
+/// Turns a [`Problem`] found in the text `src` of `file` into an error that names the line of
+/// its key (or of its fallback key, when the key itself is not written).
+pub fn locate_problem(src: &str, file: &Path, p: Problem) -> ScenarioError {
+    let (at, key) = match (locate::offset_of(src, &p.key), p.fallback) {
+        (None, Some(fallback)) => (locate::offset_of(src, &fallback), fallback),
+        (at, _) => (at, p.key),
+    };
+    let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
+    ScenarioError::Invalid {
+        file: file.to_path_buf(),
+        line,
+        column,
+        key,
+        message: p.message,
+    }
+}
+
 /// The text at `span` if it reads as a key (for errors such as a duplicate key, where the
 /// file cannot be parsed far enough to know the key's path).
 fn written_key(src: &str, span: std::ops::Range<usize>) -> Option<String> {
@@ -148,51 +203,8 @@ impl Scenario {
 
     /// Parses and checks scenario text; `file` names it in errors.
     pub fn from_toml(src: &str, file: &Path) -> Result<Self, ScenarioError> {
-        let config: ScenarioConfig = toml::from_str(src).map_err(|e| {
-            let message = e.message().trim().to_string();
-            let mut at = e.span().map(|s| s.start);
-            let mut key = at
-                .and_then(|o| locate::path_at(src, o))
-                .or_else(|| e.span().and_then(|span| written_key(src, span)))
-                .unwrap_or_default();
-            // An unknown key inside a table read as a whole (the brain) is reported at the
-            // table; point at the key itself when it can be found.
-            if let Some(field) = unknown_field(&message) {
-                let inner = if key.is_empty() || key.ends_with(field) {
-                    key.clone()
-                } else {
-                    format!("{key}.{field}")
-                };
-                if let Some(offset) =
-                    locate::offset_of(src, &inner).filter(|_| inner.ends_with(field))
-                {
-                    at = Some(offset);
-                    key = inner;
-                }
-            }
-            let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
-            ScenarioError::Invalid {
-                file: file.to_path_buf(),
-                line,
-                column,
-                key,
-                message,
-            }
-        })?;
-        config.check().map_err(|p| {
-            let (at, key) = match (locate::offset_of(src, &p.key), p.fallback) {
-                (None, Some(fallback)) => (locate::offset_of(src, &fallback), fallback),
-                (at, _) => (at, p.key),
-            };
-            let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
-            ScenarioError::Invalid {
-                file: file.to_path_buf(),
-                line,
-                column,
-                key,
-                message: p.message,
-            }
-        })
+        let config: ScenarioConfig = parse_toml(src, file)?;
+        config.check().map_err(|p| locate_problem(src, file, p))
     }
 
     /// A new world at the start pose, with noise streams from the scenario's seed.

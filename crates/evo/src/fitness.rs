@@ -1,0 +1,52 @@
+//! [`FitnessFunction`]: what the genetic algorithm maximises, and [`EvalContext`]: where an
+//! evaluation sits in the run.
+
+use ares_rng::RngKey;
+use serde::{Deserialize, Serialize};
+
+/// Where an evaluation sits in a run, so a fitness function can derive its own random streams
+/// (one per trial) from it and stay reproducible whatever the threads do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct EvalContext {
+    /// The run's master seed.
+    pub seed: u64,
+    /// The generation being evaluated.
+    pub generation: u64,
+    /// The individual's index in its generation.
+    pub individual: u64,
+}
+
+impl EvalContext {
+    /// The [`RngKey`] of trial `trial` of this evaluation: take streams from it with
+    /// [`RngKey::stream`].
+    pub fn rng_key(&self, trial: u64) -> RngKey {
+        RngKey {
+            seed: self.seed,
+            generation: self.generation,
+            individual: self.individual,
+            trial,
+        }
+    }
+}
+
+/// A function to maximise over real-valued genomes.
+///
+/// It is called from several threads at once (hence `Sync`), so any randomness it needs must
+/// come from streams derived from the [`EvalContext`], never from shared state. A NaN or
+/// infinite result is not an error: the individual is scored as the worst, `f64::MIN`, and
+/// counted in [`Population::non_finite`](crate::Population::non_finite).
+///
+/// Closures `Fn(&[f64], &EvalContext) -> f64 + Sync` are fitness functions.
+pub trait FitnessFunction: Sync {
+    /// The fitness of `genome` (higher is better).
+    fn evaluate(&self, genome: &[f64], ctx: &EvalContext) -> f64;
+}
+
+impl<F> FitnessFunction for F
+where
+    F: Fn(&[f64], &EvalContext) -> f64 + Sync,
+{
+    fn evaluate(&self, genome: &[f64], ctx: &EvalContext) -> f64 {
+        self(genome, ctx)
+    }
+}

@@ -1,0 +1,74 @@
+//! [`ProgressBar`]: an indicatif progress bar on stderr.
+
+use std::io::IsTerminal;
+
+use indicatif::{ProgressDrawTarget, ProgressStyle};
+
+use crate::{EvoError, GenerationStats, GeneticAlgorithm, Observer, Population};
+
+/// Shows "generation / total, best, mean, evaluations per second, ETA" on stderr.
+pub struct ProgressBar {
+    bar: indicatif::ProgressBar,
+}
+
+impl ProgressBar {
+    /// A bar over `total_generations` generations, `start_generation` of them already done
+    /// (a resumed run corrects this from its state when it starts). Hidden when `hidden` is
+    /// set or stderr is not a terminal.
+    pub fn new(total_generations: u64, start_generation: u64, hidden: bool) -> Self {
+        let target = if hidden || !std::io::stderr().is_terminal() {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        };
+        let bar = indicatif::ProgressBar::with_draw_target(Some(total_generations), target);
+        let style =
+            ProgressStyle::with_template("generation {pos}/{len} {wide_bar} {msg} ETA {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar());
+        bar.set_style(style);
+        bar.set_position(start_generation.min(total_generations));
+        Self { bar }
+    }
+
+    /// Whether the bar draws nothing.
+    pub fn is_hidden(&self) -> bool {
+        self.bar.is_hidden()
+    }
+
+    /// Generations done so far, as shown.
+    pub fn position(&self) -> u64 {
+        self.bar.position()
+    }
+}
+
+impl Observer for ProgressBar {
+    fn start(
+        &mut self,
+        _ga: &GeneticAlgorithm,
+        state: &Population,
+        _until_generation: u64,
+    ) -> Result<(), EvoError> {
+        self.bar
+            .set_position(state.generation + u64::from(state.is_evaluated()));
+        Ok(())
+    }
+
+    fn observe(&mut self, state: &Population, stats: &GenerationStats) -> Result<(), EvoError> {
+        let per_second = if stats.seconds > 0.0 {
+            state.len() as f64 / stats.seconds
+        } else {
+            0.0
+        };
+        self.bar.set_position(stats.generation + 1);
+        self.bar.set_message(format!(
+            "best {:.4} mean {:.4} {per_second:.0} evaluations/s",
+            stats.best, stats.mean
+        ));
+        Ok(())
+    }
+
+    fn finish(&mut self, _state: &Population) -> Result<(), EvoError> {
+        self.bar.finish();
+        Ok(())
+    }
+}

@@ -1,0 +1,128 @@
+//! The experiment file as written: every section with its defaults; unknown keys are refused.
+
+use crate::task::TaskConfig;
+use ares_brain::NetworkSpec;
+use ares_evo::GaParams;
+use ares_sim::scenario::ArenaConfig;
+use ares_sim::{PhysicsProfile, RobotConfig};
+use serde::{Deserialize, Serialize};
+
+/// An experiment: what to evolve, on which task, in which world, with which GA.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExperimentConfig {
+    /// A short name, used for the run folder. Default "experiment".
+    pub name: String,
+    /// What the experiment is about.
+    pub description: String,
+    /// Master seed of every random draw of the run. Default 1.
+    pub seed: u64,
+    /// Time step, trial length and physics.
+    pub simulation: SimulationConfig,
+    /// The arena (as in scenario files).
+    pub arena: ArenaConfig,
+    /// The robot (as in scenario files; its start pose is replaced by each trial's).
+    pub robot: RobotConfig,
+    /// The noise the robot is evolved with; each given level replaces that of every sensor of
+    /// its kind.
+    pub noise: NoiseConfig,
+    /// The network architecture; `inputs` is set from the robot's sensors.
+    pub brain: NetworkSpec,
+    /// The task: fitness function, trials, start poses.
+    pub task: TaskConfig,
+    /// The genetic algorithm.
+    pub ga: GaParams,
+    /// Folder under which run folders are made. Default "results".
+    pub output: String,
+}
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        Self {
+            name: "experiment".into(),
+            description: String::new(),
+            seed: 1,
+            simulation: SimulationConfig::default(),
+            arena: ArenaConfig::default(),
+            robot: RobotConfig::default(),
+            noise: NoiseConfig::default(),
+            brain: NetworkSpec::default(),
+            task: TaskConfig::default(),
+            ga: GaParams::default(),
+            output: "results".into(),
+        }
+    }
+}
+
+/// The `[simulation]` table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationConfig {
+    /// Time step (s). Default 0.01.
+    pub dt: f64,
+    /// Steps per trial. Default 1000.
+    pub steps: u64,
+    /// Physics profile. Default "textbook".
+    pub physics: PhysicsProfile,
+    /// Whether a collision ends a trial (ARSim's behaviour). Default true.
+    pub stop_on_collision: bool,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        Self {
+            dt: 0.01,
+            steps: 1000,
+            physics: PhysicsProfile::Textbook,
+            stop_on_collision: true,
+        }
+    }
+}
+
+/// The `[noise]` table: standard deviations that replace the sensors' own, source by source.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NoiseConfig {
+    /// IR sensor noise (relative for ARSim's multiplicative noise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ir: Option<f64>,
+    /// Odometer noise per wheel per step (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub odometer: Option<f64>,
+    /// Compass noise (rad).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compass: Option<f64>,
+    /// Motor torque noise (N m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor: Option<f64>,
+}
+
+impl NoiseConfig {
+    /// Writes the given levels into every sensor of their kind.
+    pub fn apply(&self, robot: &mut RobotConfig) {
+        if let Some(ir) = self.ir {
+            robot.ir_sensors.iter_mut().for_each(|s| s.noise = ir);
+        }
+        if let Some(odo) = self.odometer {
+            robot.odometer.noise = odo;
+        }
+        if let Some(c) = self.compass
+            && let Some(compass) = robot.compass.as_mut()
+        {
+            compass.noise = c;
+        }
+        if let Some(m) = self.motor {
+            robot.motors.torque_noise = m;
+        }
+    }
+
+    /// The levels actually in effect on `robot`, every source filled in.
+    pub fn of(robot: &RobotConfig) -> Self {
+        Self {
+            ir: Some(robot.ir_sensors.first().map_or(0.0, |s| s.noise)),
+            odometer: Some(robot.odometer.noise),
+            compass: Some(robot.compass.map_or(0.0, |c| c.noise)),
+            motor: Some(robot.motors.torque_noise),
+        }
+    }
+}

@@ -1,0 +1,493 @@
+//! A checked experiment: the world, the network and the task, ready to evaluate genomes.
+
+use crate::config::{ExperimentConfig, NoiseConfig};
+use crate::error::ExperimentError;
+use crate::task::{Combine, TaskKind};
+use crate::tasks::{Exploration, Homing, ObstacleAvoidance, Scorer, TrialOutcome, WallFollowing};
+use ares_brain::{Network, NetworkSpec};
+use ares_evo::{EvalContext, FitnessFunction};
+use ares_rng::{Purpose, RngKey};
+use ares_sim::scenario::{Problem, ScenarioConfig, locate_problem, parse_toml};
+use ares_sim::{Arena, Brain, MotionRecord, Pose, Vec2, World, WorldConfig};
+use rand::RngExt;
+use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Most attempts at drawing one start pose before the start region counts as full.
+const START_ATTEMPTS: usize = 10_000;
+
+/// A checked experiment. It is the fitness function of its genetic algorithm.
+#[derive(Debug)]
+pub struct Experiment {
+    config: ExperimentConfig,
+    world: WorldConfig,
+    spec: NetworkSpec,
+    /// Start region after defaults: x range, y range, heading range.
+    region: [[f64; 2]; 3],
+    /// Exploration grid: origin, columns, rows, reachable cells.
+    grid: ((f64, f64), usize, usize, usize),
+    robot_steps: AtomicU64,
+}
+
+fn problem(key: &str, message: String) -> Problem {
+    Problem {
+        key: key.into(),
+        message,
+        fallback: None,
+    }
+}
+
+impl Experiment {
+    /// Reads and checks an experiment file.
+    pub fn load(path: &Path) -> Result<Self, ExperimentError> {
+        let src = std::fs::read_to_string(path).map_err(|source| ExperimentError::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&src, path)
+    }
+
+    /// Parses and checks experiment text; `file` names it in errors.
+    pub fn from_toml(src: &str, file: &Path) -> Result<Self, ExperimentError> {
+        let config: ExperimentConfig = parse_toml(src, file)?;
+        Self::from_config(config).map_err(|p| locate_problem(src, file, p).into())
+    }
+
+    /// Checks a configuration (e.g. one embedded in a champion file) and fills in every default.
+    pub fn from_config(config: ExperimentConfig) -> Result<Self, Problem> {
+        let c = &config;
+        if c.name.is_empty()
+            || !c
+                .name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch))
+        {
+            return Err(problem(
+                "name",
+                format!(
+                    "{:?} is not allowed: give a non-empty name of letters, digits, '-', '_' and '.'",
+                    c.name
+                ),
+            ));
+        }
+        for (key, level) in [
+            ("noise.ir", c.noise.ir),
+            ("noise.odometer", c.noise.odometer),
+            ("noise.compass", c.noise.compass),
+            ("noise.motor", c.noise.motor),
+        ] {
+            if let Some(v) = level
+                && !(v.is_finite() && v >= 0.0)
+            {
+                return Err(problem(
+                    key,
+                    format!("{v} is out of range: allowed are finite numbers >= 0"),
+                ));
+            }
+        }
+        let mut robot = c.robot.clone();
+        c.noise.apply(&mut robot);
+        let scenario = ScenarioConfig {
+            steps: c.simulation.steps,
+            dt: c.simulation.dt,
+            physics: c.simulation.physics,
+            seed: c.seed,
+            stop_on_collision: c.simulation.stop_on_collision,
+            arena: c.arena.clone(),
+            robot,
+            timing: Default::default(),
+            ..ScenarioConfig::default()
+        };
+        let world = scenario.check_world().map_err(|mut p| {
+            if p.key == "steps" || p.key == "dt" {
+                p.key = format!("simulation.{}", p.key);
+            }
+            p
+        })?;
+        let resolved_scenario = scenario.resolved();
+
+        let inputs = world.robot.input_names();
+        let mut spec = c.brain.clone();
+        if spec.inputs == 0 {
+            spec.inputs = inputs.len();
+        } else if spec.inputs != inputs.len() {
+            return Err(problem(
+                "brain.inputs",
+                format!(
+                    "{} inputs do not match the robot, whose sensors give {} ({}); omit brain.inputs or make them agree",
+                    spec.inputs,
+                    inputs.len(),
+                    inputs.join(", ")
+                ),
+            ));
+        }
+        spec.check().map_err(|e| problem("brain", e.to_string()))?;
+        c.ga.check().map_err(|e| problem("ga", e.to_string()))?;
+
+        let t = &c.task;
+        if !(1..=1000).contains(&t.trials) {
+            return Err(problem(
+                "task.trials",
+                format!(
+                    "{} is out of range: allowed are whole numbers from 1 to 1000",
+                    t.trials
+                ),
+            ));
+        }
+        let (lo, hi) = world.arena.bounds().unwrap_or_default();
+        let x = t.start.x.unwrap_or([lo.x, hi.x]);
+        let y = t.start.y.unwrap_or([lo.y, hi.y]);
+        for (key, range) in [
+            ("task.start.x", x),
+            ("task.start.y", y),
+            ("task.start.heading", t.start.heading),
+        ] {
+            if !(range[0].is_finite() && range[1].is_finite() && range[0] <= range[1]) {
+                return Err(problem(
+                    key,
+                    format!("{range:?} is not allowed: give [low, high] with finite low <= high"),
+                ));
+            }
+        }
+        if !(t.start.clearance.is_finite() && t.start.clearance >= 0.0) {
+            return Err(problem(
+                "task.start.clearance",
+                format!(
+                    "{} is out of range: allowed are finite numbers >= 0",
+                    t.start.clearance
+                ),
+            ));
+        }
+        if let Some(v) = t.max_speed
+            && !(v.is_finite() && v > 0.0)
+        {
+            return Err(problem(
+                "task.max_speed",
+                format!("{v} is out of range: allowed are finite numbers > 0"),
+            ));
+        }
+        let ir_count = world.robot.ir_sensors.len();
+        match t.kind {
+            TaskKind::ObstacleAvoidance => {}
+            TaskKind::Homing => {
+                let lights = world.arena.lights().len();
+                if t.light >= lights {
+                    return Err(problem(
+                        "task.light",
+                        format!(
+                            "light {} does not exist: the arena has {lights} light(s) (arena.lights); homing needs one",
+                            t.light
+                        ),
+                    ));
+                }
+                if !(t.success_radius.is_finite() && t.success_radius > 0.0) {
+                    return Err(problem(
+                        "task.success_radius",
+                        format!(
+                            "{} is out of range: allowed are finite numbers > 0",
+                            t.success_radius
+                        ),
+                    ));
+                }
+            }
+            TaskKind::Exploration => {
+                let cells =
+                    ((hi.x - lo.x) / t.cell_size).ceil() * ((hi.y - lo.y) / t.cell_size).ceil();
+                let fits = t.cell_size.is_finite()
+                    && t.cell_size > 0.0
+                    && cells.is_finite()
+                    && cells <= 1e7;
+                if !fits {
+                    return Err(problem(
+                        "task.cell_size",
+                        format!(
+                            "{} is out of range: allowed are sizes > 0 giving at most 10 000 000 cells over the arena",
+                            t.cell_size
+                        ),
+                    ));
+                }
+            }
+            TaskKind::WallFollowing => {
+                if !(1..=ir_count).contains(&t.sensor) {
+                    return Err(problem(
+                        "task.sensor",
+                        format!(
+                            "{} is out of range: allowed are IR sensor numbers from 1 to {ir_count}",
+                            t.sensor
+                        ),
+                    ));
+                }
+                if !(0.0..=1.0).contains(&t.target) {
+                    return Err(problem(
+                        "task.target",
+                        format!(
+                            "{} is out of range: allowed are readings from 0 to 1",
+                            t.target
+                        ),
+                    ));
+                }
+            }
+        }
+
+        let grid = exploration_grid(&world.arena, t.cell_size, world.robot.body.radius);
+        let mut resolved = config.clone();
+        resolved.robot = resolved_scenario.robot;
+        resolved.arena = resolved_scenario.arena;
+        resolved.noise = NoiseConfig::of(&resolved.robot);
+        resolved.brain = spec.clone();
+        resolved.task.start.x = Some(x);
+        resolved.task.start.y = Some(y);
+        resolved.task.max_speed = Some(t.max_speed.unwrap_or_else(|| top_speed(&world)));
+        let experiment = Self {
+            config: resolved,
+            world,
+            spec,
+            region: [x, y, t.start.heading],
+            grid,
+            robot_steps: AtomicU64::new(0),
+        };
+        for trial in 0..20 {
+            if experiment
+                .try_start_pose(&experiment.trial_key(0, trial))
+                .is_none()
+            {
+                return Err(problem(
+                    "task.start",
+                    "no free start pose found in the start region: widen task.start.x / task.start.y or lower task.start.clearance".into(),
+                ));
+            }
+        }
+        Ok(experiment)
+    }
+
+    /// The configuration with every default filled in.
+    pub fn config(&self) -> &ExperimentConfig {
+        &self.config
+    }
+
+    /// The network architecture (with its input count).
+    pub fn spec(&self) -> &NetworkSpec {
+        &self.spec
+    }
+
+    /// What each trial's world is built from.
+    pub fn world_config(&self) -> &WorldConfig {
+        &self.world
+    }
+
+    /// Robot-steps simulated by this experiment so far, over all threads.
+    pub fn robot_steps(&self) -> u64 {
+        self.robot_steps.load(Ordering::Relaxed)
+    }
+
+    /// The random-stream key of trial `trial` of generation `generation`. Every individual of a
+    /// generation meets the same start poses and noise draws (common random numbers), so they
+    /// are compared on equal terms; the individual index is not part of the key.
+    pub fn trial_key(&self, generation: u64, trial: u64) -> RngKey {
+        RngKey {
+            seed: self.config.seed,
+            generation,
+            individual: 0,
+            trial,
+        }
+    }
+
+    fn try_start_pose(&self, key: &RngKey) -> Option<Pose> {
+        let mut rng = key.stream(Purpose::StartPose);
+        let [x, y, h] = self.region;
+        let arena = &self.world.arena;
+        let need = self.world.robot.body.radius + self.config.task.start.clearance;
+        let draw = |rng: &mut rand_chacha::ChaCha8Rng, r: [f64; 2]| {
+            r[0] + (r[1] - r[0]) * rng.random::<f64>()
+        };
+        for _ in 0..START_ATTEMPTS {
+            let p = Vec2::new(draw(&mut rng, x), draw(&mut rng, y));
+            let heading = draw(&mut rng, h);
+            if arena.clearance(p) >= need && arena.polygon_containing(p).is_none() {
+                return Some(Pose {
+                    x: p.x,
+                    y: p.y,
+                    heading,
+                });
+            }
+        }
+        None
+    }
+
+    /// The start pose of the trial with this key.
+    pub fn start_pose(&self, key: &RngKey) -> Pose {
+        // The check found free poses; should a draw still fail, start at the region's centre.
+        self.try_start_pose(key).unwrap_or_else(|| {
+            let [x, y, _] = self.region;
+            Pose {
+                x: (x[0] + x[1]) / 2.0,
+                y: (y[0] + y[1]) / 2.0,
+                heading: 0.0,
+            }
+        })
+    }
+
+    fn scorer(&self, start: Pose) -> Scorer {
+        let t = &self.config.task;
+        let max_speed = t.max_speed.unwrap_or(1.0);
+        match t.kind {
+            TaskKind::ObstacleAvoidance => Scorer::ObstacleAvoidance(ObstacleAvoidance::new(
+                max_speed,
+                self.world.robot.ir_sensors.len(),
+            )),
+            TaskKind::Homing => {
+                let l = self.world.arena.lights()[t.light];
+                Scorer::Homing(Homing::new(
+                    Vec2::new(l.x, l.y),
+                    Vec2::new(start.x, start.y),
+                    t.success_radius,
+                ))
+            }
+            TaskKind::Exploration => {
+                let (origin, columns, rows, reachable) = self.grid;
+                Scorer::Exploration(Exploration::new(
+                    origin,
+                    t.cell_size,
+                    columns,
+                    rows,
+                    reachable,
+                ))
+            }
+            TaskKind::WallFollowing => {
+                Scorer::WallFollowing(WallFollowing::new(max_speed, t.sensor - 1, t.target))
+            }
+        }
+    }
+
+    /// Runs one trial of `brain` with the start pose and noise draws of `key`, recording it if
+    /// asked. The world stops after a collision if the experiment says so.
+    pub fn run_trial(
+        &self,
+        brain: &mut dyn Brain,
+        key: &RngKey,
+        mut record: Option<&mut MotionRecord>,
+    ) -> TrialOutcome {
+        let start = self.start_pose(key);
+        let mut world = World::new(&self.world, key);
+        world.reset(start, key);
+        brain.reset(key);
+        let mut scorer = self.scorer(start);
+        if let Some(r) = record.as_deref_mut() {
+            r.push(&world);
+        }
+        let full = self.config.simulation.steps;
+        let mut collided = false;
+        let mut steps = 0;
+        for _ in 0..full {
+            let outcome = world.step(brain);
+            steps += 1;
+            collided |= outcome.collided;
+            scorer.observe(&world);
+            if let Some(r) = record.as_deref_mut() {
+                r.push(&world);
+            }
+            if outcome.terminated {
+                break;
+            }
+        }
+        self.robot_steps.fetch_add(steps, Ordering::Relaxed);
+        scorer.finish(full, steps, collided)
+    }
+
+    /// A new world for recording a trial (its columns match [`Experiment::run_trial`]'s rows).
+    pub fn world(&self, key: &RngKey) -> World {
+        World::new(&self.world, key)
+    }
+
+    /// Evaluates a network on the trials of generation `generation`: each trial's outcome, and
+    /// the combined fitness.
+    pub fn evaluate_network(
+        &self,
+        network: &mut Network,
+        generation: u64,
+    ) -> (f64, Vec<TrialOutcome>) {
+        let outcomes: Vec<TrialOutcome> = (0..self.config.task.trials)
+            .map(|t| self.run_trial(network, &self.trial_key(generation, t), None))
+            .collect();
+        (self.combine(&outcomes), outcomes)
+    }
+
+    /// Combines trial fitnesses as the task says (mean or min).
+    pub fn combine(&self, outcomes: &[TrialOutcome]) -> f64 {
+        let fits = outcomes.iter().map(|o| o.fitness);
+        match self.config.task.combine {
+            Combine::Mean => fits.sum::<f64>() / outcomes.len().max(1) as f64,
+            Combine::Min => fits.fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    /// A short, stable hash of the experiment, ignoring the generation count (which a resumed
+    /// run may raise): a checkpoint of another experiment has another fingerprint.
+    pub fn fingerprint(&self) -> String {
+        let mut c = self.config.clone();
+        c.ga.generations = 0;
+        let text = serde_json::to_string(&c).unwrap_or_default();
+        let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        format!("{hash:016x}")
+    }
+}
+
+impl FitnessFunction for Experiment {
+    fn evaluate(&self, genome: &[f64], ctx: &EvalContext) -> f64 {
+        match self.spec.decode(genome) {
+            Ok(mut network) => self.evaluate_network(&mut network, ctx.generation).0,
+            Err(_) => f64::NAN,
+        }
+    }
+}
+
+/// The robot's top speed: its terminal speed with both signals at 1, in open space.
+fn top_speed(world: &WorldConfig) -> f64 {
+    let open = WorldConfig {
+        arena: Arena::new(Vec::new(), Vec::new()),
+        robot: ares_sim::RobotConfig {
+            ir_sensors: Vec::new(),
+            light_sensors: Vec::new(),
+            laser: None,
+            bumpers: Vec::new(),
+            ..world.robot.clone()
+        },
+        ..world.clone()
+    };
+    let mut w = World::new(&open, &RngKey::default());
+    let mut full = ares_sim::brains::ConstantBrain([1.0, 1.0]);
+    let steps = (20.0 / open.dt).ceil().min(1e6) as u64;
+    for _ in 0..steps {
+        w.step(&mut full);
+    }
+    let v = w.state().v;
+    if v.is_finite() && v > 0.0 { v } else { 1.0 }
+}
+
+/// A grid of `cell` squares over the arena's bounding box: origin, columns, rows and how many
+/// cells have their centre in free space at least `radius` from every edge.
+fn exploration_grid(arena: &Arena, cell: f64, radius: f64) -> ((f64, f64), usize, usize, usize) {
+    let Some((lo, hi)) = arena.bounds() else {
+        return ((0.0, 0.0), 1, 1, 1);
+    };
+    if !(cell.is_finite() && cell > 0.0) {
+        return ((lo.x, lo.y), 1, 1, 1);
+    }
+    let columns = (((hi.x - lo.x) / cell).ceil() as usize).clamp(1, 10_000_000);
+    let rows = (((hi.y - lo.y) / cell).ceil() as usize).clamp(1, 10_000_000 / columns.max(1));
+    let mut reachable = 0;
+    for r in 0..rows {
+        for c in 0..columns {
+            let p = Vec2::new(
+                lo.x + (c as f64 + 0.5) * cell,
+                lo.y + (r as f64 + 0.5) * cell,
+            );
+            if arena.polygon_containing(p).is_none() && arena.clearance(p) >= radius {
+                reachable += 1;
+            }
+        }
+    }
+    ((lo.x, lo.y), columns, rows, reachable.max(1))
+}

@@ -1,0 +1,42 @@
+//! # ares-experiment: experiments, tasks and fitness functions
+//!
+//! An experiment file (TOML) says what to evolve (a network architecture, from ares-brain), for
+//! which task (obstacle avoidance, homing, exploration, wall following), in which world (the
+//! simulator's arena and robot schema), with which noise and which genetic algorithm (ares-evo).
+//! [`Experiment`] checks it and is the GA's fitness function: it decodes a genome into a
+//! network, runs the task's trials in fresh worlds and scores them.
+//!
+//! ```
+//! use ares_experiment::Experiment;
+//! use std::path::Path;
+//!
+//! let toml = r#"
+//!     name = "tiny"
+//!     [simulation]
+//!     steps = 50
+//!     [task]
+//!     trials = 2
+//! "#;
+//! let experiment = Experiment::from_toml(toml, Path::new("tiny.toml")).unwrap();
+//! let genome = vec![0.0; experiment.spec().genome_len()];
+//! let mut network = experiment.spec().decode(&genome).unwrap();
+//! let (fitness, trials) = experiment.evaluate_network(&mut network, 0);
+//! assert_eq!(trials.len(), 2);
+//! assert_eq!(fitness, 0.0); // zero weights: the robot never moves
+//! ```
+
+pub mod champion;
+pub mod champion_writer;
+pub mod config;
+pub mod error;
+pub mod experiment;
+pub mod task;
+pub mod tasks;
+
+pub use champion::{CHAMPION_FORMAT, ChampionFile};
+pub use champion_writer::ChampionWriter;
+pub use config::{ExperimentConfig, NoiseConfig, SimulationConfig};
+pub use error::ExperimentError;
+pub use experiment::Experiment;
+pub use task::{Combine, StartRegion, TaskConfig, TaskKind};
+pub use tasks::TrialOutcome;
