@@ -292,9 +292,13 @@ fn evolve(
     record.robot_steps_per_second = record.robot_steps as f64 / record.seconds.max(1e-9);
     write_json(&dir.join(RUN_FILE), record)?;
     let new_evaluations = state.evaluations - evaluations_before;
-    let best = state.best.as_ref();
+    let champion: Option<ares_experiment::ChampionFile> =
+        std::fs::read_to_string(dir.join(CHAMPION_FILE))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok());
+    let best = champion.as_ref();
     write_stdout(&format!(
-        "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads)\nchampion    fitness {:.6} (generation {}, individual {})\n",
+        "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads)\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\n",
         dir.display(),
         record.generations,
         record.generations.saturating_sub(first),
@@ -306,6 +310,8 @@ fn evolve(
         best.map_or(f64::NAN, |b| b.fitness),
         best.map_or(0, |b| b.generation),
         best.map_or(0, |b| b.individual),
+        best.and_then(|b| b.selection_fitness)
+            .map_or_else(|| "not tested".to_string(), |f| format!("{f:.6}")),
     ))
 }
 

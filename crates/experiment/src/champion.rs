@@ -30,6 +30,10 @@ pub struct ChampionFile {
     pub fitness: f64,
     /// Its trials in that evaluation.
     pub trials: Vec<TrialOutcome>,
+    /// Its fitness on the fixed selection set, by which it was chosen (None when the
+    /// experiment has no selection set and the champion is the best evaluation ever).
+    #[serde(default)]
+    pub selection_fitness: Option<f64>,
     /// The genome (layout: see ares-brain).
     pub genome: Vec<f64>,
     /// The decoded network.

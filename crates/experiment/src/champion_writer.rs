@@ -1,63 +1,126 @@
-//! The observer that keeps `champion.json` up to date during a run.
+//! The observer that picks the run's champion and keeps `champion.json` up to date.
+//!
+//! A fitness is measured on a few trials whose start poses change every generation, so the best
+//! evaluation ever is often a lucky one. With a selection set (`task.selection_trials` > 0) each
+//! generation's best individual is re-tested on the same fixed trials, and the champion is the
+//! one that did best there; without, it is the best evaluation ever.
 
 use crate::champion::{CHAMPION_FORMAT, ChampionFile};
 use crate::experiment::Experiment;
 use ares_evo::{EvoError, GenerationStats, Observer, Population};
 use std::path::PathBuf;
 
-/// Writes the best individual so far, atomically, whenever it changes.
+/// Writes the champion, atomically, whenever it changes.
 pub struct ChampionWriter<'a> {
     path: PathBuf,
     experiment: &'a Experiment,
-    written: Option<(u64, u64)>,
+    /// (generation, individual, selection fitness) of the champion written last.
+    written: Option<(u64, u64, f64)>,
 }
 
 impl<'a> ChampionWriter<'a> {
-    /// A writer of `path` for a run of `experiment`.
+    /// A writer of `path` for a run of `experiment`. A champion already at `path` (a resumed
+    /// run) is kept until a better one turns up.
     pub fn new(path: PathBuf, experiment: &'a Experiment) -> Self {
+        let written = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|text| serde_json::from_str::<ChampionFile>(&text).ok())
+            .map(|c| {
+                let score = c.selection_fitness.unwrap_or(c.fitness);
+                (c.generation, c.individual, score)
+            });
         Self {
             path,
             experiment,
-            written: None,
+            written,
         }
     }
 
-    /// The champion file of the best individual of `state`, if there is one.
+    /// The champion file of the best individual ever evaluated in `state`, if there is one.
     pub fn champion(experiment: &Experiment, state: &Population) -> Option<ChampionFile> {
         let best = state.best.as_ref()?;
-        let mut network = experiment.spec().decode(&best.genome).ok()?;
-        let (_, trials) = experiment.evaluate_network(&mut network, best.generation);
+        Self::file(
+            experiment,
+            &best.genome,
+            best.fitness,
+            best.generation,
+            best.individual,
+            None,
+        )
+    }
+
+    fn file(
+        experiment: &Experiment,
+        genome: &[f64],
+        fitness: f64,
+        generation: u64,
+        individual: u64,
+        selection_fitness: Option<f64>,
+    ) -> Option<ChampionFile> {
+        let mut network = experiment.spec().decode(genome).ok()?;
+        let (_, trials) = experiment.evaluate_network(&mut network, generation);
         Some(ChampionFile {
             format: CHAMPION_FORMAT.into(),
             ares_version: env!("CARGO_PKG_VERSION").into(),
             experiment: experiment.config().clone(),
             seed: experiment.config().seed,
-            generation: best.generation,
-            individual: best.individual,
-            fitness: best.fitness,
+            generation,
+            individual,
+            fitness,
             trials,
-            genome: best.genome.clone(),
+            selection_fitness,
+            genome: genome.to_vec(),
             network,
         })
+    }
+
+    /// The candidate of this generation: (individual, selection score, file), if it beats
+    /// the champion so far.
+    fn candidate(&self, state: &Population) -> Option<ChampionFile> {
+        let selection = self.experiment.config().task.selection_trials > 0;
+        if !selection {
+            let best = state.best.as_ref()?;
+            if self
+                .written
+                .is_some_and(|(g, i, _)| (g, i) == (best.generation, best.individual))
+            {
+                return None;
+            }
+            return Self::champion(self.experiment, state);
+        }
+        let &i = state.ranking().first()?;
+        let fitness = state.fitness[i];
+        if fitness == f64::MIN {
+            return None;
+        }
+        let genome = &state.genomes[i];
+        let mut network = self.experiment.spec().decode(genome).ok()?;
+        let score = self.experiment.selection_fitness(&mut network);
+        if self.written.is_some_and(|(_, _, best)| score <= best) {
+            return None;
+        }
+        Self::file(
+            self.experiment,
+            genome,
+            fitness,
+            state.generation,
+            i as u64,
+            Some(score),
+        )
     }
 }
 
 impl Observer for ChampionWriter<'_> {
     fn observe(&mut self, state: &Population, _stats: &GenerationStats) -> Result<(), EvoError> {
-        let Some(best) = state.best.as_ref() else {
+        let Some(champion) = self.candidate(state) else {
             return Ok(());
         };
-        let id = (best.generation, best.individual);
-        if self.written == Some(id) {
-            return Ok(());
-        }
-        if let Some(champion) = Self::champion(self.experiment, state) {
-            let text = serde_json::to_string_pretty(&champion)
-                .map_err(|e| EvoError::Io(format!("encoding the champion: {e}")))?;
-            ares_sim::export::write_atomic(&self.path, text.as_bytes())
-                .map_err(|e| EvoError::Io(format!("{}: {e}", self.path.display())))?;
-            self.written = Some(id);
-        }
+        let text = serde_json::to_string_pretty(&champion)
+            .map_err(|e| EvoError::Io(format!("encoding the champion: {e}")))?;
+        ares_sim::export::write_atomic(&self.path, text.as_bytes())
+            .map_err(|e| EvoError::Io(format!("{}: {e}", self.path.display())))?;
+        let score = champion.selection_fitness.unwrap_or(champion.fitness);
+        self.written = Some((champion.generation, champion.individual, score));
         Ok(())
     }
 }

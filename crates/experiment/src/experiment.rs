@@ -121,10 +121,29 @@ impl Experiment {
                 ),
             ));
         }
-        spec.check().map_err(|e| problem("brain", e.to_string()))?;
-        c.ga.check().map_err(|e| problem("ga", e.to_string()))?;
+        spec.check().map_err(|e| match e {
+            ares_brain::BrainError::Invalid { key, message } => problem(&key, message),
+            other => problem("brain", other.to_string()),
+        })?;
+        c.ga.check().map_err(|e| match e {
+            ares_evo::EvoError::InvalidParameter {
+                key,
+                value,
+                allowed,
+            } => problem(key, format!("{value} is not allowed: {allowed}")),
+            other => problem("ga", other.to_string()),
+        })?;
 
         let t = &c.task;
+        if t.selection_trials > 1000 {
+            return Err(problem(
+                "task.selection_trials",
+                format!(
+                    "{} is out of range: allowed are whole numbers from 0 to 1000",
+                    t.selection_trials
+                ),
+            ));
+        }
         if !(1..=1000).contains(&t.trials) {
             return Err(problem(
                 "task.trials",
@@ -410,6 +429,25 @@ impl Experiment {
             .map(|t| self.run_trial(network, &self.trial_key(generation, t), None))
             .collect();
         (self.combine(&outcomes), outcomes)
+    }
+
+    /// The generation number of the selection set's trial keys: no evolution reaches it, so its
+    /// start poses and noise draws are never those of an evaluation.
+    pub const SELECTION_GENERATION: u64 = u64::MAX;
+
+    /// The fitness of a network on the fixed selection set (`task.selection_trials` trials),
+    /// combined as the task says.
+    pub fn selection_fitness(&self, network: &mut Network) -> f64 {
+        let outcomes: Vec<TrialOutcome> = (0..self.config.task.selection_trials)
+            .map(|t| {
+                self.run_trial(
+                    network,
+                    &self.trial_key(Self::SELECTION_GENERATION, t),
+                    None,
+                )
+            })
+            .collect();
+        self.combine(&outcomes)
     }
 
     /// Combines trial fitnesses as the task says (mean or min).

@@ -84,6 +84,10 @@ pub struct TaskConfig {
     /// top speed (both signals 1), found by simulation.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_speed: Option<f64>,
+    /// Trials of the fixed selection set on which each generation's best is re-tested to pick
+    /// the run's champion (0: the champion is the best evaluation ever, however lucky its
+    /// trials were). Default 20.
+    pub selection_trials: u64,
     /// Homing: index of the light to approach (0-based). Default 0.
     pub light: usize,
     /// Homing: a trial succeeds if the robot comes this close to the light (m). Default 0.2.
@@ -105,6 +109,7 @@ impl Default for TaskConfig {
             combine: Combine::Mean,
             start: StartRegion::default(),
             max_speed: None,
+            selection_trials: 20,
             light: 0,
             success_radius: 0.2,
             cell_size: 0.2,
