@@ -248,6 +248,57 @@ fn genetic_algorithm(experiment: &Experiment) -> Result<GeneticAlgorithm, Failur
         .map_err(Failure::bad_input)
 }
 
+/// Keeps `run.json` current after every generation, so that a run killed mid-way still says
+/// how far it got, how long it took and which sessions it had.
+struct RunRecordWriter<'a> {
+    path: PathBuf,
+    record: &'a mut RunRecord,
+    experiment: &'a Experiment,
+    clock: Instant,
+    seconds_before: f64,
+    robot_steps_before: u64,
+}
+
+impl RunRecordWriter<'_> {
+    fn update(&mut self, state: &Population) {
+        let r = &mut *self.record;
+        r.generations = if state.is_evaluated() {
+            state.generation + 1
+        } else {
+            state.generation
+        };
+        r.evaluations = state.evaluations;
+        r.non_finite_fitness = state.non_finite;
+        r.best_fitness = state.best.as_ref().map(|b| b.fitness);
+        r.seconds = self.seconds_before + self.clock.elapsed().as_secs_f64();
+        r.robot_steps = self.robot_steps_before + self.experiment.robot_steps();
+        r.evaluations_per_second = r.evaluations as f64 / r.seconds.max(1e-9);
+        r.robot_steps_per_second = r.robot_steps as f64 / r.seconds.max(1e-9);
+    }
+
+    fn write(&self) -> Result<(), ares_evo::EvoError> {
+        write_json(&self.path, &*self.record)
+            .map_err(|e| ares_evo::EvoError::Io(format!("{}: {e}", self.path.display())))
+    }
+}
+
+impl Observer for RunRecordWriter<'_> {
+    fn observe(
+        &mut self,
+        state: &Population,
+        _stats: &ares_evo::GenerationStats,
+    ) -> Result<(), ares_evo::EvoError> {
+        self.update(state);
+        self.write()
+    }
+
+    fn finish(&mut self, state: &Population) -> Result<(), ares_evo::EvoError> {
+        self.update(state);
+        self.record.finished = Some(now_utc());
+        self.write()
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn evolve(
     experiment: &Experiment,
@@ -261,36 +312,46 @@ fn evolve(
     quiet: bool,
 ) -> Result<(), Failure> {
     let total = experiment.config().ga.generations;
-    let first = population.generation;
-    let evaluations_before = population.evaluations;
-    let mut progress = ProgressBar::new(total, first, quiet);
-    let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE));
-    let mut checkpoints =
-        CheckpointWriter::new(dir.join(CHECKPOINT_FILE), record.fingerprint.clone(), 1);
-    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment);
-    let clock = Instant::now();
-    let result = {
-        let mut observers: [&mut dyn Observer; 4] =
-            [&mut progress, &mut curve, &mut champion, &mut checkpoints];
-        ga.run(experiment, population, total, pool, &mut observers)
+    let done_before = if population.is_evaluated() {
+        population.generation + 1
+    } else {
+        population.generation
     };
-    let state = result.map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
-    let seconds = clock.elapsed().as_secs_f64();
+    let evaluations_before = population.evaluations;
+    record.finished = None;
     record.sessions.push(Session {
         started: session_start,
         threads,
         until_generation: total,
     });
-    record.finished = Some(now_utc());
-    record.generations = state.generation + 1;
-    record.evaluations = state.evaluations;
-    record.non_finite_fitness = state.non_finite;
-    record.best_fitness = state.best.as_ref().map(|b| b.fitness);
-    record.seconds += seconds;
-    record.robot_steps += experiment.robot_steps();
-    record.evaluations_per_second = record.evaluations as f64 / record.seconds.max(1e-9);
-    record.robot_steps_per_second = record.robot_steps as f64 / record.seconds.max(1e-9);
     write_json(&dir.join(RUN_FILE), record)?;
+    let mut progress = ProgressBar::new(total, population.generation, quiet);
+    let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE));
+    let mut checkpoints =
+        CheckpointWriter::new(dir.join(CHECKPOINT_FILE), record.fingerprint.clone(), 1);
+    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment);
+    let clock = Instant::now();
+    let mut run_record = RunRecordWriter {
+        path: dir.join(RUN_FILE),
+        seconds_before: record.seconds,
+        robot_steps_before: record.robot_steps,
+        record,
+        experiment,
+        clock,
+    };
+    let result = {
+        let mut observers: [&mut dyn Observer; 5] = [
+            &mut progress,
+            &mut curve,
+            &mut champion,
+            &mut checkpoints,
+            &mut run_record,
+        ];
+        ga.run(experiment, population, total, pool, &mut observers)
+    };
+    let state = result.map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
+    let seconds = clock.elapsed().as_secs_f64();
+    let generations = run_record.record.generations;
     let new_evaluations = state.evaluations - evaluations_before;
     let champion: Option<ares_experiment::ChampionFile> =
         std::fs::read_to_string(dir.join(CHAMPION_FILE))
@@ -300,8 +361,8 @@ fn evolve(
     write_stdout(&format!(
         "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads)\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\n",
         dir.display(),
-        record.generations,
-        record.generations.saturating_sub(first),
+        generations,
+        generations.saturating_sub(done_before),
         new_evaluations,
         seconds,
         new_evaluations as f64 / seconds.max(1e-9),

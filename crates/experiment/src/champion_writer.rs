@@ -16,23 +16,28 @@ pub struct ChampionWriter<'a> {
     experiment: &'a Experiment,
     /// (generation, individual, selection fitness) of the champion written last.
     written: Option<(u64, u64, f64)>,
+    /// A champion read back from an earlier session whose embedded experiment is out of date
+    /// (a resumed run with more generations): rewritten at the next generation.
+    stale: Option<ChampionFile>,
 }
 
 impl<'a> ChampionWriter<'a> {
     /// A writer of `path` for a run of `experiment`. A champion already at `path` (a resumed
     /// run) is kept until a better one turns up.
     pub fn new(path: PathBuf, experiment: &'a Experiment) -> Self {
-        let written = std::fs::read_to_string(&path)
+        let earlier = std::fs::read_to_string(&path)
             .ok()
-            .and_then(|text| serde_json::from_str::<ChampionFile>(&text).ok())
-            .map(|c| {
-                let score = c.selection_fitness.unwrap_or(c.fitness);
-                (c.generation, c.individual, score)
-            });
+            .and_then(|text| serde_json::from_str::<ChampionFile>(&text).ok());
+        let written = earlier.as_ref().map(|c| {
+            let score = c.selection_fitness.unwrap_or(c.fitness);
+            (c.generation, c.individual, score)
+        });
+        let stale = earlier.filter(|c| &c.experiment != experiment.config());
         Self {
             path,
             experiment,
             written,
+            stale,
         }
     }
 
@@ -112,9 +117,11 @@ impl<'a> ChampionWriter<'a> {
 
 impl Observer for ChampionWriter<'_> {
     fn observe(&mut self, state: &Population, _stats: &GenerationStats) -> Result<(), EvoError> {
-        let Some(champion) = self.candidate(state) else {
+        let Some(mut champion) = self.candidate(state).or_else(|| self.stale.take()) else {
             return Ok(());
         };
+        self.stale = None;
+        champion.experiment = self.experiment.config().clone();
         let text = serde_json::to_string_pretty(&champion)
             .map_err(|e| EvoError::Io(format!("encoding the champion: {e}")))?;
         ares_sim::export::write_atomic(&self.path, text.as_bytes())
