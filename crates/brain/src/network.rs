@@ -183,6 +183,26 @@ impl Network {
         self.act.len()
     }
 
+    /// Names of the neurons of [`ares_sim::Brain::activations`], in order: `h1.1, h1.2, ...`
+    /// for hidden layer 1 (`n1, n2, ...` for CTRNN neurons), then `out_left, out_right`.
+    pub fn neuron_names(&self) -> Vec<String> {
+        let spec = self.spec();
+        let mut names: Vec<String> = match spec.kind {
+            crate::NetworkKind::Ctrnn => (1..=spec.hidden.iter().sum::<usize>())
+                .map(|i| format!("n{i}"))
+                .collect(),
+            _ => spec
+                .hidden
+                .iter()
+                .enumerate()
+                .flat_map(|(l, &n)| (1..=n).map(move |i| format!("h{}.{i}", l + 1)))
+                .collect(),
+        };
+        names.extend(["out_left".to_string(), "out_right".to_string()]);
+        names.truncate(self.neuron_count());
+        names
+    }
+
     /// Clears the running state: context units and CTRNN states to 0, activations to those of
     /// that state (0 for layered networks; σ(g θ) for CTRNN neurons, 0 for the outputs).
     fn clear(&mut self) {

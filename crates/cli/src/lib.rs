@@ -16,7 +16,9 @@ mod clock;
 mod evolve;
 mod failure;
 mod output;
+mod replay;
 mod simulate;
+mod validate;
 
 pub use failure::{BadInput, Failure};
 
@@ -37,6 +39,11 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Evolve a brain for an experiment file (or resume a run) and write its run folder.
     Evolve(evolve::EvolveArgs),
+    /// Re-run one trial of a champion (as its evaluation ran it, or a fresh one) with its trace.
+    Replay(replay::ReplayArgs),
+    /// Test a champion on fresh trials under matched and mismatched noise, or build the
+    /// reality-gap matrix of several runs.
+    Validate(validate::ValidateArgs),
     /// Measure robot-steps per second on one core for the fixed benchmark workloads.
     Bench(bench::BenchArgs),
 }
@@ -53,6 +60,8 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
         Command::Evolve(args) => evolve::run(&args),
+        Command::Replay(args) => replay::run(&args),
+        Command::Validate(args) => validate::run(&args),
         Command::Bench(args) => bench::run(&args),
     };
     match result {

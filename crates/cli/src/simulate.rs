@@ -111,7 +111,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
 }
 
 /// Refuses an output path whose folder does not exist, before any work is done.
-fn check_output_path(path: &Path) -> Result<(), Failure> {
+pub fn check_output_path(path: &Path) -> Result<(), Failure> {
     if path == Path::new("-") {
         return Ok(());
     }

@@ -384,15 +384,26 @@ impl Experiment {
         &self,
         brain: &mut dyn Brain,
         key: &RngKey,
+        record: Option<&mut MotionRecord>,
+    ) -> TrialOutcome {
+        self.run_trial_in(&mut self.world(key), brain, key, record)
+    }
+
+    /// [`Experiment::run_trial`] in a given world (made by [`Experiment::world`]), which is left
+    /// at the trial's end, e.g. for drawing.
+    pub fn run_trial_in(
+        &self,
+        world: &mut World,
+        brain: &mut dyn Brain,
+        key: &RngKey,
         mut record: Option<&mut MotionRecord>,
     ) -> TrialOutcome {
         let start = self.start_pose(key);
-        let mut world = World::new(&self.world, key);
         world.reset(start, key);
         brain.reset(key);
         let mut scorer = self.scorer(start);
         if let Some(r) = record.as_deref_mut() {
-            r.push(&world);
+            r.push_with_brain(world, brain.activations());
         }
         let full = self.config.simulation.steps;
         let mut collided = false;
@@ -401,9 +412,9 @@ impl Experiment {
             let outcome = world.step(brain);
             steps += 1;
             collided |= outcome.collided;
-            scorer.observe(&world);
+            scorer.observe(world);
             if let Some(r) = record.as_deref_mut() {
-                r.push(&world);
+                r.push_with_brain(world, brain.activations());
             }
             if outcome.terminated {
                 break;

@@ -13,6 +13,9 @@ use serde::Serialize;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MotionRecord {
     columns: Vec<String>,
+    /// How many of the last columns hold brain activations (see [`MotionRecord::with_brain`]).
+    #[serde(skip)]
+    brain_columns: usize,
     /// Row-major values, `columns.len()` per row.
     values: Vec<f64>,
 }
@@ -42,11 +45,37 @@ impl MotionRecord {
             .map(String::from),
         );
         let values = Vec::with_capacity(rows.saturating_mul(columns.len()).min(1 << 22));
-        Self { columns, values }
+        Self {
+            columns,
+            brain_columns: 0,
+            values,
+        }
     }
 
-    /// Appends the world's current state as a row.
+    /// A record that also keeps the brain's activations, one column per neuron (`names`), after
+    /// the world's columns. Fill it with [`MotionRecord::push_with_brain`].
+    pub fn with_brain(world: &World, rows: usize, names: Vec<String>) -> Self {
+        let mut record = Self::new(world, rows);
+        record.brain_columns = names.len();
+        record.columns.extend(names);
+        record
+    }
+
+    /// Appends the world's current state and the brain's activations as a row; missing
+    /// activations are recorded as 0, extra ones dropped.
+    pub fn push_with_brain(&mut self, world: &World, activations: &[f64]) {
+        self.push_world(world);
+        let n = self.brain_columns;
+        self.values
+            .extend((0..n).map(|i| activations.get(i).copied().unwrap_or(0.0)));
+    }
+
+    /// Appends the world's current state as a row (activations, if kept, as 0).
     pub fn push(&mut self, world: &World) {
+        self.push_with_brain(world, &[]);
+    }
+
+    fn push_world(&mut self, world: &World) {
         let st = world.state();
         let odo = world.odometer_reading();
         let [sig_l, sig_r] = world.signals();

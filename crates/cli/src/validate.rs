@@ -1,0 +1,212 @@
+//! `ares validate`: a champion on fresh trials under a noise grid, or the reality-gap matrix.
+
+use crate::Failure;
+use crate::output::write_stdout;
+use anyhow::Context;
+use ares_sim::export::write_atomic;
+use ares_validate::noise_grid::{default_grid, parse_grid};
+use ares_validate::plot::validation_svg;
+use ares_validate::{load_champion, reality_gap_matrix, validate};
+use clap::Args;
+use std::fmt::Write;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `ares validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// A run folder or champion file; with --matrix, two or more run folders.
+    #[arg(required = true)]
+    targets: Vec<PathBuf>,
+    /// Fresh trials per noise level (per cell with --matrix).
+    #[arg(long, default_value_t = 100)]
+    trials: u64,
+    /// The noise grid: scales of the evolved noise ("0,0.5,1,2,4", the default), or levels per
+    /// source ("ir=0,odometer=0;ir=0.02,odometer=0.0001").
+    #[arg(long, value_name = "GRID")]
+    noise: Option<String>,
+    /// Test each run's champion at each run's evolved noise (Jakobi et al.'s matrix).
+    #[arg(long)]
+    matrix: bool,
+    /// Where to write the JSON (a plot is written beside it, .svg). Default: validation.json in
+    /// the run folder (matrix.json beside the first run folder with --matrix).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} trials, {per_sec}, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+fn write(path: &Path, text: &str) -> Result<(), Failure> {
+    write_atomic(path, text.as_bytes())
+        .with_context(|| format!("{}: cannot write the file", path.display()))?;
+    Ok(())
+}
+
+/// Runs `ares validate`.
+pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
+    if args.trials == 0 {
+        return Err(Failure::bad_input("--trials 0: give at least 1 trial"));
+    }
+    let threads = match args.threads {
+        Some(0) => return Err(Failure::bad_input("--threads 0: give at least 1 thread")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the threads")?;
+    if args.matrix {
+        return matrix(args, &pool);
+    }
+    if args.targets.len() != 1 {
+        return Err(Failure::bad_input(format!(
+            "{} champions given: validate one, or give --matrix for several runs",
+            args.targets.len()
+        )));
+    }
+    let target = &args.targets[0];
+    let loaded = load_champion(target).map_err(Failure::bad_input)?;
+    let evolved = loaded.experiment.config().noise;
+    let grid = match &args.noise {
+        Some(text) => parse_grid(text, &evolved).map_err(Failure::bad_input)?,
+        None => default_grid(&evolved),
+    };
+    let out = args.out.clone().unwrap_or_else(|| {
+        loaded
+            .path
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("validation.json")
+    });
+    crate::simulate::check_output_path(&out)?;
+    let bar = progress(args.trials * grid.len() as u64, args.quiet);
+    let clock = Instant::now();
+    let v =
+        validate(&loaded, &grid, args.trials, &pool, &|| bar.inc(1)).map_err(Failure::bad_input)?;
+    bar.finish_and_clear();
+    let seconds = clock.elapsed().as_secs_f64();
+    let text = serde_json::to_string_pretty(&v).context("encoding the validation")?;
+    write(&out, &(text + "\n"))?;
+    write(&out.with_extension("svg"), &validation_svg(&v))?;
+    let mut table = format!(
+        "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8}\n",
+        loaded.path.display(),
+        args.trials,
+        "level",
+        "mean",
+        "std",
+        "95% CI",
+        "min",
+        "max",
+        "collided",
+        "success"
+    );
+    for l in &v.levels {
+        let m = &l.summary;
+        let label = if l.matched {
+            format!("{} (matched)", l.label)
+        } else {
+            l.label.clone()
+        };
+        let _ = writeln!(
+            table,
+            "{label:<28} {:>8.4} {:>8.4} [{:>7.4}, {:>7.4}] {:>7.4} {:>7.4} {:>8.1}% {:>8.3}",
+            m.mean,
+            m.std,
+            m.ci95[0],
+            m.ci95[1],
+            m.min,
+            m.max,
+            100.0 * m.collision_rate,
+            m.success
+        );
+    }
+    let _ = writeln!(
+        table,
+        "wrote {} and {}",
+        out.display(),
+        out.with_extension("svg").display()
+    );
+    write_stdout(&table)
+}
+
+fn matrix(args: &ValidateArgs, pool: &rayon::ThreadPool) -> Result<(), Failure> {
+    if args.noise.is_some() {
+        return Err(Failure::bad_input(
+            "--noise does not apply to --matrix: its levels are the runs' own evolved noise",
+        ));
+    }
+    if args.targets.len() < 2 {
+        return Err(Failure::bad_input(format!(
+            "--matrix needs at least 2 runs evolved at different noise levels; {} given",
+            args.targets.len()
+        )));
+    }
+    let runs = args
+        .targets
+        .iter()
+        .map(|t| {
+            let label = t.file_name().map_or_else(
+                || t.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            load_champion(t).map(|l| (label, l))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(Failure::bad_input)?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        args.targets[0]
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("matrix.json")
+    });
+    crate::simulate::check_output_path(&out)?;
+    let n = runs.len() as u64;
+    let bar = progress(args.trials * n * n, args.quiet);
+    let m =
+        reality_gap_matrix(&runs, args.trials, pool, &|| bar.inc(1)).map_err(Failure::bad_input)?;
+    bar.finish_and_clear();
+    let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
+    write(&out, &(text + "\n"))?;
+    let mut table = format!(
+        "mean fitness over {} fresh trials (collision rate); rows: evolved with, columns: tested with\n{:<20}",
+        args.trials, ""
+    );
+    for r in &m.runs {
+        let _ = write!(table, " {:>18}", r.label);
+    }
+    table.push('\n');
+    for (r, row) in m.runs.iter().zip(&m.cells) {
+        let _ = write!(table, "{:<20}", r.label);
+        for c in row {
+            let _ = write!(
+                table,
+                " {:>9.4} ({:>5.1}%)",
+                c.mean,
+                100.0 * c.collision_rate
+            );
+        }
+        table.push('\n');
+    }
+    let _ = writeln!(table, "wrote {}", out.display());
+    write_stdout(&table)
+}

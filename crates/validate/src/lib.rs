@@ -1,0 +1,47 @@
+//! # ares-validate: replays, noise grids and the reality-gap matrix
+//!
+//! A brain evolved in simulation transfers best when the simulation's noise matches the real
+//! robot's (Jakobi, Husbands and Harvey 1995, reference 17 of the chapter). This crate tests
+//! champions that way:
+//!
+//! - [`replay`] re-runs one trial of a champion's evaluation exactly (the same start pose and
+//!   noise draws), or a fresh one, with the full trace;
+//! - [`validate`] runs a champion on fresh trials at each level of a noise grid, with common
+//!   random numbers across levels (trial i starts from the same pose and draws the same
+//!   deviates at every level);
+//! - [`reality_gap_matrix`] tests champions evolved at different noise levels at each of
+//!   those levels.
+//!
+//! Trials run in parallel in one place ([`level::evaluate_level`]) and are collected in order,
+//! so results do not depend on the number of threads.
+//!
+//! ```no_run
+//! use ares_validate::{load_champion, noise_grid::default_grid, validate};
+//! use std::path::Path;
+//!
+//! let loaded = load_champion(Path::new("results/obstacle-avoidance")).unwrap();
+//! let grid = default_grid(&loaded.experiment.config().noise);
+//! let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+//! let v = validate(&loaded, &grid, 100, &pool, &|| {}).unwrap();
+//! for level in &v.levels {
+//!     println!("{} {:.3}", level.label, level.summary.mean);
+//! }
+//! ```
+
+pub mod champion;
+pub mod error;
+pub mod keys;
+pub mod level;
+pub mod matrix;
+pub mod noise_grid;
+pub mod plot;
+pub mod replay;
+pub mod stats;
+pub mod validation;
+
+pub use champion::{LoadedChampion, load_champion};
+pub use error::ValidateError;
+pub use matrix::{RealityGapMatrix, reality_gap_matrix};
+pub use replay::{Replay, replay};
+pub use stats::Summary;
+pub use validation::{LevelReport, Validation, validate};

@@ -1,0 +1,184 @@
+//! Noise grids: the levels at which a champion is tested.
+//!
+//! A grid is written either as scales of the noise the champion was evolved with, all sources
+//! together (`0,0.5,1,2,4`, the default), or as levels per source, separated by `;`, each a list
+//! of `source=sigma` (`ir=0,odometer=0;ir=0.02,odometer=0.0001`), sources being `ir`,
+//! `odometer`, `compass` and `motor`; a source a level does not name keeps its evolved sigma.
+//!
+//! A champion evolved without any noise has nothing to scale; its scales apply to ARSim
+//! v1.1.9's noise instead ([`ARSIM_NOISE`]: IR sigma 0.02, odometer sigma 0.0001), so that its
+//! grid still tests it under noise.
+
+use crate::error::ValidateError;
+use ares_experiment::NoiseConfig;
+use serde::{Deserialize, Serialize};
+
+/// The default grid: the evolved noise scaled by these factors.
+pub const DEFAULT_SCALES: [f64; 5] = [0.0, 0.5, 1.0, 2.0, 4.0];
+
+/// ARSim v1.1.9's noise, the unit of the scales for a champion evolved without noise.
+pub const ARSIM_NOISE: NoiseConfig = NoiseConfig {
+    ir: Some(0.02),
+    odometer: Some(0.0001),
+    compass: Some(0.0),
+    motor: Some(0.0),
+};
+
+/// What the scales of a grid multiply: the evolved noise, or ARSim's if that is all zero.
+pub fn scale_unit(evolved: &NoiseConfig) -> NoiseConfig {
+    let all_zero = [evolved.ir, evolved.odometer, evolved.compass, evolved.motor]
+        .iter()
+        .all(|v| v.unwrap_or(0.0) == 0.0);
+    if all_zero { ARSIM_NOISE } else { *evolved }
+}
+
+/// One level of a grid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NoiseLevel {
+    /// How the level was written, e.g. "x2" or "ir=0.04".
+    pub label: String,
+    /// The scale of the evolved noise, for scaled levels.
+    pub scale: Option<f64>,
+    /// The standard deviations of every source at this level.
+    pub noise: NoiseConfig,
+}
+
+fn value(text: &str, what: &str) -> Result<f64, ValidateError> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| ValidateError::BadNoise(format!("{what} {text:?} is not a number")))?;
+    if !v.is_finite() || v < 0.0 {
+        return Err(ValidateError::BadNoise(format!(
+            "{what} {text:?} is not allowed: noise levels are finite numbers >= 0"
+        )));
+    }
+    Ok(v)
+}
+
+/// The evolved noise times `scale`, every source.
+pub fn scaled(evolved: &NoiseConfig, scale: f64) -> NoiseConfig {
+    let s = |v: Option<f64>| Some(v.unwrap_or(0.0) * scale);
+    NoiseConfig {
+        ir: s(evolved.ir),
+        odometer: s(evolved.odometer),
+        compass: s(evolved.compass),
+        motor: s(evolved.motor),
+    }
+}
+
+/// The default grid for a champion evolved with `evolved`.
+pub fn default_grid(evolved: &NoiseConfig) -> Vec<NoiseLevel> {
+    let unit = scale_unit(evolved);
+    DEFAULT_SCALES
+        .iter()
+        .map(|&k| NoiseLevel {
+            label: format!("x{k}"),
+            scale: Some(k),
+            noise: scaled(&unit, k),
+        })
+        .collect()
+}
+
+/// Parses a grid (see the module docs) for a champion evolved with `evolved`.
+pub fn parse_grid(text: &str, evolved: &NoiseConfig) -> Result<Vec<NoiseLevel>, ValidateError> {
+    let text = text.trim();
+    if text.is_empty() {
+        return Err(ValidateError::BadNoise("the grid is empty".into()));
+    }
+    let levels = if text.contains('=') {
+        text.split(';')
+            .map(|level| {
+                let mut noise = scaled(evolved, 1.0);
+                for part in level.split(',').filter(|p| !p.trim().is_empty()) {
+                    let (source, sigma) = part.split_once('=').ok_or_else(|| {
+                        ValidateError::BadNoise(format!(
+                            "{part:?}: write source=sigma, with source one of ir, odometer, compass, motor"
+                        ))
+                    })?;
+                    let v = Some(value(sigma, source.trim())?);
+                    match source.trim() {
+                        "ir" => noise.ir = v,
+                        "odometer" => noise.odometer = v,
+                        "compass" => noise.compass = v,
+                        "motor" => noise.motor = v,
+                        other => {
+                            return Err(ValidateError::BadNoise(format!(
+                                "unknown noise source {other:?}: allowed are ir, odometer, compass, motor"
+                            )));
+                        }
+                    }
+                }
+                Ok(NoiseLevel {
+                    label: level.trim().to_string(),
+                    scale: None,
+                    noise,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        let unit = scale_unit(evolved);
+        text.split(',')
+            .map(|k| {
+                let k = value(k, "noise scale")?;
+                Ok(NoiseLevel {
+                    label: format!("x{k}"),
+                    scale: Some(k),
+                    noise: scaled(&unit, k),
+                })
+            })
+            .collect::<Result<Vec<_>, ValidateError>>()?
+    };
+    if levels.is_empty() {
+        return Err(ValidateError::BadNoise("the grid has no levels".into()));
+    }
+    Ok(levels)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn evolved() -> NoiseConfig {
+        NoiseConfig {
+            ir: Some(0.02),
+            odometer: Some(0.0001),
+            compass: Some(0.0),
+            motor: Some(0.0),
+        }
+    }
+
+    #[test]
+    fn scales_multiply_every_source() {
+        let g = parse_grid("0, 2", &evolved()).unwrap();
+        assert_eq!(g.len(), 2);
+        assert_eq!(g[0].noise.ir, Some(0.0));
+        assert_eq!(g[1].noise.ir, Some(0.04));
+        assert_eq!(g[1].noise.odometer, Some(0.0002));
+        assert_eq!(default_grid(&evolved()).len(), 5);
+    }
+
+    #[test]
+    fn per_source_levels_keep_the_others() {
+        let g = parse_grid("ir=0.1;odometer=0.5,ir=0", &evolved()).unwrap();
+        assert_eq!(g[0].noise.ir, Some(0.1));
+        assert_eq!(g[0].noise.odometer, Some(0.0001));
+        assert_eq!(g[1].noise.ir, Some(0.0));
+        assert_eq!(g[1].noise.odometer, Some(0.5));
+    }
+
+    #[test]
+    fn a_noise_free_champion_is_tested_under_arsims_noise() {
+        let g = default_grid(&NoiseConfig::default());
+        assert_eq!(g[0].noise.ir, Some(0.0));
+        assert_eq!(g[2].noise.ir, Some(0.02));
+        assert_eq!(g[4].noise.odometer, Some(0.0004));
+    }
+
+    #[test]
+    fn bad_levels_are_refused() {
+        for bad in ["-1", "nan", "x", "ir=-0.1", "sonar=0.1", "", "ir=inf", "ir"] {
+            assert!(parse_grid(bad, &evolved()).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! `ares replay`: one trial of a champion, exactly as its evaluation ran it, or a fresh one.
+
+use crate::champion::LoadedChampion;
+use crate::error::ValidateError;
+use crate::keys::replay_key;
+use ares_experiment::TrialOutcome;
+use ares_sim::{MotionRecord, World};
+
+/// A replayed trial with its full trace.
+#[derive(Debug)]
+pub struct Replay {
+    /// The trial index.
+    pub trial: u64,
+    /// The seed of the fresh trial, or None for the champion's own evaluation.
+    pub fresh_seed: Option<u64>,
+    /// What the trial gave now.
+    pub outcome: TrialOutcome,
+    /// What the champion's evaluation recorded for this trial (not for fresh trials).
+    pub recorded: Option<TrialOutcome>,
+    /// Every step: pose, readings, neuron activations, signals, torques, odometer, collisions.
+    pub record: MotionRecord,
+    /// The world at the trial's end.
+    pub world: World,
+}
+
+/// Replays trial `trial` of the champion's evaluation (with the start pose and noise draws it
+/// used), or, with `fresh_seed`, a fresh trial drawn from that seed.
+pub fn replay(
+    loaded: &LoadedChampion,
+    trial: u64,
+    fresh_seed: Option<u64>,
+) -> Result<Replay, ValidateError> {
+    let experiment = &loaded.experiment;
+    let champion = &loaded.champion;
+    let trials = experiment.config().task.trials;
+    let key = match fresh_seed {
+        Some(seed) => replay_key(seed, trial),
+        None if trial < trials => experiment.trial_key(champion.generation, trial),
+        None => {
+            return Err(ValidateError::BadRequest(format!(
+                "--trial {trial}: the champion's evaluation had {trials} trials, numbered 0 to {}; give one of them, or --seed for a fresh trial",
+                trials - 1
+            )));
+        }
+    };
+    let mut network = champion.network.clone();
+    let mut world = experiment.world(&key);
+    let steps = experiment.config().simulation.steps as usize;
+    let mut record = MotionRecord::with_brain(&world, steps + 1, network.neuron_names());
+    let outcome = experiment.run_trial_in(&mut world, &mut network, &key, Some(&mut record));
+    Ok(Replay {
+        trial,
+        fresh_seed,
+        outcome,
+        recorded: fresh_seed
+            .is_none()
+            .then(|| champion.trials.get(trial as usize).copied())
+            .flatten(),
+        record,
+        world,
+    })
+}
