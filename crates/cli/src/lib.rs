@@ -16,9 +16,11 @@ mod clock;
 mod evolve;
 mod failure;
 mod output;
+mod plot;
 mod replay;
 mod simulate;
 mod validate;
+mod viewer;
 
 pub use failure::{BadInput, Failure};
 

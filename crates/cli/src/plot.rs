@@ -1,0 +1,1 @@
+//! `ares plot`. Under construction.

@@ -1,0 +1,1 @@
+//! The self-contained HTML replay viewer (`ares replay --html`). Under construction.
