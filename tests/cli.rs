@@ -8,8 +8,14 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+#[path = "cli/browser.rs"]
+mod browser;
 #[path = "cli/evolve.rs"]
 mod evolve;
+#[path = "cli/plot.rs"]
+mod plot;
+#[path = "cli/validate.rs"]
+mod validate;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers

@@ -498,9 +498,11 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
             "champion.json",
             "checkpoint.json",
             "fitness.json",
-            "run.json"
+            "fitness.svg",
+            "run.json",
+            "trajectory.svg"
         ],
-        "the run folder holds these files and nothing else"
+        "the run folder holds these files (and the pictures) and nothing else"
     );
 
     // run.json

@@ -358,8 +358,9 @@ fn evolve(
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok());
     let best = champion.as_ref();
+    let pictures = crate::plot::write_run_pictures(dir)?;
     write_stdout(&format!(
-        "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads)\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\n",
+        "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads)\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\npictures    {}\n",
         dir.display(),
         generations,
         generations.saturating_sub(done_before),
@@ -373,6 +374,11 @@ fn evolve(
         best.map_or(0, |b| b.individual),
         best.and_then(|b| b.selection_fitness)
             .map_or_else(|| "not tested".to_string(), |f| format!("{f:.6}")),
+        pictures
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
     ))
 }
 

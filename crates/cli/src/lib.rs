@@ -41,6 +41,8 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Evolve a brain for an experiment file (or resume a run) and write its run folder.
     Evolve(evolve::EvolveArgs),
+    /// Draw a run's fitness curve, its champion's trajectory and its validation plot (SVG).
+    Plot(plot::PlotArgs),
     /// Re-run one trial of a champion (as its evaluation ran it, or a fresh one) with its trace.
     Replay(replay::ReplayArgs),
     /// Test a champion on fresh trials under matched and mismatched noise, or build the
@@ -62,6 +64,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
         Command::Evolve(args) => evolve::run(&args),
+        Command::Plot(args) => plot::run(&args),
         Command::Replay(args) => replay::run(&args),
         Command::Validate(args) => validate::run(&args),
         Command::Bench(args) => bench::run(&args),

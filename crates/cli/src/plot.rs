@@ -1,1 +1,429 @@
-//! `ares plot`. Under construction.
+//! `ares plot`: pictures of runs, drawn as SVG with plotters: the fitness curve (best and mean
+//! per generation with the min-max band), the champion's trajectory in its arena, and the
+//! validation plot (fitness against noise level, with confidence intervals).
+
+use crate::Failure;
+use crate::output::write_stdout;
+use anyhow::anyhow;
+use ares_evo::GenerationStats;
+use ares_sim::export::write_atomic;
+use ares_validate::{Validation, load_champion, replay};
+use clap::Args;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `ares plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// One or more run folders; several share one fitness-curve plot, one colour each.
+    #[arg(required = true)]
+    runs: Vec<PathBuf>,
+    /// Folder for the pictures. Default: the run folder for one run, the current folder for
+    /// several.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 95, 191),
+    RGBColor(208, 74, 2),
+    RGBColor(46, 139, 87),
+    RGBColor(142, 68, 173),
+    RGBColor(192, 57, 43),
+    RGBColor(90, 90, 90),
+];
+
+fn plot_error<E: std::fmt::Display>(e: E) -> Failure {
+    Failure::Other(anyhow!("drawing: {e}"))
+}
+
+/// A run's fitness curve, refused with a clear message if missing or empty.
+pub fn read_curve(run: &Path) -> Result<Vec<GenerationStats>, Failure> {
+    let path = run.join(crate::evolve::FITNESS_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Failure::bad_input(format!(
+            "{}: no fitness curve ({e}); plot a run folder written by ares evolve",
+            path.display()
+        ))
+    })?;
+    let curve: Vec<GenerationStats> = serde_json::from_str(&text)
+        .map_err(|e| Failure::bad_input(format!("{}: not a fitness curve: {e}", path.display())))?;
+    if curve.is_empty() {
+        return Err(Failure::bad_input(format!(
+            "{}: the fitness curve is empty: the run has no evaluated generation yet",
+            path.display()
+        )));
+    }
+    if curve
+        .iter()
+        .any(|g| ![g.best, g.mean, g.min].iter().all(|v| v.is_finite()))
+    {
+        return Err(Failure::bad_input(format!(
+            "{}: the fitness curve holds non-finite values",
+            path.display()
+        )));
+    }
+    Ok(curve)
+}
+
+/// The fitness curves of `runs` (label, curve) in one plot: best (solid) and mean (dashed-looking
+/// thinner line) per generation, and for a single run the band between min and max.
+pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Failure> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let last = runs
+            .iter()
+            .flat_map(|(_, c)| c.iter().map(|g| g.generation))
+            .max()
+            .unwrap_or(0);
+        let (lo, hi) = runs
+            .iter()
+            .flat_map(|(_, c)| c.iter())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), g| {
+                (lo.min(g.min), hi.max(g.best))
+            });
+        let pad = ((hi - lo) * 0.05).max(1e-3);
+        let title = if runs.len() == 1 {
+            format!("{}: fitness per generation", runs[0].0)
+        } else {
+            "fitness per generation".to_string()
+        };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0f64..(last.max(1)) as f64, (lo - pad)..(hi + pad))
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .x_label_formatter(&|g| format!("{g:.0}"))
+            .x_desc("generation")
+            .y_desc("fitness")
+            .draw()
+            .map_err(plot_error)?;
+        for (k, (label, curve)) in runs.iter().enumerate() {
+            let colour = COLOURS[k % COLOURS.len()];
+            if runs.len() == 1 {
+                let mut band: Vec<(f64, f64)> = curve
+                    .iter()
+                    .map(|g| (g.generation as f64, g.best))
+                    .collect();
+                band.extend(curve.iter().rev().map(|g| (g.generation as f64, g.min)));
+                chart
+                    .draw_series(std::iter::once(Polygon::new(
+                        band,
+                        colour.mix(0.15).filled(),
+                    )))
+                    .map_err(plot_error)?
+                    .label("min-max")
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.mix(0.15).filled())
+                    });
+            }
+            let best = curve.iter().map(|g| (g.generation as f64, g.best));
+            chart
+                .draw_series(LineSeries::new(best, colour.stroke_width(2)))
+                .map_err(plot_error)?
+                .label(format!("{label} best"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            let mean = curve.iter().map(|g| (g.generation as f64, g.mean));
+            let faint = colour.mix(0.6);
+            chart
+                .draw_series(LineSeries::new(mean, faint.stroke_width(1)))
+                .map_err(plot_error)?
+                .label(format!("{label} mean"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], faint.stroke_width(1))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+/// The champion's trial 0, as its evaluation ran it, drawn in its arena.
+pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
+    let champion_path = run.join(crate::evolve::CHAMPION_FILE);
+    if !champion_path.exists() {
+        return Ok(None);
+    }
+    let loaded = load_champion(&champion_path).map_err(Failure::bad_input)?;
+    let r = replay(&loaded, 0, None).map_err(Failure::bad_input)?;
+    if r.record.len() < 2 {
+        return Err(Failure::bad_input(format!(
+            "{}: the replay has no steps to draw",
+            champion_path.display()
+        )));
+    }
+    let arena = r.world.arena();
+    let radius = r.world.robot().body.radius;
+    let xs = r.record.column("x").unwrap_or_default();
+    let ys = r.record.column("y").unwrap_or_default();
+    let (mut lo, mut hi) = arena.bounds().unwrap_or_default();
+    for (&x, &y) in xs.iter().zip(&ys) {
+        lo = ares_sim::Vec2::new(lo.x.min(x - radius), lo.y.min(y - radius));
+        hi = ares_sim::Vec2::new(hi.x.max(x + radius), hi.y.max(y + radius));
+    }
+    let side = (hi.x - lo.x).max(hi.y - lo.y).max(1e-3) * 1.04;
+    let (cx, cy) = ((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0);
+    let px = 600.0;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (640, 680)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let name = &loaded.experiment.config().name;
+        let o = r.outcome;
+        let caption = format!(
+            "{name}: champion, trial 0 (fitness {:.3}{})",
+            o.fitness,
+            if o.collided { ", collided" } else { "" }
+        );
+        let mut chart = ChartBuilder::on(&root)
+            .caption(caption, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
+            .build_cartesian_2d(
+                (cx - side / 2.0)..(cx + side / 2.0),
+                (cy - side / 2.0)..(cy + side / 2.0),
+            )
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .draw()
+            .map_err(plot_error)?;
+        let grey = RGBColor(154, 154, 154);
+        chart
+            .draw_series(arena.polygons().iter().map(|poly| {
+                Polygon::new(
+                    poly.iter().map(|p| (p.x, p.y)).collect::<Vec<_>>(),
+                    grey.filled(),
+                )
+            }))
+            .map_err(plot_error)?;
+        let light = RGBColor(245, 196, 0);
+        chart
+            .draw_series(
+                arena
+                    .lights()
+                    .iter()
+                    .map(|l| Circle::new((l.x, l.y), 6, light.filled())),
+            )
+            .map_err(plot_error)?;
+        chart
+            .draw_series(LineSeries::new(
+                xs.iter().copied().zip(ys.iter().copied()),
+                COLOURS[0].stroke_width(2),
+            ))
+            .map_err(plot_error)?;
+        let pose = r.world.state().pose;
+        let r_px = (radius / side * px).max(2.0) as i32;
+        let green = RGBColor(46, 139, 87);
+        let nose = (
+            pose.x + radius * pose.heading.cos(),
+            pose.y + radius * pose.heading.sin(),
+        );
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (pose.x, pose.y),
+                r_px,
+                green.stroke_width(2),
+            )))
+            .map_err(plot_error)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(pose.x, pose.y), nose],
+                green.stroke_width(2),
+            )))
+            .map_err(plot_error)?;
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (xs[0], ys[0]),
+                4,
+                BLACK.filled(),
+            )))
+            .map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(Some(svg))
+}
+
+/// Fitness against noise level: the mean and its 95% confidence interval at each level, the
+/// matched level in red.
+pub fn validation_svg(v: &Validation) -> Result<String, Failure> {
+    let n = v.levels.len().max(1);
+    let lo = v
+        .levels
+        .iter()
+        .map(|l| l.summary.ci95[0])
+        .fold(f64::INFINITY, f64::min);
+    let hi = v
+        .levels
+        .iter()
+        .map(|l| l.summary.ci95[1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let pad = ((hi - lo) * 0.2).max(0.01);
+    let labels: Vec<String> = v
+        .levels
+        .iter()
+        .map(|l| {
+            if l.matched {
+                format!("{} (matched)", l.label)
+            } else {
+                l.label.clone()
+            }
+        })
+        .collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "{}: fitness against noise ({} fresh trials per level)",
+                    v.experiment, v.trials
+                ),
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), (lo - pad)..(hi + pad))
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|x| {
+                let i = x.round();
+                if (x - i).abs() < 1e-6 && i >= 0.0 {
+                    labels.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc("noise level (scale of the evolved noise, or per-source sigmas)")
+            .y_desc("fitness: mean and 95% CI")
+            .draw()
+            .map_err(plot_error)?;
+        let red = RGBColor(192, 57, 43);
+        chart
+            .draw_series(v.levels.iter().enumerate().map(|(i, l)| {
+                let c = if l.matched { red } else { COLOURS[0] };
+                ErrorBar::new_vertical(
+                    i as f64,
+                    l.summary.ci95[0],
+                    l.summary.mean,
+                    l.summary.ci95[1],
+                    c.stroke_width(2),
+                    12,
+                )
+            }))
+            .map_err(plot_error)?;
+        chart
+            .draw_series(v.levels.iter().enumerate().map(|(i, l)| {
+                let c = if l.matched { red } else { COLOURS[0] };
+                Circle::new((i as f64, l.summary.mean), 5, c.filled())
+            }))
+            .map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+/// The pictures of one run folder: file name and SVG text, in memory.
+pub fn run_pictures(run: &Path, prefix: &str) -> Result<Vec<(String, String)>, Failure> {
+    let mut pictures = Vec::new();
+    if let Some(svg) = trajectory_svg(run)? {
+        pictures.push((format!("{prefix}trajectory.svg"), svg));
+    }
+    let validation = run.join("validation.json");
+    if let Ok(text) = std::fs::read_to_string(&validation) {
+        let v: Validation = serde_json::from_str(&text).map_err(|e| {
+            Failure::bad_input(format!(
+                "{}: not a validation file: {e}",
+                validation.display()
+            ))
+        })?;
+        pictures.push((format!("{prefix}validation.svg"), validation_svg(&v)?));
+    }
+    Ok(pictures)
+}
+
+/// Writes the fitness curve and the other pictures of a single run into its folder.
+pub fn write_run_pictures(run: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let label = run
+        .file_name()
+        .map_or_else(|| "run".to_string(), |n| n.to_string_lossy().into_owned());
+    let mut pictures = vec![(
+        "fitness.svg".to_string(),
+        fitness_svg(&[(label, read_curve(run)?)])?,
+    )];
+    pictures.extend(run_pictures(run, "")?);
+    write_all(run, &pictures)
+}
+
+fn write_all(dir: &Path, pictures: &[(String, String)]) -> Result<Vec<PathBuf>, Failure> {
+    pictures
+        .iter()
+        .map(|(name, svg)| {
+            let path = dir.join(name);
+            write_atomic(&path, svg.as_bytes()).map_err(|e| {
+                Failure::Other(anyhow!("{}: cannot write the file: {e}", path.display()))
+            })?;
+            Ok(path)
+        })
+        .collect()
+}
+
+/// Runs `ares plot`.
+pub fn run(args: &PlotArgs) -> Result<(), Failure> {
+    let single = args.runs.len() == 1;
+    let out = match (&args.out, single) {
+        (Some(dir), _) => dir.clone(),
+        (None, true) => args.runs[0].clone(),
+        (None, false) => PathBuf::from("."),
+    };
+    if !out.is_dir() {
+        return Err(Failure::bad_input(format!(
+            "--out {}: not a folder; give an existing folder",
+            out.display()
+        )));
+    }
+    let mut curves = Vec::new();
+    for run in &args.runs {
+        let label = run.file_name().map_or_else(
+            || run.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        curves.push((label, read_curve(run)?));
+    }
+    let mut pictures = vec![("fitness.svg".to_string(), fitness_svg(&curves)?)];
+    for (run, (label, _)) in args.runs.iter().zip(&curves) {
+        let prefix = if single {
+            String::new()
+        } else {
+            format!("{label}-")
+        };
+        pictures.extend(run_pictures(run, &prefix)?);
+    }
+    let written = write_all(&out, &pictures)?;
+    let list: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    write_stdout(&format!("wrote {}\n", list.join(", ")))
+}

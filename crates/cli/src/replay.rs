@@ -30,6 +30,9 @@ pub struct ReplayArgs {
     /// Draw the trial as SVG here.
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
+    /// Write a self-contained HTML page here that animates the trial (open it in a browser).
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
     /// In the SVG, draw the IR rays at the final pose.
     #[arg(long)]
     rays: bool,
@@ -41,7 +44,10 @@ pub struct ReplayArgs {
 /// Runs `ares replay`.
 pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     let loaded = load_champion(&args.target).map_err(Failure::bad_input)?;
-    for out in [&args.csv, &args.json, &args.svg].into_iter().flatten() {
+    for out in [&args.csv, &args.json, &args.svg, &args.html]
+        .into_iter()
+        .flatten()
+    {
         crate::simulate::check_output_path(out)?;
     }
     let r = replay(&loaded, args.trial, args.seed).map_err(Failure::bad_input)?;
@@ -68,6 +74,10 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
             odometric_ghost: args.ghost,
         };
         outputs.push((path, to_svg(&r.world, &r.record, options)));
+    }
+    if let Some(path) = &args.html {
+        let title = &loaded.experiment.config().name;
+        outputs.push((path, crate::viewer::replay_html(&r, title)?));
     }
     for (path, text) in &outputs {
         if *path == Path::new("-") {

@@ -5,7 +5,6 @@ use crate::output::write_stdout;
 use anyhow::Context;
 use ares_sim::export::write_atomic;
 use ares_validate::noise_grid::{default_grid, parse_grid};
-use ares_validate::plot::validation_svg;
 use ares_validate::{load_champion, reality_gap_matrix, validate};
 use clap::Args;
 use std::fmt::Write;
@@ -24,7 +23,7 @@ pub struct ValidateArgs {
     trials: u64,
     /// The noise grid: scales of the evolved noise ("0,0.5,1,2,4", the default), or levels per
     /// source ("ir=0,odometer=0;ir=0.02,odometer=0.0001").
-    #[arg(long, value_name = "GRID")]
+    #[arg(long, value_name = "GRID", allow_hyphen_values = true)]
     noise: Option<String>,
     /// Test each run's champion at each run's evolved noise (Jakobi et al.'s matrix).
     #[arg(long)]
@@ -106,7 +105,10 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     let seconds = clock.elapsed().as_secs_f64();
     let text = serde_json::to_string_pretty(&v).context("encoding the validation")?;
     write(&out, &(text + "\n"))?;
-    write(&out.with_extension("svg"), &validation_svg(&v))?;
+    write(
+        &out.with_extension("svg"),
+        &crate::plot::validation_svg(&v)?,
+    )?;
     let mut table = format!(
         "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8}\n",
         loaded.path.display(),

@@ -1,1 +1,271 @@
-//! The self-contained HTML replay viewer (`ares replay --html`). Under construction.
+//! The self-contained HTML replay viewer (`ares replay --html`): one file that animates a trial.
+//!
+//! The page is `viewer.html` with the trial embedded as JSON in a
+//! `<script type="application/json" id="data">` block; it needs no network, no other file and
+//! no server, so it opens straight from a `file://` URL. The IR rays are cast in the page
+//! against the arena's edges (a few dozen segments), which keeps the data to the pose and the
+//! charted columns: a 1000-step trial with two IR sensors makes a page of about 150 kB.
+
+use crate::Failure;
+use anyhow::Context;
+use ares_experiment::TrialOutcome;
+use ares_validate::Replay;
+use serde::Serialize;
+
+/// The page: markup, style and script; the data goes where [`DATA_MARKER`] stands.
+const TEMPLATE: &str = include_str!("viewer.html");
+
+/// The placeholder in [`TEMPLATE`] that the JSON data replaces.
+const DATA_MARKER: &str = "__ARES_REPLAY_DATA__";
+
+/// Everything the page draws, in the shape its script reads.
+#[derive(Serialize)]
+struct PageData<'a> {
+    title: &'a str,
+    trial: u64,
+    fresh_seed: Option<u64>,
+    outcome: &'a TrialOutcome,
+    recorded: Option<&'a TrialOutcome>,
+    /// Time step (s): at 1x the page plays one step per `dt` seconds.
+    dt: f64,
+    /// Body radius (m).
+    radius: f64,
+    polygons: Vec<Vec<[f64; 2]>>,
+    lights: Vec<[f64; 2]>,
+    ir: Vec<IrDrawing>,
+    time: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    heading: Vec<f64>,
+    collided: Vec<f64>,
+    charts: Vec<Chart>,
+}
+
+/// What the page needs to cast one IR sensor's rays (as `IrSensor` does, see ares-sim).
+#[derive(Serialize)]
+struct IrDrawing {
+    angle: f64,
+    opening: f64,
+    rays: u32,
+    range: f64,
+}
+
+/// One chart: the series that share an axis (all IR readings, both motor signals, ...).
+#[derive(Serialize)]
+struct Chart {
+    name: String,
+    series: Vec<Series>,
+}
+
+#[derive(Serialize)]
+struct Series {
+    name: String,
+    values: Vec<f64>,
+}
+
+/// The chart a brain input belongs to: its name without the sensor number (`ir3` -> `ir`),
+/// and `odo` for the odometer's three inputs.
+fn chart_name(input: &str) -> &str {
+    if input.starts_with("odo_") {
+        return "odo";
+    }
+    input.trim_end_matches(|c: char| c.is_ascii_digit())
+}
+
+/// The HTML page that animates `replay`, with `title` (the experiment's name) in its caption.
+///
+/// Fails as bad input if the record has fewer than two rows: there would be nothing to play.
+pub fn replay_html(replay: &Replay, title: &str) -> Result<String, Failure> {
+    let record = &replay.record;
+    if record.len() < 2 {
+        return Err(Failure::bad_input(format!(
+            "--html: the trial recorded {} row(s); the viewer needs at least 2 (the start and one step)",
+            record.len()
+        )));
+    }
+    let column = |name: &str| {
+        record
+            .column(name)
+            .with_context(|| format!("the motion record has no column {name}"))
+    };
+    let world = &replay.world;
+    let robot = world.robot();
+
+    // The brain inputs are the columns right after `vy`, in `input_names` order (see
+    // MotionRecord); taken by position, since `odo_x` may appear twice.
+    let first_input = record
+        .column_index("vy")
+        .context("the motion record has no column vy")?
+        + 1;
+    let mut charts: Vec<Chart> = Vec::new();
+    for (i, name) in world.input_names().into_iter().enumerate() {
+        let j = first_input + i;
+        if record.columns().get(j) != Some(&name) {
+            continue;
+        }
+        let series = Series {
+            values: record.rows().map(|r| r[j]).collect(),
+            name,
+        };
+        let group = format!("{} readings", chart_name(&series.name));
+        match charts.iter_mut().find(|c| c.name == group) {
+            Some(chart) => chart.series.push(series),
+            None => charts.push(Chart {
+                name: group,
+                series: vec![series],
+            }),
+        }
+    }
+    charts.push(Chart {
+        name: "motor signals".into(),
+        series: vec![
+            Series {
+                name: "sigL".into(),
+                values: column("sigL")?,
+            },
+            Series {
+                name: "sigR".into(),
+                values: column("sigR")?,
+            },
+        ],
+    });
+
+    let data = PageData {
+        title,
+        trial: replay.trial,
+        fresh_seed: replay.fresh_seed,
+        outcome: &replay.outcome,
+        recorded: replay.recorded.as_ref(),
+        dt: world.dt(),
+        radius: robot.body.radius,
+        polygons: world
+            .arena()
+            .polygons()
+            .iter()
+            .map(|p| p.iter().map(|v| [v.x, v.y]).collect())
+            .collect(),
+        lights: world.arena().lights().iter().map(|l| [l.x, l.y]).collect(),
+        ir: robot
+            .ir_sensors
+            .iter()
+            .map(|s| IrDrawing {
+                angle: s.angle,
+                opening: s.opening,
+                rays: s.rays,
+                range: s.range,
+            })
+            .collect(),
+        time: column("time")?,
+        x: column("x")?,
+        y: column("y")?,
+        heading: column("heading")?,
+        collided: column("collided")?,
+        charts,
+    };
+    let json = serde_json::to_string(&data).context("encoding the viewer's data")?;
+    // Inside <script>, `</` could close the block and `<!--` change how it is parsed; both
+    // can only come from strings (the title), where the escapes read back the same.
+    let json = json.replace("</", "<\\/").replace("<!--", "<\\u0021--");
+    Ok(TEMPLATE.replacen(DATA_MARKER, &json, 1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ares_sim::{MotionRecord, Scenario};
+    use std::path::Path;
+
+    /// A replay of the default scenario's robot (linear brain) with `rows` rows.
+    fn replay_of(rows: usize) -> Replay {
+        let scenario = Scenario::from_toml("steps = 10\n", Path::new("viewer-test.toml"))
+            .expect("the test scenario checks");
+        let mut world = scenario.world();
+        let mut brain = scenario.brain();
+        let mut record = MotionRecord::new(&world, rows);
+        record.push(&world);
+        for _ in 1..rows {
+            world.step(brain.as_mut());
+            record.push(&world);
+        }
+        Replay {
+            trial: 3,
+            fresh_seed: None,
+            outcome: TrialOutcome {
+                fitness: 0.25,
+                success: 1.0,
+                collided: false,
+                steps: rows as u64 - 1,
+            },
+            recorded: None,
+            record,
+            world,
+        }
+    }
+
+    /// The JSON of the page's data block.
+    fn data_of(page: &str) -> serde_json::Value {
+        let open = r#"<script type="application/json" id="data">"#;
+        let start = page.find(open).expect("a data block") + open.len();
+        let end = start + page[start..].find("</script>").expect("the block closes");
+        serde_json::from_str(&page[start..end]).expect("the data block is JSON")
+    }
+
+    #[test]
+    fn a_record_of_one_row_is_refused_as_bad_input() {
+        let failure = replay_html(&replay_of(1), "t").expect_err("one row is refused");
+        assert_eq!(failure.exit_code(), 2);
+        let message = failure.to_string();
+        assert!(
+            message.contains("--html") && message.contains("at least 2"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn the_page_embeds_the_trace_and_survives_a_hostile_title() {
+        let title = "a</script><!--<script>b";
+        let page = replay_html(&replay_of(5), title).expect("a page");
+        let data = data_of(&page);
+        assert_eq!(data["title"], title);
+        assert_eq!(data["trial"], 3);
+        assert_eq!(data["x"].as_array().map(Vec::len), Some(5));
+        assert_eq!(data["outcome"]["fitness"], 0.25);
+        let charts: Vec<&str> = data["charts"]
+            .as_array()
+            .expect("charts")
+            .iter()
+            .map(|c| c["name"].as_str().unwrap_or(""))
+            .collect();
+        assert_eq!(charts, ["ir readings", "motor signals"]);
+        assert_eq!(data["charts"][0]["series"][1]["name"], "ir2");
+        assert_eq!(data["ir"].as_array().map(Vec::len), Some(2));
+        // The template's own closing tags, and not one more from the title.
+        assert_eq!(
+            page.matches("</script>").count(),
+            TEMPLATE.matches("</script>").count()
+        );
+        assert!(!page.contains("<!--<script>"));
+    }
+
+    #[test]
+    fn inputs_are_charted_by_sensor_kind() {
+        assert_eq!(chart_name("ir1"), "ir");
+        assert_eq!(chart_name("ir12"), "ir");
+        assert_eq!(chart_name("light2"), "light");
+        assert_eq!(chart_name("compass"), "compass");
+        assert_eq!(chart_name("odo_heading"), "odo");
+    }
+
+    #[test]
+    fn the_template_has_one_data_block() {
+        assert_eq!(TEMPLATE.matches(DATA_MARKER).count(), 1);
+        assert!(TEMPLATE.contains(r#"<script type="application/json" id="data">"#));
+        for id in [r#"id="play""#, r#"id="speed""#, r#"id="slider""#] {
+            assert!(TEMPLATE.contains(id), "{id}");
+        }
+        // Self-contained: nothing is fetched.
+        for external in ["src=", "href=", "@import", "url(", "fetch("] {
+            assert!(!TEMPLATE.contains(external), "{external}");
+        }
+    }
+}

@@ -34,7 +34,6 @@ pub mod keys;
 pub mod level;
 pub mod matrix;
 pub mod noise_grid;
-pub mod plot;
 pub mod replay;
 pub mod stats;
 pub mod validation;
