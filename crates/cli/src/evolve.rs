@@ -329,7 +329,7 @@ fn evolve(
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE));
     let mut checkpoints =
         CheckpointWriter::new(dir.join(CHECKPOINT_FILE), record.fingerprint.clone(), 1);
-    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment);
+    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment).with_pool(pool);
     let clock = Instant::now();
     let mut run_record = RunRecordWriter {
         path: dir.join(RUN_FILE),

@@ -19,6 +19,8 @@ pub struct ChampionWriter<'a> {
     /// A champion read back from an earlier session whose embedded experiment is out of date
     /// (a resumed run with more generations): rewritten at the next generation.
     stale: Option<ChampionFile>,
+    /// Threads for the selection trials, if any.
+    pool: Option<&'a rayon::ThreadPool>,
 }
 
 impl<'a> ChampionWriter<'a> {
@@ -38,7 +40,14 @@ impl<'a> ChampionWriter<'a> {
             experiment,
             written,
             stale,
+            pool: None,
         }
+    }
+
+    /// Runs the selection trials on `pool`'s threads (the results are the same as without).
+    pub fn with_pool(mut self, pool: &'a rayon::ThreadPool) -> Self {
+        self.pool = Some(pool);
+        self
     }
 
     /// The champion file of the best individual ever evaluated in `state`, if there is one.
@@ -99,8 +108,8 @@ impl<'a> ChampionWriter<'a> {
             return None;
         }
         let genome = &state.genomes[i];
-        let mut network = self.experiment.spec().decode(genome).ok()?;
-        let score = self.experiment.selection_fitness(&mut network);
+        let network = self.experiment.spec().decode(genome).ok()?;
+        let score = self.experiment.selection_fitness(&network, self.pool);
         if self.written.is_some_and(|(_, _, best)| score <= best) {
             return None;
         }

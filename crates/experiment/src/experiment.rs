@@ -447,18 +447,35 @@ impl Experiment {
     pub const SELECTION_GENERATION: u64 = u64::MAX;
 
     /// The fitness of a network on the fixed selection set (`task.selection_trials` trials),
-    /// combined as the task says.
-    pub fn selection_fitness(&self, network: &mut Network) -> f64 {
-        let outcomes: Vec<TrialOutcome> = (0..self.config.task.selection_trials)
-            .map(|t| {
-                self.run_trial(
-                    network,
-                    &self.trial_key(Self::SELECTION_GENERATION, t),
-                    None,
-                )
-            })
+    /// combined as the task says; on `pool`'s threads if given.
+    pub fn selection_fitness(&self, network: &Network, pool: Option<&rayon::ThreadPool>) -> f64 {
+        let keys: Vec<RngKey> = (0..self.config.task.selection_trials)
+            .map(|t| self.trial_key(Self::SELECTION_GENERATION, t))
             .collect();
-        self.combine(&outcomes)
+        self.combine(&self.run_trials(network, &keys, pool, &|| {}))
+    }
+
+    /// Runs one trial of `network` per key, in order, on `pool`'s threads if given (each trial
+    /// gets its own copy of the network, reset at its start, so the outcomes are those of
+    /// running them one after another). `done` is called after each trial. This is the one
+    /// place trials run in parallel outside the genetic algorithm's evaluation.
+    pub fn run_trials(
+        &self,
+        network: &Network,
+        keys: &[RngKey],
+        pool: Option<&rayon::ThreadPool>,
+        done: &(dyn Fn() + Sync),
+    ) -> Vec<TrialOutcome> {
+        use rayon::prelude::*;
+        let one = |key: &RngKey| {
+            let outcome = self.run_trial(&mut network.clone(), key, None);
+            done();
+            outcome
+        };
+        match pool {
+            Some(pool) => pool.install(|| keys.par_iter().map(one).collect()),
+            None => keys.iter().map(one).collect(),
+        }
     }
 
     /// Combines trial fitnesses as the task says (mean or min).

@@ -285,8 +285,8 @@ fn with_a_selection_set_the_writer_keeps_the_best_on_the_fixed_trials() {
     let path = dir.join("champion.json");
     let mut writer = ChampionWriter::new(path.clone(), &e);
     let selection = |g: &[f64]| {
-        let mut n = e.spec().decode(g).unwrap();
-        e.selection_fitness(&mut n)
+        let n = e.spec().decode(g).unwrap();
+        e.selection_fitness(&n, None)
     };
 
     // The generation's best (by its evaluation) is re-tested on the selection set.

@@ -1,10 +1,9 @@
-//! Evaluating a champion on fresh trials at one noise level: the one place validation runs in
-//! parallel.
+//! Evaluating a champion on fresh trials at one noise level (in parallel, through
+//! [`Experiment::run_trials`]).
 
 use crate::error::ValidateError;
 use crate::keys::validation_key;
 use ares_experiment::{ChampionFile, Experiment, NoiseConfig, TrialOutcome};
-use rayon::prelude::*;
 
 /// The outcomes of validation trials 0..`trials` of `champion` with the noise `noise`, in
 /// order. `done` is called after each trial (for a progress bar).
@@ -23,16 +22,8 @@ pub fn evaluate_level(
             p.key, p.message
         ))
     })?;
-    Ok(pool.install(|| {
-        (0..trials)
-            .into_par_iter()
-            .map(|i| {
-                let mut network = champion.network.clone();
-                let outcome =
-                    experiment.run_trial(&mut network, &validation_key(champion.seed, i), None);
-                done();
-                outcome
-            })
-            .collect()
-    }))
+    let keys: Vec<_> = (0..trials)
+        .map(|i| validation_key(champion.seed, i))
+        .collect();
+    Ok(experiment.run_trials(&champion.network, &keys, Some(pool), done))
 }

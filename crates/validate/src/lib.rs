@@ -12,7 +12,7 @@
 //! - [`reality_gap_matrix`] tests champions evolved at different noise levels at each of
 //!   those levels.
 //!
-//! Trials run in parallel in one place ([`level::evaluate_level`]) and are collected in order,
+//! Trials run in parallel through `Experiment::run_trials` and are collected in order,
 //! so results do not depend on the number of threads.
 //!
 //! ```no_run
