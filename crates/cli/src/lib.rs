@@ -19,6 +19,7 @@ mod output;
 mod plot;
 mod replay;
 mod simulate;
+mod trace;
 mod validate;
 mod viewer;
 

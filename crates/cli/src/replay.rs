@@ -2,13 +2,12 @@
 
 use crate::Failure;
 use crate::output::write_stdout;
+use crate::trace::{TraceOutputs, check_output_path, write_outputs};
 use anyhow::Context;
-use ares_sim::export::svg::{SvgOptions, to_svg};
-use ares_sim::export::{csv::to_csv, write_atomic};
 use ares_validate::{load_champion, replay};
 use clap::Args;
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `ares replay`.
 #[derive(Debug, Args)]
@@ -21,41 +20,23 @@ pub struct ReplayArgs {
     /// Run a fresh trial drawn from this seed instead of one the evaluation used.
     #[arg(long)]
     seed: Option<u64>,
-    /// Write the trace as CSV here ("-" for standard output).
-    #[arg(long, value_name = "FILE")]
-    csv: Option<PathBuf>,
-    /// Write the trial's outcome and trace as JSON here ("-" for standard output).
-    #[arg(long, value_name = "FILE")]
-    json: Option<PathBuf>,
-    /// Draw the trial as SVG here.
-    #[arg(long, value_name = "FILE")]
-    svg: Option<PathBuf>,
     /// Write a self-contained HTML page here that animates the trial (open it in a browser).
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
-    /// In the SVG, draw the IR rays at the final pose.
-    #[arg(long)]
-    rays: bool,
-    /// In the SVG, draw the odometer's estimated path.
-    #[arg(long)]
-    ghost: bool,
+    /// Outputs.
+    #[command(flatten)]
+    outputs: TraceOutputs,
 }
 
 /// Runs `ares replay`.
 pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     let loaded = load_champion(&args.target).map_err(Failure::bad_input)?;
-    for out in [&args.csv, &args.json, &args.svg, &args.html]
-        .into_iter()
-        .flatten()
-    {
-        crate::simulate::check_output_path(out)?;
+    args.outputs.check()?;
+    if let Some(html) = &args.html {
+        check_output_path(html)?;
     }
     let r = replay(&loaded, args.trial, args.seed).map_err(Failure::bad_input)?;
-    let mut outputs: Vec<(&Path, String)> = Vec::new();
-    if let Some(path) = &args.csv {
-        outputs.push((path, to_csv(&r.record)));
-    }
-    if let Some(path) = &args.json {
+    let mut outputs = args.outputs.render(&r.world, &r.record, || {
         let doc = json!({
             "ares_version": env!("CARGO_PKG_VERSION"),
             "champion": loaded.path.display().to_string(),
@@ -66,28 +47,13 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
             "record": r.record,
         });
         let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
-        outputs.push((path, text + "\n"));
-    }
-    if let Some(path) = &args.svg {
-        let options = SvgOptions {
-            sensor_rays: args.rays,
-            odometric_ghost: args.ghost,
-        };
-        outputs.push((path, to_svg(&r.world, &r.record, options)));
-    }
+        Ok(text + "\n")
+    })?;
     if let Some(path) = &args.html {
         let title = &loaded.experiment.config().name;
-        outputs.push((path, crate::viewer::replay_html(&r, title)?));
+        outputs.push((path.clone(), crate::viewer::replay_html(&r, title)?));
     }
-    for (path, text) in &outputs {
-        if *path == Path::new("-") {
-            write_stdout(text)?;
-        } else {
-            write_atomic(path, text.as_bytes())
-                .with_context(|| format!("{}: cannot write the file", path.display()))?;
-        }
-    }
-    let to_stdout = outputs.iter().any(|(p, _)| *p == Path::new("-"));
+    let to_stdout = write_outputs(&outputs)?;
     if !to_stdout {
         let o = &r.outcome;
         let which = match r.fresh_seed {

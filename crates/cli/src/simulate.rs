@@ -2,9 +2,8 @@
 
 use crate::Failure;
 use crate::output::write_stdout;
+use crate::trace::{TraceOutputs, write_outputs};
 use anyhow::Context;
-use ares_sim::export::svg::{SvgOptions, to_svg};
-use ares_sim::export::{csv::to_csv, write_atomic};
 use ares_sim::{MotionRecord, RunSummary, Scenario, World};
 use clap::Args;
 use serde::Serialize;
@@ -17,21 +16,9 @@ use std::time::Instant;
 pub struct SimulateArgs {
     /// The scenario file (TOML).
     scenario: PathBuf,
-    /// Write the trajectory as CSV here ("-" for standard output).
-    #[arg(long, value_name = "FILE")]
-    csv: Option<PathBuf>,
-    /// Write the resolved scenario, summary and trajectory as JSON here ("-" for standard output).
-    #[arg(long, value_name = "FILE")]
-    json: Option<PathBuf>,
-    /// Draw the arena, the path and the robot as SVG here.
-    #[arg(long, value_name = "FILE")]
-    svg: Option<PathBuf>,
-    /// In the SVG, draw the IR sensors' rays at the final pose (ARSim's ShowSensorRays).
-    #[arg(long)]
-    rays: bool,
-    /// In the SVG, draw the odometer's estimated path (ARSim's ShowOdometricGhost).
-    #[arg(long)]
-    ghost: bool,
+    /// Outputs.
+    #[command(flatten)]
+    outputs: TraceOutputs,
 }
 
 #[derive(Serialize)]
@@ -57,47 +44,37 @@ struct RunJson<'a> {
 /// Runs `ares simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let scenario = Scenario::load(&args.scenario).map_err(Failure::bad_input)?;
-    for out in [&args.csv, &args.json, &args.svg].into_iter().flatten() {
-        check_output_path(out)?;
-    }
+    args.outputs.check()?;
     let steps = scenario.config.steps;
     let mut world = scenario.world();
     let mut brain = scenario.brain();
-    let wants_record = args.csv.is_some() || args.json.is_some() || args.svg.is_some();
-    let mut record = wants_record.then(|| MotionRecord::new(&world, steps as usize + 1));
+    let mut record = MotionRecord::new(
+        &world,
+        if args.outputs.any() {
+            steps as usize + 1
+        } else {
+            0
+        },
+    );
     let started = Instant::now();
-    let summary = ares_sim::run(&mut world, &mut brain, steps, record.as_mut());
+    let summary = ares_sim::run(
+        &mut world,
+        &mut brain,
+        steps,
+        args.outputs.any().then_some(&mut record),
+    );
     let elapsed = started.elapsed().as_secs_f64();
-
-    let mut outputs: Vec<(&Path, String)> = Vec::new();
-    if let (Some(path), Some(rec)) = (&args.csv, &record) {
-        outputs.push((path, to_csv(rec)));
-    }
-    if let Some(path) = &args.json {
+    let outputs = args.outputs.render(&world, &record, || {
         let doc = RunJson {
             ares_version: env!("CARGO_PKG_VERSION"),
             scenario_file: args.scenario.display().to_string(),
             scenario: &scenario.config,
-            summary: summary_json(&world, &summary, record.as_ref()),
+            summary: summary_json(&world, &summary, Some(&record)),
         };
         let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
-        outputs.push((path, text + "\n"));
-    }
-    if let (Some(path), Some(rec)) = (&args.svg, &record) {
-        let options = SvgOptions {
-            sensor_rays: args.rays,
-            odometric_ghost: args.ghost,
-        };
-        outputs.push((path, to_svg(&world, rec, options)));
-    }
-    for (path, text) in &outputs {
-        if path == &Path::new("-") {
-            write_stdout(text)?;
-        } else {
-            write_atomic(path, text.as_bytes())
-                .with_context(|| format!("{}: cannot write the file", path.display()))?;
-        }
-    }
+        Ok(text + "\n")
+    })?;
+    write_outputs(&outputs)?;
     if outputs.is_empty() {
         write_stdout(&summary_text(
             &args.scenario,
@@ -108,29 +85,6 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         ))?;
     }
     Ok(())
-}
-
-/// Refuses an output path whose folder does not exist, before any work is done.
-pub fn check_output_path(path: &Path) -> Result<(), Failure> {
-    if path == Path::new("-") {
-        return Ok(());
-    }
-    if path.is_dir() {
-        return Err(Failure::bad_input(format!(
-            "{}: is a folder; give a file name for the output",
-            path.display()
-        )));
-    }
-    match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
-            Err(Failure::bad_input(format!(
-                "{}: the folder {} does not exist",
-                path.display(),
-                dir.display()
-            )))
-        }
-        _ => Ok(()),
-    }
 }
 
 fn summary_json<'a>(

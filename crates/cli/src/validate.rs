@@ -96,7 +96,7 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
             .unwrap_or(Path::new("."))
             .join("validation.json")
     });
-    crate::simulate::check_output_path(&out)?;
+    crate::trace::check_output_path(&out)?;
     let bar = progress(args.trials * grid.len() as u64, args.quiet);
     let clock = Instant::now();
     let v =
@@ -181,7 +181,7 @@ fn matrix(args: &ValidateArgs, pool: &rayon::ThreadPool) -> Result<(), Failure> 
             .unwrap_or(Path::new("."))
             .join("matrix.json")
     });
-    crate::simulate::check_output_path(&out)?;
+    crate::trace::check_output_path(&out)?;
     let n = runs.len() as u64;
     let bar = progress(args.trials * n * n, args.quiet);
     let m =

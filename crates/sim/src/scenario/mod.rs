@@ -136,15 +136,26 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(
                 key = inner;
             }
         }
-        let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
-        ScenarioError::Invalid {
-            file: file.to_path_buf(),
-            line,
-            column,
-            key,
-            message,
-        }
+        invalid(src, file, at, key, message)
     })
+}
+
+/// The error for `key` at byte offset `at` (if known) of the text `src` of `file`.
+fn invalid(
+    src: &str,
+    file: &Path,
+    at: Option<usize>,
+    key: String,
+    message: String,
+) -> ScenarioError {
+    let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
+    ScenarioError::Invalid {
+        file: file.to_path_buf(),
+        line,
+        column,
+        key,
+        message,
+    }
 }
 
 /// Turns a [`Problem`] found in the text `src` of `file` into an error that names the line of
@@ -154,14 +165,7 @@ pub fn locate_problem(src: &str, file: &Path, p: Problem) -> ScenarioError {
         (None, Some(fallback)) => (locate::offset_of(src, &fallback), fallback),
         (at, _) => (at, p.key),
     };
-    let (line, column) = at.map(|o| locate::line_column(src, o)).unzip();
-    ScenarioError::Invalid {
-        file: file.to_path_buf(),
-        line,
-        column,
-        key,
-        message: p.message,
-    }
+    invalid(src, file, at, key, p.message)
 }
 
 /// The text at `span` if it reads as a key (for errors such as a duplicate key, where the
