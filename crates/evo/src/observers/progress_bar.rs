@@ -69,6 +69,10 @@ impl Observer for ProgressBar {
 
     fn finish(&mut self, _state: &Population) -> Result<(), EvoError> {
         self.bar.finish();
+        if !self.bar.is_hidden() {
+            // The bar leaves the cursor on its line; what the command prints next starts anew.
+            eprintln!();
+        }
         Ok(())
     }
 }
