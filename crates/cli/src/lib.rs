@@ -30,7 +30,7 @@ use std::process::ExitCode;
 
 /// ares, the Autonomous Robot Evolution Simulator.
 #[derive(Debug, Parser)]
-#[command(name = "ares", version, about, long_about = None)]
+#[command(name = "ares", version, long_about = None)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
