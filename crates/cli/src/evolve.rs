@@ -73,8 +73,12 @@ pub struct RunRecord {
     pub evaluations: u64,
     /// Fitnesses that came out NaN or infinite (scored as the worst).
     pub non_finite_fitness: u64,
-    /// Best fitness found.
+    /// Best fitness of any evaluation (the GA's own record; often a lucky one).
     pub best_fitness: Option<f64>,
+    /// The champion (champion.json): its generation, individual, evaluation fitness and
+    /// selection-set fitness.
+    #[serde(default)]
+    pub champion: Option<ChampionSummary>,
     /// Wall time of the sessions (s).
     pub seconds: f64,
     /// Evaluations per second over the sessions.
@@ -85,6 +89,19 @@ pub struct RunRecord {
     pub robot_steps_per_second: f64,
     /// Each session: start time, threads, generations reached.
     pub sessions: Vec<Session>,
+}
+
+/// The champion as run.json records it.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct ChampionSummary {
+    /// Generation of its evaluation.
+    pub generation: u64,
+    /// Its index there.
+    pub individual: u64,
+    /// Its fitness in that evaluation.
+    pub fitness: f64,
+    /// Its fitness on the selection set, by which it was chosen.
+    pub selection_fitness: Option<f64>,
 }
 
 /// One invocation of `ares evolve` on a run.
@@ -157,6 +174,7 @@ fn start(args: &EvolveArgs, threads: usize, pool: &rayon::ThreadPool) -> Result<
         evaluations: 0,
         non_finite_fitness: 0,
         best_fitness: None,
+        champion: None,
         seconds: 0.0,
         evaluations_per_second: 0.0,
         robot_steps: 0,
@@ -252,6 +270,7 @@ fn genetic_algorithm(experiment: &Experiment) -> Result<GeneticAlgorithm, Failur
 /// how far it got, how long it took and which sessions it had.
 struct RunRecordWriter<'a> {
     path: PathBuf,
+    champion_path: PathBuf,
     record: &'a mut RunRecord,
     experiment: &'a Experiment,
     clock: Instant,
@@ -270,6 +289,15 @@ impl RunRecordWriter<'_> {
         r.evaluations = state.evaluations;
         r.non_finite_fitness = state.non_finite;
         r.best_fitness = state.best.as_ref().map(|b| b.fitness);
+        r.champion = std::fs::read_to_string(&self.champion_path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<ares_experiment::ChampionFile>(&t).ok())
+            .map(|c| ChampionSummary {
+                generation: c.generation,
+                individual: c.individual,
+                fitness: c.fitness,
+                selection_fitness: c.selection_fitness,
+            });
         r.seconds = self.seconds_before + self.clock.elapsed().as_secs_f64();
         r.robot_steps = self.robot_steps_before + self.experiment.robot_steps();
         r.evaluations_per_second = r.evaluations as f64 / r.seconds.max(1e-9);
@@ -333,6 +361,7 @@ fn evolve(
     let clock = Instant::now();
     let mut run_record = RunRecordWriter {
         path: dir.join(RUN_FILE),
+        champion_path: dir.join(CHAMPION_FILE),
         seconds_before: record.seconds,
         robot_steps_before: record.robot_steps,
         record,

@@ -89,6 +89,11 @@ pub fn parse_grid(text: &str, evolved: &NoiseConfig) -> Result<Vec<NoiseLevel>, 
     let levels = if text.contains('=') {
         text.split(';')
             .map(|level| {
+                if level.trim().is_empty() {
+                    return Err(ValidateError::BadNoise(format!(
+                        "{text:?} has an empty level: separate levels with ';', each a list of source=sigma"
+                    )));
+                }
                 let mut noise = scaled(evolved, 1.0);
                 for part in level.split(',').filter(|p| !p.trim().is_empty()) {
                     let (source, sigma) = part.split_once('=').ok_or_else(|| {
@@ -177,7 +182,18 @@ mod tests {
 
     #[test]
     fn bad_levels_are_refused() {
-        for bad in ["-1", "nan", "x", "ir=-0.1", "sonar=0.1", "", "ir=inf", "ir"] {
+        for bad in [
+            "-1",
+            "nan",
+            "x",
+            "ir=-0.1",
+            "sonar=0.1",
+            "",
+            "ir=inf",
+            "ir",
+            "ir=0.1;",
+            ";ir=0",
+        ] {
             assert!(parse_grid(bad, &evolved()).is_err(), "{bad}");
         }
     }
