@@ -166,7 +166,7 @@ fn champion_bytes(dir: &Path) -> Vec<u8> {
 }
 
 /// Every file of a folder (not recursive) with its bytes.
-fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+pub(super) fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("list {}: {e}", dir.display()))
         .map(|e| {

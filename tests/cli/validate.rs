@@ -8,6 +8,7 @@
 //! validations, and that bad champions, bad grids and bad arguments are refused as bad input
 //! (exit code 2) without writing any file.
 
+use super::evolve::snapshot;
 use super::{
     Csv, TempDir, ares, ares_ok, assert_bad_input_run, assert_balanced_tags, read, stderr, stdout,
 };
@@ -114,18 +115,6 @@ fn names(dir: &Path) -> BTreeSet<String> {
                 .file_name()
                 .to_string_lossy()
                 .into_owned()
-        })
-        .collect()
-}
-
-/// Every file of a folder (not recursive) with its bytes.
-fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("list {}: {e}", dir.display()))
-        .map(|e| {
-            let e = e.expect("a folder entry");
-            let bytes = std::fs::read(e.path()).expect("read a file of the folder");
-            (e.file_name().to_string_lossy().into_owned(), bytes)
         })
         .collect()
 }
