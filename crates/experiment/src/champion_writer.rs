@@ -88,8 +88,8 @@ impl<'a> ChampionWriter<'a> {
         })
     }
 
-    /// The candidate of this generation: (individual, selection score, file), if it beats
-    /// the champion so far.
+    /// This generation's champion file, if its candidate beats the champion so far (on the
+    /// selection set, or as the best evaluation ever without one).
     fn candidate(&self, state: &Population) -> Option<ChampionFile> {
         let selection = self.experiment.config().task.selection_trials > 0;
         if !selection {

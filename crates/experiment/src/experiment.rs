@@ -407,10 +407,8 @@ impl Experiment {
         }
         let full = self.config.simulation.steps;
         let mut collided = false;
-        let mut steps = 0;
         for _ in 0..full {
             let outcome = world.step(brain);
-            steps += 1;
             collided |= outcome.collided;
             scorer.observe(world);
             if let Some(r) = record.as_deref_mut() {
@@ -420,8 +418,8 @@ impl Experiment {
                 break;
             }
         }
-        self.robot_steps.fetch_add(steps, Ordering::Relaxed);
-        scorer.finish(full, steps, collided)
+        self.robot_steps.fetch_add(world.steps(), Ordering::Relaxed);
+        scorer.finish(full, world.steps(), collided)
     }
 
     /// A new world for recording a trial (its columns match [`Experiment::run_trial`]'s rows).
