@@ -44,6 +44,12 @@ pub enum Purpose {
     Breeding = 9,
     /// Initial population.
     Initialisation = 10,
+    /// Samples of a search distribution (CMA-ES, OpenAI-ES).
+    Sampling = 11,
+    /// A restart of a search (IPOP-CMA-ES's new start point).
+    Restart = 12,
+    /// Validation trials (fresh start poses and noise draws that evolution never uses).
+    Validation = 13,
 }
 
 /// The coordinates of one unit of work: a master seed and where in a run the work sits.
