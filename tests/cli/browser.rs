@@ -44,7 +44,7 @@ fn experiment(output: &Path) -> String {
     format!(
         "name = \"browser\"\nseed = 7\noutput = '{}'\n\n[simulation]\nsteps = {STEPS}\n\
          stop_on_collision = false\n\n[brain]\nhidden = [2]\n\n[task]\ntrials = 1\n\n\
-         [ga]\npopulation = 8\ngenerations = 2\n",
+         [optimizer]\nkind = \"ga\"\npopulation = 8\ngenerations = 2\n",
         output.display()
     )
 }

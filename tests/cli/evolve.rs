@@ -41,8 +41,9 @@ fn experiment(output: &Path, edits: &[(&str, &str, &str)]) -> String {
         ("brain".into(), vec![("hidden".into(), "[2]".into())]),
         ("task".into(), vec![("trials".into(), TRIALS.to_string())]),
         (
-            "ga".into(),
+            "optimizer".into(),
             vec![
+                ("kind".into(), "\"ga\"".into()),
                 ("population".into(), POPULATION.to_string()),
                 ("generations".into(), GENERATIONS.to_string()),
             ],
@@ -153,12 +154,13 @@ fn curve(dir: &Path) -> Value {
     without_seconds(&json(&dir.join("fitness.json")))
 }
 
-/// The population of a run folder's checkpoint, without the timings of its history.
+/// The state of a run folder's checkpoint (the optimiser's and the executor's), without the
+/// timings of its history.
 fn checkpoint_population(dir: &Path) -> Value {
-    let mut population = json(&dir.join("checkpoint.json"))["population"].clone();
-    let history = without_seconds(&population["history"]);
-    population["history"] = history;
-    population
+    let mut state = json(&dir.join("checkpoint.json"))["state"].clone();
+    let history = without_seconds(&state["progress"]["history"]);
+    state["progress"]["history"] = history;
+    state
 }
 
 fn champion_bytes(dir: &Path) -> Vec<u8> {
@@ -262,8 +264,8 @@ fn evolve_resumed_run_equals_the_uninterrupted_one() {
     evolve_new(&file, &b, &["--generations", "3"]);
     assert_eq!(curve(&b).as_array().unwrap().len(), 3);
     assert_eq!(
-        json(&b.join("checkpoint.json"))["population"]["generation"],
-        2
+        json(&b.join("checkpoint.json"))["state"]["progress"]["generation"],
+        3
     );
     evolve_resume(&b, &["--generations", "6"]);
 
@@ -283,8 +285,8 @@ fn evolve_resumed_run_equals_the_uninterrupted_one() {
         json(&a.join("checkpoint.json")),
         json(&b.join("checkpoint.json")),
     );
-    assert_eq!(ca["params"], cb["params"]);
-    assert_eq!(ca["params"]["generations"], 6);
+    assert_eq!(ca["kind"], cb["kind"]);
+    assert_eq!(ca["state"]["progress"]["generation"], 6);
     assert_eq!(ca["fingerprint"], cb["fingerprint"]);
 
     let (run_a, run_b) = (json(&a.join("run.json")), json(&b.join("run.json")));
@@ -299,7 +301,7 @@ fn evolve_resumed_run_equals_the_uninterrupted_one() {
     }
     assert_eq!(run_b["generations"], 6);
     assert_eq!(run_b["evaluations"], 6 * POPULATION);
-    assert_eq!(run_b["experiment"]["ga"]["generations"], 6);
+    assert_eq!(run_b["experiment"]["optimizer"]["generations"], 6);
     let sessions: Vec<u64> = run_b["sessions"]
         .as_array()
         .expect("run.json sessions is an array")
@@ -339,8 +341,8 @@ const FROZEN: &[(&str, &str, &str)] = &[
     ("task.start", "x", "[-0.2, -0.2]"),
     ("task.start", "y", "[0.0, 0.0]"),
     ("task.start", "heading", "[0.0, 0.0]"),
-    ("ga", "crossover_probability", "0.0"),
-    ("ga", "mutation_probability", "0.0"),
+    ("optimizer", "crossover_probability", "0.0"),
+    ("optimizer", "mutation_probability", "0.0"),
 ];
 
 #[test]
@@ -356,7 +358,7 @@ fn evolve_resumed_run_equals_the_uninterrupted_one_when_the_champion_is_unchange
     assert_eq!(champion["generation"], 0, "the champion is of generation 0");
     let resumed = json(&b.join("champion.json"));
     assert_eq!(
-        resumed["experiment"]["ga"]["generations"], 6,
+        resumed["experiment"]["optimizer"]["generations"], 6,
         "the resumed champion embeds the run's generation count"
     );
     assert!(
@@ -386,7 +388,7 @@ fn evolve_killed_run_resumes_to_the_uninterrupted_result() {
             &dir.join("results"),
             &[
                 ("simulation", "steps", "300"),
-                ("ga", "generations", &total),
+                ("optimizer", "generations", &total),
             ],
         ),
     );
@@ -438,9 +440,9 @@ fn evolve_killed_run_resumes_to_the_uninterrupted_result() {
 
     // The folder is that of an interrupted run.
     let done = u64_of(
-        &json(&killed.join("checkpoint.json"))["population"]["generation"],
+        &json(&killed.join("checkpoint.json"))["state"]["progress"]["generation"],
         "checkpoint generation",
-    ) + 1;
+    );
     assert!(
         (1..TOTAL).contains(&done),
         "{done} generations checkpointed"
@@ -513,10 +515,13 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
     assert_eq!(e["seed"], 7);
     assert_eq!(e["simulation"]["steps"], STEPS);
     assert_eq!(e["simulation"]["dt"], 0.01, "default dt filled in");
-    assert_eq!(e["ga"]["population"], POPULATION);
-    assert_eq!(e["ga"]["generations"], GENERATIONS);
-    assert_eq!(e["ga"]["elites"], 1, "default elites filled in");
-    assert_eq!(e["ga"]["tournament_size"], 2, "default tournament_size");
+    assert_eq!(e["optimizer"]["population"], POPULATION);
+    assert_eq!(e["optimizer"]["generations"], GENERATIONS);
+    assert_eq!(e["optimizer"]["elites"], 1, "default elites filled in");
+    assert_eq!(
+        e["optimizer"]["tournament_size"], 2,
+        "default tournament_size"
+    );
     assert_eq!(e["task"]["kind"], "obstacle-avoidance");
     assert_eq!(e["task"]["trials"], TRIALS);
     let sensors = e["robot"]["ir_sensors"]
@@ -553,11 +558,12 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
     assert_eq!(record["non_finite_fitness"], 0);
     let robot_steps = u64_of(&record["robot_steps"], "robot_steps");
     // Each evaluation runs its trials (from 1 to STEPS steps each); once per generation at
-    // most, the champion is re-evaluated, and the generation's best tried on the selection
-    // set (if the experiment has one).
+    // most, the champion is re-evaluated, and the generation's best few tried on the
+    // selection set (if the experiment has one).
     let selection_trials = e["task"]["selection_trials"].as_u64().unwrap_or(0);
-    let most =
-        (evaluations + GENERATIONS) * TRIALS * STEPS + GENERATIONS * selection_trials * STEPS;
+    let candidates = e["task"]["selection_candidates"].as_u64().unwrap();
+    let most = (evaluations + GENERATIONS) * TRIALS * STEPS
+        + GENERATIONS * candidates * selection_trials * STEPS;
     assert!(
         robot_steps >= evaluations * TRIALS && robot_steps <= most,
         "robot_steps {robot_steps}, at most {most}"
@@ -630,13 +636,14 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
         );
         assert_eq!(generation, best_generation);
     } else {
-        // A selection set: the champion is the best of its generation, chosen by its
-        // fitness on the selection set.
+        // A selection set: the champion is one of the best few of its generation (by
+        // evaluation), chosen by its fitness on the selection set.
         assert!(generation < GENERATIONS, "{generation}");
-        assert_eq!(
-            fitness,
-            f64_of(&entries[generation as usize]["best"], "best"),
-            "the champion is the best of its generation"
+        let entry = &entries[generation as usize];
+        assert!(
+            fitness <= f64_of(&entry["best"], "best")
+                && fitness >= f64_of(&entry["median"], "median"),
+            "the champion is among the best of its generation"
         );
         f64_of(&champion["selection_fitness"], "champion selection_fitness");
     }
@@ -689,19 +696,25 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
 
     // checkpoint.json
     let checkpoint = json(&run.join("checkpoint.json"));
-    assert_eq!(checkpoint["format"], "ares-checkpoint-1");
+    assert_eq!(checkpoint["format"], "ares-checkpoint-2");
     assert_eq!(checkpoint["fingerprint"], record["fingerprint"]);
-    assert_eq!(checkpoint["seed"], 7);
-    assert_eq!(checkpoint["params"], e["ga"]);
-    let population = &checkpoint["population"];
-    assert_eq!(population["generation"], GENERATIONS - 1);
-    assert_eq!(population["history"], curve);
-    assert_eq!(population["best"]["fitness"], best_ever);
+    assert_eq!(
+        (&checkpoint["seed"], &checkpoint["kind"]),
+        (&7.into(), &"ga".into())
+    );
+    let progress = &checkpoint["state"]["progress"];
+    assert_eq!(progress["generation"], GENERATIONS);
+    assert_eq!(progress["history"], curve);
+    assert_eq!(progress["best"]["fitness"], best_ever);
+    assert_eq!(progress["champion"]["genome"], champion["genome"]);
     if champion["selection_fitness"].is_null() {
-        assert_eq!(population["best"]["genome"], champion["genome"]);
+        assert_eq!(progress["best"]["genome"], champion["genome"]);
     }
     assert_eq!(
-        population["genomes"].as_array().unwrap().len() as u64,
+        checkpoint["state"]["optimizer"]["ga"]["genomes"]
+            .as_array()
+            .unwrap()
+            .len() as u64,
         POPULATION
     );
     assert!(!dir.join("results").exists(), "no default run folder");
@@ -824,13 +837,13 @@ fn assert_bad_key(edits: &[(&str, &str, &str)], written: &str, key: &str, expect
     assert!(line.starts_with(&at), "expected {at:?} in: {line}");
 }
 
-/// As [`assert_bad_key`], for the bad `[ga]` parameter `key = value`: the error names the
-/// key `ga.<key>` at its line, the value and what is `allowed`.
+/// As [`assert_bad_key`], for the bad `[optimizer]` parameter `key = value`: the error names the
+/// key `optimizer.<key>` at its line, the value and what is `allowed`.
 fn assert_bad_ga(edits: &[(&str, &str, &str)], key: &str, value: &str, allowed: &str) {
     assert_bad_key(
         edits,
         &format!("{key} = {value}"),
-        &format!("ga.{key}"),
+        &format!("optimizer.{key}"),
         &[value, allowed],
     );
 }
@@ -838,7 +851,7 @@ fn assert_bad_ga(edits: &[(&str, &str, &str)], key: &str, value: &str, allowed: 
 #[test]
 fn evolve_bad_population_of_one() {
     assert_bad_ga(
-        &[("ga", "population", "1")],
+        &[("optimizer", "population", "1")],
         "population",
         "1",
         "at least 2",
@@ -848,7 +861,7 @@ fn evolve_bad_population_of_one() {
 #[test]
 fn evolve_bad_tournament_larger_than_population() {
     assert_bad_ga(
-        &[("ga", "tournament_size", "9")],
+        &[("optimizer", "tournament_size", "9")],
         "tournament_size",
         "9",
         "population size (8)",
@@ -858,7 +871,7 @@ fn evolve_bad_tournament_larger_than_population() {
 #[test]
 fn evolve_bad_crossover_probability() {
     assert_bad_ga(
-        &[("ga", "crossover_probability", "1.5")],
+        &[("optimizer", "crossover_probability", "1.5")],
         "crossover_probability",
         "1.5",
         "from 0 to 1",
@@ -868,7 +881,7 @@ fn evolve_bad_crossover_probability() {
 #[test]
 fn evolve_bad_mutation_probability() {
     assert_bad_ga(
-        &[("ga", "mutation_probability", "-0.1")],
+        &[("optimizer", "mutation_probability", "-0.1")],
         "mutation_probability",
         "-0.1",
         "from 0 to 1",
@@ -878,7 +891,7 @@ fn evolve_bad_mutation_probability() {
 #[test]
 fn evolve_bad_elites_equal_to_population() {
     assert_bad_ga(
-        &[("ga", "elites", "8")],
+        &[("optimizer", "elites", "8")],
         "elites",
         "8",
         "below the population size (8)",
@@ -908,9 +921,9 @@ fn evolve_bad_unknown_task_kind() {
 #[test]
 fn evolve_bad_unknown_ga_key() {
     assert_bad_key(
-        &[("ga", "populaton", "8")],
+        &[("optimizer", "populaton", "8")],
         "populaton = 8",
-        "ga.populaton",
+        "optimizer.populaton",
         &["unknown", "population"],
     );
 }
@@ -1067,10 +1080,10 @@ fn evolve_resume_of_a_finished_run_continues_it() {
     let record = json(&run.join("run.json"));
     assert_eq!(record["generations"], 6);
     assert_eq!(record["evaluations"], 6 * POPULATION);
-    assert_eq!(record["experiment"]["ga"]["generations"], 6);
+    assert_eq!(record["experiment"]["optimizer"]["generations"], 6);
     assert_eq!(record["sessions"].as_array().unwrap().len(), 2);
     assert_eq!(
-        json(&run.join("checkpoint.json"))["population"]["generation"],
-        5
+        json(&run.join("checkpoint.json"))["state"]["progress"]["generation"],
+        6
     );
 }

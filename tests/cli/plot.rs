@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 fn tiny(output: &Path, name: &str, ir_noise: f64) -> String {
     format!(
         "name = \"{name}\"\nseed = 3\noutput = '{}'\n[simulation]\nsteps = 100\n[noise]\nir = {ir_noise}\n\
-         [brain]\nhidden = [2]\n[task]\ntrials = 2\nselection_trials = 2\n[ga]\npopulation = 6\ngenerations = 5\n",
+         [brain]\nhidden = [2]\n[task]\ntrials = 2\nselection_trials = 2\n[optimizer]\nkind = \"ga\"\npopulation = 6\ngenerations = 5\n",
         output.display()
     )
 }

@@ -74,7 +74,7 @@ fn experiment(output: &Path, brain: &str, task: &str, noise: &str) -> String {
          [brain]\n{brain}\n\n\
          [task]\ntrials = {TRIALS}\n{task}\n\n\
          [noise]\n{noise}\n\n\
-         [ga]\npopulation = {POPULATION}\ngenerations = {GENERATIONS}\n",
+         [optimizer]\nkind = \"ga\"\npopulation = {POPULATION}\ngenerations = {GENERATIONS}\n",
         output.display()
     )
 }
@@ -953,7 +953,7 @@ fn validate_and_replay_refuse_bad_champions() {
 
     // Its embedded experiment does not check.
     let mut broken = champion.clone();
-    broken["experiment"]["ga"]["population"] = 1.into();
+    broken["experiment"]["optimizer"]["population"] = 1.into();
     let broken = dir.write(
         "broken.json",
         &serde_json::to_string_pretty(&broken).unwrap(),
@@ -962,7 +962,7 @@ fn validate_and_replay_refuse_bad_champions() {
     let expected = [
         shown.as_str(),
         "embedded experiment does not check",
-        "ga.population",
+        "optimizer.population",
         "at least 2",
     ];
     assert_validate_refused(&dir, &broken, &[], &expected);

@@ -3,9 +3,13 @@
 use crate::Failure;
 use crate::clock::now_utc;
 use crate::output::write_stdout;
+use crate::progress_bar::ProgressBar;
 use anyhow::Context;
-use ares_evo::observers::{CheckpointWriter, FitnessCurveWriter, ProgressBar};
-use ares_evo::{Checkpoint, GeneticAlgorithm, Observer, Population};
+use ares_evo::Optimizer;
+use ares_evo::{
+    AnyOptimizer, AnyState, Checkpoint, Executor, FitnessCurveWriter, GenerationReport, Observer,
+    ParallelEvaluator, Progress, RunState,
+};
 use ares_experiment::{ChampionWriter, Experiment, ExperimentConfig};
 use ares_sim::export::write_atomic;
 use ares_sim::scenario::{locate_problem, parse_toml};
@@ -73,6 +77,9 @@ pub struct RunRecord {
     pub evaluations: u64,
     /// Fitnesses that came out NaN or infinite (scored as the worst).
     pub non_finite_fitness: u64,
+    /// The optimiser's kind.
+    #[serde(default)]
+    pub optimizer: String,
     /// Best fitness of any evaluation (the GA's own record; often a lucky one).
     pub best_fitness: Option<f64>,
     /// The champion (champion.json): its generation, individual, evaluation fitness and
@@ -134,17 +141,14 @@ pub fn run(args: &EvolveArgs) -> Result<(), Failure> {
             "--generations 0: give at least 1 generation",
         ));
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting the evaluation threads")?;
+    let evaluator = ParallelEvaluator::new(threads).context("starting the evaluation threads")?;
     match &args.resume {
-        Some(dir) => resume(dir, args, threads, &pool),
-        None => start(args, threads, &pool),
+        Some(dir) => resume(dir, args, threads, &evaluator),
+        None => start(args, threads, &evaluator),
     }
 }
 
-fn start(args: &EvolveArgs, threads: usize, pool: &rayon::ThreadPool) -> Result<(), Failure> {
+fn start(args: &EvolveArgs, threads: usize, evaluator: &ParallelEvaluator) -> Result<(), Failure> {
     let file = args.experiment.as_deref().unwrap_or(Path::new(""));
     let src = std::fs::read_to_string(file).map_err(|e| {
         Failure::bad_input(format!("{}: cannot read the file: {e}", file.display()))
@@ -154,7 +158,7 @@ fn start(args: &EvolveArgs, threads: usize, pool: &rayon::ThreadPool) -> Result<
         config.seed = seed;
     }
     if let Some(g) = args.generations {
-        config.ga.generations = g;
+        config.optimizer.set_generations(g);
     }
     let experiment = Experiment::from_config(config)
         .map_err(|p| Failure::bad_input(locate_problem(&src, file, p)))?;
@@ -173,6 +177,7 @@ fn start(args: &EvolveArgs, threads: usize, pool: &rayon::ThreadPool) -> Result<
         generations: 0,
         evaluations: 0,
         non_finite_fitness: 0,
+        optimizer: experiment.config().optimizer.kind().into(),
         best_fitness: None,
         champion: None,
         seconds: 0.0,
@@ -182,17 +187,17 @@ fn start(args: &EvolveArgs, threads: usize, pool: &rayon::ThreadPool) -> Result<
         sessions: Vec::new(),
     };
     write_json(&dir.join(RUN_FILE), &record)?;
-    let ga = genetic_algorithm(&experiment)?;
-    let population = ga.initial_population();
+    let optimizer = optimizer(&experiment)?;
+    let state = RunState::new(optimizer.init());
     evolve(
         &experiment,
-        &ga,
-        population,
+        &optimizer,
+        state,
         &dir,
         &mut record,
         started,
         threads,
-        pool,
+        evaluator,
         args.quiet,
     )
 }
@@ -201,7 +206,7 @@ fn resume(
     dir: &Path,
     args: &EvolveArgs,
     threads: usize,
-    pool: &rayon::ThreadPool,
+    evaluator: &ParallelEvaluator,
 ) -> Result<(), Failure> {
     let run_path = dir.join(RUN_FILE);
     let text = std::fs::read_to_string(&run_path).map_err(|e| {
@@ -218,7 +223,7 @@ fn resume(
     })?;
     let mut config = record.experiment.clone();
     if let Some(g) = args.generations {
-        config.ga.generations = g;
+        config.optimizer.set_generations(g);
     }
     let experiment = Experiment::from_config(config).map_err(|p| {
         Failure::bad_input(format!(
@@ -234,11 +239,17 @@ fn resume(
             run_path.display()
         )));
     }
+    let optimizer = optimizer(&experiment)?;
     let checkpoint_path = dir.join(CHECKPOINT_FILE);
-    let checkpoint =
-        Checkpoint::load(&checkpoint_path, &record.fingerprint).map_err(Failure::bad_input)?;
-    let done = checkpoint.population.generation + 1;
-    let total = experiment.config().ga.generations;
+    let checkpoint: Checkpoint<AnyState> = Checkpoint::load(
+        &checkpoint_path,
+        &record.fingerprint,
+        &optimizer,
+        experiment.config().seed,
+    )
+    .map_err(Failure::bad_input)?;
+    let done = checkpoint.state.progress.generation;
+    let total = experiment.config().optimizer.budget().generations;
     if total < done {
         return Err(Failure::bad_input(format!(
             "--generations {total}: the run has already completed {done} generations; give a larger total"
@@ -246,31 +257,28 @@ fn resume(
     }
     record.experiment = experiment.config().clone();
     record.threads = threads;
-    let ga = genetic_algorithm(&experiment)?;
     evolve(
         &experiment,
-        &ga,
-        checkpoint.population,
+        &optimizer,
+        checkpoint.state,
         dir,
         &mut record,
         now_utc(),
         threads,
-        pool,
+        evaluator,
         args.quiet,
     )
 }
 
-fn genetic_algorithm(experiment: &Experiment) -> Result<GeneticAlgorithm, Failure> {
+fn optimizer(experiment: &Experiment) -> Result<AnyOptimizer, Failure> {
     let c = experiment.config();
-    GeneticAlgorithm::new(c.ga.clone(), experiment.spec().bounds(), c.seed)
-        .map_err(Failure::bad_input)
+    AnyOptimizer::new(&c.optimizer, experiment.spec().bounds(), c.seed).map_err(Failure::bad_input)
 }
 
 /// Keeps `run.json` current after every generation, so that a run killed mid-way still says
 /// how far it got, how long it took and which sessions it had.
 struct RunRecordWriter<'a> {
     path: PathBuf,
-    champion_path: PathBuf,
     record: &'a mut RunRecord,
     experiment: &'a Experiment,
     clock: Instant,
@@ -279,25 +287,18 @@ struct RunRecordWriter<'a> {
 }
 
 impl RunRecordWriter<'_> {
-    fn update(&mut self, state: &Population) {
+    fn update(&mut self, p: &Progress) {
         let r = &mut *self.record;
-        r.generations = if state.is_evaluated() {
-            state.generation + 1
-        } else {
-            state.generation
-        };
-        r.evaluations = state.evaluations;
-        r.non_finite_fitness = state.non_finite;
-        r.best_fitness = state.best.as_ref().map(|b| b.fitness);
-        r.champion = std::fs::read_to_string(&self.champion_path)
-            .ok()
-            .and_then(|t| serde_json::from_str::<ares_experiment::ChampionFile>(&t).ok())
-            .map(|c| ChampionSummary {
-                generation: c.generation,
-                individual: c.individual,
-                fitness: c.fitness,
-                selection_fitness: c.selection_fitness,
-            });
+        r.generations = p.generation;
+        r.evaluations = p.evaluations;
+        r.non_finite_fitness = p.non_finite;
+        r.best_fitness = p.best.as_ref().map(|b| b.fitness);
+        r.champion = p.champion.as_ref().map(|c| ChampionSummary {
+            generation: c.generation,
+            individual: c.individual,
+            fitness: c.fitness,
+            selection_fitness: c.selection_fitness,
+        });
         r.seconds = self.seconds_before + self.clock.elapsed().as_secs_f64();
         r.robot_steps = self.robot_steps_before + self.experiment.robot_steps();
         r.evaluations_per_second = r.evaluations as f64 / r.seconds.max(1e-9);
@@ -311,17 +312,17 @@ impl RunRecordWriter<'_> {
 }
 
 impl Observer for RunRecordWriter<'_> {
-    fn observe(
+    fn generation(
         &mut self,
-        state: &Population,
-        _stats: &ares_evo::GenerationStats,
+        progress: &Progress,
+        _report: &GenerationReport<'_>,
     ) -> Result<(), ares_evo::EvoError> {
-        self.update(state);
+        self.update(progress);
         self.write()
     }
 
-    fn finish(&mut self, state: &Population) -> Result<(), ares_evo::EvoError> {
-        self.update(state);
+    fn finish(&mut self, progress: &Progress) -> Result<(), ares_evo::EvoError> {
+        self.update(progress);
         self.record.finished = Some(now_utc());
         self.write()
     }
@@ -330,66 +331,58 @@ impl Observer for RunRecordWriter<'_> {
 #[allow(clippy::too_many_arguments)]
 fn evolve(
     experiment: &Experiment,
-    ga: &GeneticAlgorithm,
-    population: Population,
+    optimizer: &AnyOptimizer,
+    state: RunState<AnyState>,
     dir: &Path,
     record: &mut RunRecord,
     session_start: String,
     threads: usize,
-    pool: &rayon::ThreadPool,
+    evaluator: &ParallelEvaluator,
     quiet: bool,
 ) -> Result<(), Failure> {
-    let total = experiment.config().ga.generations;
-    let done_before = if population.is_evaluated() {
-        population.generation + 1
-    } else {
-        population.generation
-    };
-    let evaluations_before = population.evaluations;
+    let budget = experiment.config().optimizer.budget();
+    let done_before = state.progress.generation;
+    let evaluations_before = state.progress.evaluations;
     record.finished = None;
     record.sessions.push(Session {
         started: session_start,
         threads,
-        until_generation: total,
+        until_generation: budget.generations,
     });
     write_json(&dir.join(RUN_FILE), record)?;
-    let mut progress = ProgressBar::new(total, population.generation, quiet);
+    let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE));
-    let mut checkpoints =
-        CheckpointWriter::new(dir.join(CHECKPOINT_FILE), record.fingerprint.clone(), 1);
-    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment).with_pool(pool);
+    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment);
     let clock = Instant::now();
     let mut run_record = RunRecordWriter {
         path: dir.join(RUN_FILE),
-        champion_path: dir.join(CHAMPION_FILE),
         seconds_before: record.seconds,
         robot_steps_before: record.robot_steps,
         record,
         experiment,
         clock,
     };
+    let seed = experiment.config().seed;
+    let executor = Executor::new(optimizer, experiment, evaluator, seed)
+        .champion_policy(experiment.champion_policy())
+        .checkpoint_to(
+            dir.join(CHECKPOINT_FILE),
+            run_record.record.fingerprint.clone(),
+            1,
+        );
     let result = {
-        let mut observers: [&mut dyn Observer; 5] = [
-            &mut progress,
-            &mut curve,
-            &mut champion,
-            &mut checkpoints,
-            &mut run_record,
-        ];
-        ga.run(experiment, population, total, pool, &mut observers)
+        let mut observers: [&mut dyn Observer; 4] =
+            [&mut progress, &mut curve, &mut champion, &mut run_record];
+        executor.run(state, budget, &mut observers)
     };
     let state = result.map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
     let seconds = clock.elapsed().as_secs_f64();
-    let generations = run_record.record.generations;
-    let new_evaluations = state.evaluations - evaluations_before;
-    let champion: Option<ares_experiment::ChampionFile> =
-        std::fs::read_to_string(dir.join(CHAMPION_FILE))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok());
-    let best = champion.as_ref();
+    let generations = state.progress.generation;
+    let new_evaluations = state.progress.evaluations - evaluations_before;
+    let best = state.progress.champion.as_ref();
     let pictures = crate::plot::write_run_pictures(dir)?;
     write_stdout(&format!(
-        "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads)\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\npictures    {}\n",
+        "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads, {})\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\npictures    {}\n",
         dir.display(),
         generations,
         generations.saturating_sub(done_before),
@@ -398,6 +391,7 @@ fn evolve(
         new_evaluations as f64 / seconds.max(1e-9),
         experiment.robot_steps() as f64 / seconds.max(1e-9),
         threads,
+        optimizer.kind(),
         best.map_or(f64::NAN, |b| b.fitness),
         best.map_or(0, |b| b.generation),
         best.map_or(0, |b| b.individual),

@@ -17,6 +17,7 @@ mod evolve;
 mod failure;
 mod output;
 mod plot;
+mod progress_bar;
 mod replay;
 mod simulate;
 mod trace;

@@ -32,6 +32,10 @@ pub struct ValidateArgs {
     /// the run folder (matrix.json beside the first run folder with --matrix).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Draw the fresh trials (start poses and noise) from this seed instead of the champion's
+    /// own, so that champions of different runs meet the very same trials.
+    #[arg(long, value_name = "K")]
+    trials_seed: Option<u64>,
     /// Threads (default: all cores). Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -69,12 +73,9 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting the threads")?;
+    let evaluator = ares_evo::ParallelEvaluator::new(threads).context("starting the threads")?;
     if args.matrix {
-        return matrix(args, &pool);
+        return matrix(args, &evaluator);
     }
     if args.targets.len() != 1 {
         return Err(Failure::bad_input(format!(
@@ -99,8 +100,15 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     crate::trace::check_output_path(&out)?;
     let bar = progress(args.trials * grid.len() as u64, args.quiet);
     let clock = Instant::now();
-    let v =
-        validate(&loaded, &grid, args.trials, &pool, &|| bar.inc(1)).map_err(Failure::bad_input)?;
+    let v = validate(
+        &loaded,
+        &grid,
+        args.trials,
+        args.trials_seed,
+        &evaluator,
+        &|| bar.inc(1),
+    )
+    .map_err(Failure::bad_input)?;
     bar.finish_and_clear();
     let seconds = clock.elapsed().as_secs_f64();
     let text = serde_json::to_string_pretty(&v).context("encoding the validation")?;
@@ -151,7 +159,7 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     write_stdout(&table)
 }
 
-fn matrix(args: &ValidateArgs, pool: &rayon::ThreadPool) -> Result<(), Failure> {
+fn matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(), Failure> {
     if args.noise.is_some() {
         return Err(Failure::bad_input(
             "--noise does not apply to --matrix: its levels are the runs' own evolved noise",
@@ -184,8 +192,10 @@ fn matrix(args: &ValidateArgs, pool: &rayon::ThreadPool) -> Result<(), Failure> 
     crate::trace::check_output_path(&out)?;
     let n = runs.len() as u64;
     let bar = progress(args.trials * n * n, args.quiet);
-    let m =
-        reality_gap_matrix(&runs, args.trials, pool, &|| bar.inc(1)).map_err(Failure::bad_input)?;
+    let m = reality_gap_matrix(&runs, args.trials, args.trials_seed, evaluator, &|| {
+        bar.inc(1)
+    })
+    .map_err(Failure::bad_input)?;
     bar.finish_and_clear();
     let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
     write(&out, &(text + "\n"))?;

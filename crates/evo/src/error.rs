@@ -9,10 +9,10 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum EvoError {
-    /// A GA parameter is outside its allowed range.
+    /// An optimiser parameter is outside its allowed range.
     #[error("{key} = {value}: {allowed}")]
     InvalidParameter {
-        /// The key as written in an experiment file, e.g. `ga.population`.
+        /// The key as written in an experiment file, e.g. `optimizer.population`.
         key: &'static str,
         /// The offending value, as text.
         value: String,
@@ -22,10 +22,10 @@ pub enum EvoError {
     /// The gene bounds are unusable.
     #[error("{0}")]
     InvalidBounds(String),
-    /// A population handed to [`GeneticAlgorithm::run`](crate::GeneticAlgorithm::run) does not
-    /// fit the algorithm (wrong size, wrong genome length, fitness of the wrong length).
-    #[error("population does not fit this genetic algorithm: {0}")]
-    InvalidPopulation(String),
+    /// A state handed to the [`Executor`](crate::Executor) does not fit its optimiser (wrong
+    /// population size, genome length, genes outside the bounds, ...).
+    #[error("the state does not fit this optimizer: {0}")]
+    InvalidState(String),
     /// Reading or writing a file failed; the message names the file and says what happened,
     /// e.g. `results/run/checkpoint.json: No such file or directory (os error 2)`. Observers
     /// outside this crate that write files of their own report their failures here too.

@@ -14,9 +14,33 @@ pub struct EvalContext {
     pub generation: u64,
     /// The individual's index in its generation.
     pub individual: u64,
+    /// Which trials the evaluation is for.
+    pub purpose: EvalPurpose,
+}
+
+/// Which trials an evaluation runs: the generation's own, or the fixed selection set on which
+/// champion candidates are re-tested.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EvalPurpose {
+    /// The generation's evaluation (its trials change from generation to generation).
+    #[default]
+    Evaluation,
+    /// A re-test on the fixed selection trials (the same for every candidate of the run).
+    Selection,
 }
 
 impl EvalContext {
+    /// The context of individual `individual` of generation `generation`'s evaluation.
+    pub fn evaluation(seed: u64, generation: u64, individual: u64) -> Self {
+        Self {
+            seed,
+            generation,
+            individual,
+            purpose: EvalPurpose::Evaluation,
+        }
+    }
+
     /// The [`RngKey`] of trial `trial` of this evaluation: take streams from it with
     /// [`RngKey::stream`].
     pub fn rng_key(&self, trial: u64) -> RngKey {
@@ -34,7 +58,7 @@ impl EvalContext {
 /// It is called from several threads at once (hence `Sync`), so any randomness it needs must
 /// come from streams derived from the [`EvalContext`], never from shared state. A NaN or
 /// infinite result is not an error: the individual is scored as the worst, `f64::MIN`, and
-/// counted in [`Population::non_finite`](crate::Population::non_finite).
+/// counted in [`Population::non_finite`](crate::Progress::non_finite).
 ///
 /// Closures `Fn(&[f64], &EvalContext) -> f64 + Sync` are fitness functions.
 pub trait FitnessFunction: Sync {

@@ -1,65 +1,66 @@
-//! # ares-evo: the genetic algorithm of ares
+//! # ares-evo: optimisers, an executor and parallel, reproducible evaluation
 //!
-//! A generational genetic algorithm over real-valued genomes with per-gene bounds, maximising a
-//! [`FitnessFunction`]. It knows nothing about robots: the experiment crate supplies a fitness
-//! function that builds worlds and scores trajectories.
+//! Search algorithms over real-valued genomes with per-gene bounds, maximising a
+//! [`FitnessFunction`]. The crate knows nothing about robots: the experiment crate supplies a
+//! fitness function that builds worlds and scores trajectories.
 //!
-//! The shape follows argmin: a small trait at the extension point ([`FitnessFunction`]), an
-//! owned state passed through the iterations ([`Population`]), observers for everything that
-//! watches a run ([`Observer`]: [`ProgressBar`], [`FitnessCurveWriter`], [`CheckpointWriter`]),
-//! and parallel evaluation confined to one place (rayon, inside [`GeneticAlgorithm::run`]) with
-//! no random stream inside it.
+//! The shape follows argmin:
 //!
-//! - Parameters come from an experiment file's `[ga]` table as [`GaParams`] and are validated
-//!   once by [`GaParams::check`].
-//! - Every random draw comes from an [`ares_rng`] stream keyed by (seed, purpose, generation,
-//!   individual): results never depend on the number of threads, and a run resumed from a
-//!   [`Checkpoint`] gives the same bits as an uninterrupted one (see [`GeneticAlgorithm`] and
-//!   [`GeneticAlgorithm::run`]).
-//! - A fitness that comes out NaN or infinite is scored as the worst, `f64::MIN`, and counted;
-//!   nothing non-finite is ever stored or written.
+//! - [`Optimizer`]: the ask/tell seam, over an owned, serialisable state. The
+//!   [`GeneticAlgorithm`] sits behind it, and [`AnyOptimizer`] picks one from an experiment
+//!   file's `[optimizer]` table ([`OptimizerConfig`]).
+//! - [`Evaluator`]: where the work runs ([`ParallelEvaluator`] on rayon threads,
+//!   [`SerialEvaluator`]); results come back in order, so the thread count never changes them.
+//! - [`Executor`]: runs optimiser, evaluator, [`Observer`]s, [`Checkpoint`]s and the
+//!   [`ChampionPolicy`], and holds the champion in memory ([`Progress::champion`]).
+//!
+//! Every random draw comes from an [`ares_rng`] stream keyed by (seed, purpose, generation,
+//! individual): results never depend on the number of threads, and a run resumed from a
+//! [`Checkpoint`] gives the same bits as an uninterrupted one. A fitness that comes out NaN or
+//! infinite is scored as the worst, `f64::MIN`, and counted.
 //!
 //! ```
-//! use ares_evo::{EvalContext, GaParams, GeneticAlgorithm};
+//! use ares_evo::{Budget, EvalContext, Executor, GaParams, GeneticAlgorithm, ParallelEvaluator};
 //!
 //! // Maximise -(x - 1)^2 - (y + 2)^2 over [-5, 5]^2: the optimum is (1, -2).
-//! let params = GaParams { population: 40, generations: 60, ..GaParams::default() };
-//! let ga = GeneticAlgorithm::new(params, vec![(-5.0, 5.0); 2], 42)?;
+//! let ga = GeneticAlgorithm::new(GaParams { population: 40, ..GaParams::default() }, vec![(-5.0, 5.0); 2], 42)?;
 //! let fitness = |g: &[f64], _: &EvalContext| -(g[0] - 1.0).powi(2) - (g[1] + 2.0).powi(2);
-//! let pool = ares_evo::thread_pool(2)?;
-//! let done = ga.run(&fitness, ga.initial_population(), ga.params.generations, &pool, &mut [])?;
+//! let evaluator = ParallelEvaluator::new(2)?;
+//! let run = Executor::new(&ga, &fitness, &evaluator, 42);
+//! let done = run.run(run.initial_state(), Budget { generations: 60, evaluations: 0 }, &mut [])?;
 //!
-//! let champion = done.best.expect("a champion");
+//! let champion = done.progress.champion.expect("a champion");
 //! assert!(champion.fitness > -0.01, "{}", champion.fitness);
 //! assert!((champion.genome[0] - 1.0).abs() < 0.1 && (champion.genome[1] + 2.0).abs() < 0.1);
-//! assert_eq!(done.history.len(), 60);
-//! assert_eq!(done.evaluations, 40 * 60);
+//! assert_eq!(done.progress.history.len(), 60);
+//! assert_eq!(done.progress.evaluations, 40 * 60);
 //! # Ok::<(), ares_evo::EvoError>(())
 //! ```
 
+mod any;
 mod atomic;
+pub mod bounds;
+mod champion;
 mod checkpoint;
 mod error;
+mod evaluator;
+mod executor;
 mod fitness;
-mod genetic_algorithm;
 mod observer;
-mod optimizer;
 pub mod observers;
-mod operators;
-mod params;
-mod population;
+mod optimizer;
+pub mod optimizers;
 mod stats;
-mod thread_pool;
 
+pub use any::{AnyOptimizer, AnyState, OptimizerConfig};
+pub use champion::{Champion, ChampionPolicy};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint};
 pub use error::EvoError;
-pub use fitness::{EvalContext, FitnessFunction};
-pub use genetic_algorithm::GeneticAlgorithm;
-pub use observer::Observer;
+pub use evaluator::{Evaluator, ParallelEvaluator, SerialEvaluator};
+pub use executor::{Budget, Executor, Progress, RunState};
+pub use fitness::{EvalContext, EvalPurpose, FitnessFunction};
+pub use observer::{GenerationReport, Observer};
+pub use observers::FitnessCurveWriter;
 pub use optimizer::Optimizer;
-pub use observers::{CheckpointWriter, FitnessCurveWriter, ProgressBar};
-pub use params::{Crossover, GaParams, MutationKind, Selection};
-pub use population::{Champion, Population};
-pub use rayon::ThreadPool;
+pub use optimizers::ga::{Crossover, GaParams, GaState, GeneticAlgorithm, MutationKind, Selection};
 pub use stats::GenerationStats;
-pub use thread_pool::thread_pool;

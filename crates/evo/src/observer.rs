@@ -1,28 +1,39 @@
-//! [`Observer`]: what watches a run (progress bars, curve writers, checkpoint writers are
+//! [`Observer`]: what watches a run (progress bars, curve writers, champion writers are
 //! observers, not engine code).
 
-use crate::{EvoError, GenerationStats, GeneticAlgorithm, Population};
+use crate::{EvoError, GenerationStats, Progress};
 
-/// Watches a run of [`GeneticAlgorithm::run`]; an error from any method stops the run and is
-/// returned by it.
+/// What a generation brought, beside the run's [`Progress`].
+#[derive(Clone, Copy, Debug)]
+pub struct GenerationReport<'a> {
+    /// The generation's statistics (also the last entry of `progress.history`).
+    pub stats: &'a GenerationStats,
+    /// Whether the champion changed in this generation.
+    pub champion_changed: bool,
+    /// The kind of optimiser (`ga`, `cmaes`, ...).
+    pub kind: &'static str,
+}
+
+/// Watches a run of the [`Executor`](crate::Executor); an error from any method stops the run
+/// and is returned by it. Observers see the executor's view of the run, never the optimiser's
+/// own state, so one observer serves every optimiser.
 pub trait Observer {
-    /// Called once before the first step, with the algorithm, the state the run starts from
-    /// and the generation it runs until (exclusive). Default: nothing.
-    fn start(
-        &mut self,
-        _ga: &GeneticAlgorithm,
-        _state: &Population,
-        _until_generation: u64,
-    ) -> Result<(), EvoError> {
+    /// Called once before the first generation of this session, with the run so far and the
+    /// generation count it runs until. Default: nothing.
+    fn start(&mut self, _progress: &Progress, _until_generation: u64) -> Result<(), EvoError> {
         Ok(())
     }
 
-    /// Called after each generation is evaluated, before it is bred: `state` is evaluated and
-    /// its `history` ends with `stats`. A checkpoint of `state` taken here resumes exactly.
-    fn observe(&mut self, state: &Population, stats: &GenerationStats) -> Result<(), EvoError>;
+    /// Called after each generation has been evaluated, the champion updated and the
+    /// optimiser told (a checkpoint taken now resumes exactly).
+    fn generation(
+        &mut self,
+        progress: &Progress,
+        report: &GenerationReport<'_>,
+    ) -> Result<(), EvoError>;
 
-    /// Called once when the run ends without error, with the final state. Default: nothing.
-    fn finish(&mut self, _state: &Population) -> Result<(), EvoError> {
+    /// Called once when the run ends without error. Default: nothing.
+    fn finish(&mut self, _progress: &Progress) -> Result<(), EvoError> {
         Ok(())
     }
 }

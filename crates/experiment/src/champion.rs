@@ -34,6 +34,9 @@ pub struct ChampionFile {
     /// experiment has no selection set and the champion is the best evaluation ever).
     #[serde(default)]
     pub selection_fitness: Option<f64>,
+    /// How many trials `selection_fitness` rests on (0 without one).
+    #[serde(default)]
+    pub selection_trials: u64,
     /// The genome (layout: see ares-brain).
     pub genome: Vec<f64>,
     /// The decoded network.

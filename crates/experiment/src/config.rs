@@ -2,12 +2,12 @@
 
 use crate::task::TaskConfig;
 use ares_brain::NetworkSpec;
-use ares_evo::GaParams;
+use ares_evo::OptimizerConfig;
 use ares_sim::scenario::ArenaConfig;
 use ares_sim::{PhysicsProfile, RobotConfig};
 use serde::{Deserialize, Serialize};
 
-/// An experiment: what to evolve, on which task, in which world, with which GA.
+/// An experiment: what to evolve, on which task, in which world, with which optimiser.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExperimentConfig {
@@ -30,8 +30,8 @@ pub struct ExperimentConfig {
     pub brain: NetworkSpec,
     /// The task: fitness function, trials, start poses.
     pub task: TaskConfig,
-    /// The genetic algorithm.
-    pub ga: GaParams,
+    /// The optimiser: `kind` (`ga`, ...) and that kind's own keys.
+    pub optimizer: OptimizerConfig,
     /// Folder under which run folders are made. Default "results".
     pub output: String,
 }
@@ -48,7 +48,7 @@ impl Default for ExperimentConfig {
             noise: NoiseConfig::default(),
             brain: NetworkSpec::default(),
             task: TaskConfig::default(),
-            ga: GaParams::default(),
+            optimizer: OptimizerConfig::default(),
             output: "results".into(),
         }
     }

@@ -5,7 +5,7 @@ use crate::error::ExperimentError;
 use crate::task::{Combine, TaskKind};
 use crate::tasks::{Exploration, Homing, ObstacleAvoidance, Scorer, TrialOutcome, WallFollowing};
 use ares_brain::{Network, NetworkSpec};
-use ares_evo::{EvalContext, FitnessFunction};
+use ares_evo::{ChampionPolicy, EvalContext, EvalPurpose, Evaluator, FitnessFunction};
 use ares_rng::{Purpose, RngKey};
 use ares_sim::scenario::{Problem, ScenarioConfig, locate_problem, parse_toml};
 use ares_sim::{Arena, Brain, MotionRecord, Pose, Vec2, World, WorldConfig};
@@ -125,13 +125,13 @@ impl Experiment {
             ares_brain::BrainError::Invalid { key, message } => problem(&key, message),
             other => problem("brain", other.to_string()),
         })?;
-        c.ga.check().map_err(|e| match e {
+        c.optimizer.check(spec.genome_len()).map_err(|e| match e {
             ares_evo::EvoError::InvalidParameter {
                 key,
                 value,
                 allowed,
             } => problem(key, format!("{value} is not allowed: {allowed}")),
-            other => problem("ga", other.to_string()),
+            other => problem("optimizer", other.to_string()),
         })?;
 
         let t = &c.task;
@@ -141,6 +141,15 @@ impl Experiment {
                 format!(
                     "{} is out of range: allowed are whole numbers from 0 to 1000",
                     t.selection_trials
+                ),
+            ));
+        }
+        if !(1..=100).contains(&t.selection_candidates) {
+            return Err(problem(
+                "task.selection_candidates",
+                format!(
+                    "{} is out of range: allowed are whole numbers from 1 to 100",
+                    t.selection_candidates
                 ),
             ));
         }
@@ -445,35 +454,46 @@ impl Experiment {
     pub const SELECTION_GENERATION: u64 = u64::MAX;
 
     /// The fitness of a network on the fixed selection set (`task.selection_trials` trials),
-    /// combined as the task says; on `pool`'s threads if given.
-    pub fn selection_fitness(&self, network: &Network, pool: Option<&rayon::ThreadPool>) -> f64 {
-        let keys: Vec<RngKey> = (0..self.config.task.selection_trials)
-            .map(|t| self.trial_key(Self::SELECTION_GENERATION, t))
-            .collect();
-        self.combine(&self.run_trials(network, &keys, pool, &|| {}))
+    /// combined as the task says, on `evaluator`'s workers.
+    pub fn selection_fitness(&self, network: &Network, evaluator: &impl Evaluator) -> f64 {
+        self.combine(&self.run_trials(network, &self.selection_keys(), evaluator, &|| {}))
     }
 
-    /// Runs one trial of `network` per key, in order, on `pool`'s threads if given (each trial
+    /// The keys of the selection set's trials.
+    pub fn selection_keys(&self) -> Vec<RngKey> {
+        (0..self.config.task.selection_trials)
+            .map(|t| self.trial_key(Self::SELECTION_GENERATION, t))
+            .collect()
+    }
+
+    /// How the run's champion is chosen: re-tested on the selection set when there is one
+    /// (`task.selection_candidates` of each generation's best), else the best evaluation.
+    pub fn champion_policy(&self) -> ChampionPolicy {
+        let t = &self.config.task;
+        if t.selection_trials > 0 {
+            ChampionPolicy::Retest {
+                candidates: t.selection_candidates,
+            }
+        } else {
+            ChampionPolicy::BestEvaluation
+        }
+    }
+
+    /// Runs one trial of `network` per key, in order, on `evaluator`'s workers (each trial
     /// gets its own copy of the network, reset at its start, so the outcomes are those of
-    /// running them one after another). `done` is called after each trial. This is the one
-    /// place trials run in parallel outside the genetic algorithm's evaluation.
+    /// running them one after another). `done` is called after each trial.
     pub fn run_trials(
         &self,
         network: &Network,
         keys: &[RngKey],
-        pool: Option<&rayon::ThreadPool>,
+        evaluator: &impl Evaluator,
         done: &(dyn Fn() + Sync),
     ) -> Vec<TrialOutcome> {
-        use rayon::prelude::*;
-        let one = |key: &RngKey| {
+        evaluator.map(keys, &|_, key| {
             let outcome = self.run_trial(&mut network.clone(), key, None);
             done();
             outcome
-        };
-        match pool {
-            Some(pool) => pool.install(|| keys.par_iter().map(one).collect()),
-            None => keys.iter().map(one).collect(),
-        }
+        })
     }
 
     /// Combines trial fitnesses as the task says (mean or min).
@@ -489,7 +509,7 @@ impl Experiment {
     /// run may raise): a checkpoint of another experiment has another fingerprint.
     pub fn fingerprint(&self) -> String {
         let mut c = self.config.clone();
-        c.ga.generations = 0;
+        c.optimizer.set_generations(0);
         let text = serde_json::to_string(&c).unwrap_or_default();
         let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
             (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
@@ -501,7 +521,17 @@ impl Experiment {
 impl FitnessFunction for Experiment {
     fn evaluate(&self, genome: &[f64], ctx: &EvalContext) -> f64 {
         match self.spec.decode(genome) {
-            Ok(mut network) => self.evaluate_network(&mut network, ctx.generation).0,
+            Ok(mut network) => match ctx.purpose {
+                EvalPurpose::Evaluation => self.evaluate_network(&mut network, ctx.generation).0,
+                EvalPurpose::Selection => {
+                    let outcomes: Vec<TrialOutcome> = self
+                        .selection_keys()
+                        .iter()
+                        .map(|key| self.run_trial(&mut network, key, None))
+                        .collect();
+                    self.combine(&outcomes)
+                }
+            },
             Err(_) => f64::NAN,
         }
     }

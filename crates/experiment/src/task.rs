@@ -88,6 +88,9 @@ pub struct TaskConfig {
     /// the run's champion (0: the champion is the best evaluation ever, however lucky its
     /// trials were). Default 20.
     pub selection_trials: u64,
+    /// How many of each generation's best (by their evaluation) are re-tested on the
+    /// selection set. Default 2; from 1 to 100.
+    pub selection_candidates: usize,
     /// Homing: index of the light to approach (0-based). Default 0.
     pub light: usize,
     /// Homing: a trial succeeds if the robot comes this close to the light (m). Default 0.2.
@@ -110,6 +113,7 @@ impl Default for TaskConfig {
             start: StartRegion::default(),
             max_speed: None,
             selection_trials: 20,
+            selection_candidates: 2,
             light: 0,
             success_radius: 0.2,
             cell_size: 0.2,

@@ -2,7 +2,10 @@
 //! for bit, and refused (naming the file) when they are of another format or version, embed an
 //! experiment that does not check, or hold a genome of the wrong length.
 
-use ares_evo::{Champion, GenerationStats, Observer, Population};
+use ares_evo::{
+    Champion, ChampionPolicy, EvalContext, EvalPurpose, FitnessFunction, GenerationReport,
+    GenerationStats, Observer, Progress,
+};
 use ares_experiment::{CHAMPION_FORMAT, ChampionFile, ChampionWriter, Experiment, ExperimentError};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -20,7 +23,8 @@ hidden = [2]
 trials = 2
 # The champion is the best evaluation ever (no selection set); see `selection_set_*` below.
 selection_trials = 0
-[ga]
+[optimizer]
+kind = "ga"
 population = 4
 generations = 3
 tournament_size = 2
@@ -51,9 +55,9 @@ fn genome(e: &Experiment, salt: usize) -> Vec<f64> {
         .collect()
 }
 
-/// A small evaluated population of generation 2 whose best is individual 1, with its fitness
-/// computed by `evaluate_network` on generation 2's trials.
-fn population(e: &Experiment) -> Population {
+/// Generation 2's genomes and fitness (by `evaluate_network` on its trials), and the progress
+/// of a run whose champion is individual 1 of it.
+fn population(e: &Experiment) -> (Vec<Vec<f64>>, Vec<f64>, Progress) {
     let genomes: Vec<Vec<f64>> = (0..4).map(|s| genome(e, s)).collect();
     let fitness: Vec<f64> = genomes
         .iter()
@@ -62,20 +66,26 @@ fn population(e: &Experiment) -> Population {
             e.evaluate_network(&mut n, 2).0
         })
         .collect();
-    let mut p = Population::new(2, genomes.clone());
-    p.fitness = fitness.clone();
-    p.evaluations = 12;
-    p.best = Some(Champion {
+    let champion = Champion {
         genome: genomes[1].clone(),
         fitness: fitness[1],
         generation: 2,
         individual: 1,
-    });
-    p
+        selection_fitness: None,
+    };
+    let progress = Progress {
+        generation: 3,
+        evaluations: 12,
+        best: Some(champion.clone()),
+        champion: Some(champion),
+        ..Progress::default()
+    };
+    (genomes, fitness, progress)
 }
 
 fn champion_json(e: &Experiment) -> Value {
-    let champion = ChampionWriter::champion(e, &population(e)).expect("a champion");
+    let (_, _, p) = population(e);
+    let champion = ChampionWriter::file(e, p.champion.as_ref().unwrap()).expect("a champion");
     serde_json::to_value(&champion).unwrap()
 }
 
@@ -100,18 +110,11 @@ fn refused(path: &Path) -> String {
 }
 
 #[test]
-fn no_best_no_champion() {
-    let e = experiment();
-    let p = Population::new(0, vec![genome(&e, 0); 4]);
-    assert!(ChampionWriter::champion(&e, &p).is_none());
-}
-
-#[test]
 fn the_champion_holds_the_best_individual_and_its_run() {
     let e = experiment();
-    let p = population(&e);
-    let best = p.best.clone().unwrap();
-    let c = ChampionWriter::champion(&e, &p).unwrap();
+    let (_, _, p) = population(&e);
+    let best = p.champion.clone().unwrap();
+    let c = ChampionWriter::file(&e, &best).unwrap();
     assert_eq!(c.format, CHAMPION_FORMAT);
     assert_eq!(c.ares_version, env!("CARGO_PKG_VERSION"));
     assert_eq!(&c.experiment, e.config());
@@ -122,6 +125,7 @@ fn the_champion_holds_the_best_individual_and_its_run() {
     assert_eq!(c.fitness.to_bits(), best.fitness.to_bits());
     assert_eq!(c.network.genome(), best.genome.as_slice());
     assert_eq!(c.trials.len(), 2);
+    assert_eq!((c.selection_fitness, c.selection_trials), (None, 0));
     assert_eq!(e.combine(&c.trials).to_bits(), c.fitness.to_bits());
 }
 
@@ -130,7 +134,8 @@ fn a_written_champion_loads_and_replays_bit_for_bit() {
     let e = experiment();
     let dir = scratch("roundtrip");
     let path = dir.join("champion.json");
-    let written = ChampionWriter::champion(&e, &population(&e)).unwrap();
+    let (_, _, p) = population(&e);
+    let written = ChampionWriter::file(&e, p.champion.as_ref().unwrap()).unwrap();
     std::fs::write(&path, serde_json::to_string_pretty(&written).unwrap()).unwrap();
 
     let (champion, replay) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
@@ -193,11 +198,11 @@ fn a_broken_embedded_experiment_is_refused() {
     let dir = scratch("experiment");
     let path = dir.join("champion.json");
     let mut v = champion_json(&e);
-    v["experiment"]["ga"]["population"] = 1.into();
+    v["experiment"]["optimizer"]["population"] = 1.into();
     write(&path, &v);
     let text = refused(&path);
     assert!(text.contains("embedded experiment"), "{text}");
-    assert!(text.contains("ga.population"), "{text}");
+    assert!(text.contains("optimizer.population"), "{text}");
 
     // An unknown key in the embedded experiment is not a champion file at all.
     let mut v = champion_json(&e);
@@ -237,82 +242,110 @@ fn a_file_that_is_not_a_champion_is_refused() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+fn report(stats: &GenerationStats, champion_changed: bool) -> GenerationReport<'_> {
+    GenerationReport {
+        stats,
+        champion_changed,
+        kind: "ga",
+    }
+}
+
 #[test]
-fn without_a_selection_set_the_writer_writes_when_the_best_changes() {
+fn the_writer_writes_when_the_champion_changes_and_when_a_session_starts() {
     let e = experiment();
     let dir = scratch("writer");
     let path = dir.join("champion.json");
     let mut writer = ChampionWriter::new(path.clone(), &e);
-    let mut p = population(&e);
-    let stats = GenerationStats::from_fitness(2, &p.fitness, 0, 12, 0.0);
+    let (genomes, fitness, mut p) = population(&e);
+    let stats = GenerationStats::from_fitness(2, &fitness, 0, 12, 0.0);
 
-    // Nothing to write without a best.
-    let mut empty = p.clone();
-    empty.best = None;
-    writer.observe(&empty, &stats).unwrap();
+    // Nothing to write without a champion.
+    writer.start(&Progress::default(), 3).unwrap();
+    writer
+        .generation(&Progress::default(), &report(&stats, false))
+        .unwrap();
     assert!(!path.exists());
 
-    writer.observe(&p, &stats).unwrap();
+    writer.generation(&p, &report(&stats, true)).unwrap();
     let (first, _) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
     assert_eq!(first.individual, 1);
-    assert_eq!(
-        first.fitness.to_bits(),
-        p.best.as_ref().unwrap().fitness.to_bits()
-    );
+    assert_eq!(first.fitness.to_bits(), fitness[1].to_bits());
 
-    // The same best again: nothing is rewritten.
+    // An unchanged champion is not rewritten; a new one is.
     std::fs::remove_file(&path).unwrap();
-    writer.observe(&p, &stats).unwrap();
+    writer.generation(&p, &report(&stats, false)).unwrap();
     assert!(!path.exists());
-
-    // A new best is written.
-    let best = p.best.as_mut().unwrap();
-    best.individual = 3;
-    best.genome = p.genomes[3].clone();
-    best.fitness = p.fitness[3];
-    writer.observe(&p, &stats).unwrap();
+    p.champion = Some(Champion {
+        genome: genomes[3].clone(),
+        fitness: fitness[3],
+        generation: 2,
+        individual: 3,
+        selection_fitness: Some(0.25),
+    });
+    writer.generation(&p, &report(&stats, true)).unwrap();
     let (second, _) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
-    assert_eq!(second.individual, 3);
-    assert_eq!(second.genome, p.genomes[3]);
+    assert_eq!(
+        (second.individual, second.genome.clone()),
+        (3, genomes[3].clone())
+    );
+    assert_eq!(second.selection_fitness, Some(0.25));
+
+    // A resumed session rewrites the champion it starts with (its experiment may have grown).
+    std::fs::remove_file(&path).unwrap();
+    writer.start(&p, 5).unwrap();
+    let (third, _) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
+    assert_eq!(third.individual, 3);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
-fn with_a_selection_set_the_writer_keeps_the_best_on_the_fixed_trials() {
+fn the_selection_set_is_fixed_and_evaluated_as_the_executor_asks() {
     let e = from_toml(&SRC.replace("selection_trials = 0", "selection_trials = 3"));
-    assert_eq!(e.config().task.selection_trials, 3);
-    let dir = scratch("selection");
-    let path = dir.join("champion.json");
-    let mut writer = ChampionWriter::new(path.clone(), &e);
-    let selection = |g: &[f64]| {
+    assert_eq!(
+        e.champion_policy(),
+        ChampionPolicy::Retest { candidates: 2 }
+    );
+    assert_eq!(
+        experiment().champion_policy(),
+        ChampionPolicy::BestEvaluation
+    );
+    // The fittest of a few genomes on the selection set.
+    let score = |g: &Vec<f64>| {
         let n = e.spec().decode(g).unwrap();
-        e.selection_fitness(&n, None)
+        e.selection_fitness(&n, &ares_evo::SerialEvaluator)
     };
-
-    // The generation's best (by its evaluation) is re-tested on the selection set.
-    let p = population(&e);
-    let top = p.ranking()[0];
-    let stats = GenerationStats::from_fitness(2, &p.fitness, 0, 12, 0.0);
-    writer.observe(&p, &stats).unwrap();
-    let (first, _) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
-    assert_eq!(first.individual, top as u64);
-    assert_eq!(first.generation, 2);
-    assert_eq!(first.genome, p.genomes[top]);
-    assert_eq!(first.fitness.to_bits(), p.fitness[top].to_bits());
-    let score = first.selection_fitness.expect("a selection fitness");
-    assert_eq!(score.to_bits(), selection(&p.genomes[top]).to_bits());
-
-    // The selection set is the same whatever the generation: a motionless robot (zero genome)
-    // scores 0 there and does not replace the champion, even as its generation's best.
+    let g = (0..6)
+        .map(|salt| genome(&e, salt))
+        .max_by(|a, b| score(a).total_cmp(&score(b)))
+        .unwrap();
+    let n = e.spec().decode(&g).unwrap();
+    let direct = score(&g);
+    let parallel = e.selection_fitness(&n, &ares_evo::ParallelEvaluator::new(2).unwrap());
+    assert_eq!(direct.to_bits(), parallel.to_bits());
+    // The executor's re-test: the same value whatever the generation or individual.
+    for (generation, individual) in [(0, 0), (7, 3)] {
+        let ctx = EvalContext {
+            purpose: EvalPurpose::Selection,
+            ..EvalContext::evaluation(21, generation, individual)
+        };
+        assert_eq!(e.evaluate(&g, &ctx).to_bits(), direct.to_bits());
+    }
+    // A motionless robot scores 0 there; this one moves.
     let zero = vec![0.0; e.spec().genome_len()];
-    assert_eq!(selection(&zero), 0.0);
-    assert!(score > 0.0, "{score}");
-    let mut later = Population::new(3, vec![zero.clone(), zero]);
-    later.fitness = vec![0.5, 0.25];
-    let stats = GenerationStats::from_fitness(3, &later.fitness, 0, 14, 0.0);
-    writer.observe(&later, &stats).unwrap();
-    let (still, _) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
-    assert_eq!(still.generation, 2);
-    assert_eq!(still.genome, first.genome);
-    std::fs::remove_dir_all(&dir).unwrap();
+    let still = e.spec().decode(&zero).unwrap();
+    assert_eq!(e.selection_fitness(&still, &ares_evo::SerialEvaluator), 0.0);
+    assert!(direct > 0.0, "{direct}");
+    // The champion file says how many trials its selection fitness rests on.
+    let c = ChampionWriter::file(
+        &e,
+        &Champion {
+            genome: g.clone(),
+            fitness: 0.1,
+            generation: 2,
+            individual: 1,
+            selection_fitness: Some(direct),
+        },
+    )
+    .unwrap();
+    assert_eq!(c.selection_trials, 3);
 }

@@ -182,16 +182,16 @@ fn negative_noise_is_refused() {
 
 #[test]
 fn a_population_of_one_is_refused() {
-    let src = "name = \"x\"\n[ga]\ngenerations = 3\npopulation = 1\n";
+    let src = "name = \"x\"\n[optimizer]\nkind = \"ga\"\ngenerations = 3\npopulation = 1\n";
     let (_, _, text) = refused(src);
-    assert!(text.contains("ga.population"), "{text}");
+    assert!(text.contains("optimizer.population"), "{text}");
     assert!(text.contains("at least 2"), "{text}");
 }
 
 #[test]
 fn a_population_of_one_is_reported_at_its_key_and_line() {
-    let src = "name = \"x\"\n[ga]\ngenerations = 3\npopulation = 1\n";
-    refused_at(src, "ga.population", "population = 1");
+    let src = "name = \"x\"\n[optimizer]\nkind = \"ga\"\ngenerations = 3\npopulation = 1\n";
+    refused_at(src, "optimizer.population", "population = 1");
 }
 
 #[test]
@@ -314,7 +314,7 @@ fn the_resolved_configuration_checks_again_to_itself() {
 
 #[test]
 fn the_fingerprint_ignores_generations_only() {
-    let base = "name = \"fp\"\n[ga]\ngenerations = 5\n";
+    let base = "name = \"fp\"\n[optimizer]\nkind = \"ga\"\ngenerations = 5\n";
     let fp = |src: &str| {
         Experiment::from_toml(src, Path::new(FILE))
             .unwrap()
@@ -349,7 +349,7 @@ fn the_shipped_experiments_load_and_check() {
         assert_eq!(c.task.kind.name(), name);
         assert_eq!(e.spec().inputs, e.world_config().robot.input_names().len());
         assert!(c.task.max_speed.is_some_and(|v| v > 0.0), "{name}");
-        c.ga.check().unwrap();
+        c.optimizer.check(0).unwrap();
         // Their resolved configurations check again.
         Experiment::from_config(c.clone()).unwrap_or_else(|p| panic!("{name}: {p:?}"));
     }

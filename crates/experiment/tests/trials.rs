@@ -44,11 +44,7 @@ fn genome(e: &Experiment, salt: u64) -> Vec<f64> {
 }
 
 fn ctx(generation: u64, individual: u64) -> EvalContext {
-    EvalContext {
-        seed: 11,
-        generation,
-        individual,
-    }
+    EvalContext::evaluation(11, generation, individual)
 }
 
 #[test]

@@ -3,15 +3,18 @@
 
 use crate::error::ValidateError;
 use crate::keys::validation_key;
+use ares_evo::Evaluator;
 use ares_experiment::{ChampionFile, Experiment, NoiseConfig, TrialOutcome};
 
 /// The outcomes of validation trials 0..`trials` of `champion` with the noise `noise`, in
-/// order. `done` is called after each trial (for a progress bar).
+/// order, their keys derived from `trials_seed`. `done` is called after each trial (for a
+/// progress bar).
 pub fn evaluate_level(
     champion: &ChampionFile,
     noise: &NoiseConfig,
     trials: u64,
-    pool: &rayon::ThreadPool,
+    trials_seed: u64,
+    evaluator: &impl Evaluator,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<TrialOutcome>, ValidateError> {
     let mut config = champion.experiment.clone();
@@ -23,7 +26,7 @@ pub fn evaluate_level(
         ))
     })?;
     let keys: Vec<_> = (0..trials)
-        .map(|i| validation_key(champion.seed, i))
+        .map(|i| validation_key(trials_seed, i))
         .collect();
-    Ok(experiment.run_trials(&champion.network, &keys, Some(pool), done))
+    Ok(experiment.run_trials(&champion.network, &keys, evaluator, done))
 }

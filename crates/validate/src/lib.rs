@@ -12,8 +12,8 @@
 //! - [`reality_gap_matrix`] tests champions evolved at different noise levels at each of
 //!   those levels.
 //!
-//! Trials run in parallel through `Experiment::run_trials` and are collected in order,
-//! so results do not depend on the number of threads.
+//! Trials run in parallel through an `ares_evo::Evaluator` and are collected in order, so
+//! results do not depend on the number of threads.
 //!
 //! ```no_run
 //! use ares_validate::{load_champion, noise_grid::default_grid, validate};
@@ -21,8 +21,8 @@
 //!
 //! let loaded = load_champion(Path::new("results/obstacle-avoidance")).unwrap();
 //! let grid = default_grid(&loaded.experiment.config().noise);
-//! let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-//! let v = validate(&loaded, &grid, 100, &pool, &|| {}).unwrap();
+//! let evaluator = ares_evo::ParallelEvaluator::new(2).unwrap();
+//! let v = validate(&loaded, &grid, 100, None, &evaluator, &|| {}).unwrap();
 //! for level in &v.levels {
 //!     println!("{} {:.3}", level.label, level.summary.mean);
 //! }

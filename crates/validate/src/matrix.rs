@@ -5,6 +5,7 @@ use crate::champion::LoadedChampion;
 use crate::error::ValidateError;
 use crate::level::evaluate_level;
 use crate::stats::Summary;
+use ares_evo::Evaluator;
 use ares_experiment::NoiseConfig;
 use serde::{Deserialize, Serialize};
 
@@ -31,17 +32,22 @@ pub struct RealityGapMatrix {
     pub ares_version: String,
     /// Trials per cell.
     pub trials: u64,
+    /// The seed of every cell's trials (None: each champion's own).
+    #[serde(default)]
+    pub trials_seed: Option<u64>,
     /// The runs, in the order given: rows (evolved with) and columns (tested with).
     pub runs: Vec<MatrixRun>,
     /// Summaries, row = evolved noise, column = tested noise.
     pub cells: Vec<Vec<Summary>>,
 }
 
-/// Tests every champion of `runs` (labelled) at the evolved noise of every run.
+/// Tests every champion of `runs` (labelled) at the evolved noise of every run, on trials
+/// drawn from `trials_seed` (None: each champion's own seed).
 pub fn reality_gap_matrix(
     runs: &[(String, LoadedChampion)],
     trials: u64,
-    pool: &rayon::ThreadPool,
+    trials_seed: Option<u64>,
+    evaluator: &impl Evaluator,
     done: &(dyn Fn() + Sync),
 ) -> Result<RealityGapMatrix, ValidateError> {
     if runs.len() < 2 {
@@ -65,7 +71,15 @@ pub fn reality_gap_matrix(
             noises
                 .iter()
                 .map(|noise| {
-                    evaluate_level(&r.champion, noise, trials, pool, done).map(|o| Summary::of(&o))
+                    evaluate_level(
+                        &r.champion,
+                        noise,
+                        trials,
+                        trials_seed.unwrap_or(r.champion.seed),
+                        evaluator,
+                        done,
+                    )
+                    .map(|o| Summary::of(&o))
                 })
                 .collect::<Result<Vec<_>, _>>()
         })
@@ -74,6 +88,7 @@ pub fn reality_gap_matrix(
         format: MATRIX_FORMAT.into(),
         ares_version: env!("CARGO_PKG_VERSION").into(),
         trials,
+        trials_seed,
         runs: runs
             .iter()
             .zip(&noises)

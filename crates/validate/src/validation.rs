@@ -5,6 +5,7 @@ use crate::error::ValidateError;
 use crate::level::evaluate_level;
 use crate::noise_grid::NoiseLevel;
 use crate::stats::Summary;
+use ares_evo::Evaluator;
 use ares_experiment::NoiseConfig;
 use serde::{Deserialize, Serialize};
 
@@ -39,8 +40,13 @@ pub struct Validation {
     pub experiment: String,
     /// The task.
     pub task: String,
-    /// The champion's seed (the trials' keys derive from it).
+    /// The champion's seed.
     pub seed: u64,
+    /// The seed the trials' start poses and noise draws derive from: the champion's own
+    /// unless `--trials-seed` gave another (then champions of different runs meet the very
+    /// same trials).
+    #[serde(default)]
+    pub trials_seed: u64,
     /// Trials per level.
     pub trials: u64,
     /// The noise the champion was evolved with.
@@ -49,12 +55,14 @@ pub struct Validation {
     pub levels: Vec<LevelReport>,
 }
 
-/// Validates `loaded` on `trials` fresh trials at each of `levels`.
+/// Validates `loaded` on `trials` fresh trials at each of `levels`, the trials drawn from
+/// `trials_seed` (None: the champion's own seed).
 pub fn validate(
     loaded: &LoadedChampion,
     levels: &[NoiseLevel],
     trials: u64,
-    pool: &rayon::ThreadPool,
+    trials_seed: Option<u64>,
+    evaluator: &impl Evaluator,
     done: &(dyn Fn() + Sync),
 ) -> Result<Validation, ValidateError> {
     if trials == 0 {
@@ -64,10 +72,18 @@ pub fn validate(
     }
     let config = loaded.experiment.config();
     let evolved = config.noise;
+    let trials_seed = trials_seed.unwrap_or(loaded.champion.seed);
     let reports = levels
         .iter()
         .map(|level| {
-            let outcomes = evaluate_level(&loaded.champion, &level.noise, trials, pool, done)?;
+            let outcomes = evaluate_level(
+                &loaded.champion,
+                &level.noise,
+                trials,
+                trials_seed,
+                evaluator,
+                done,
+            )?;
             Ok(LevelReport {
                 label: level.label.clone(),
                 scale: level.scale,
@@ -84,6 +100,7 @@ pub fn validate(
         experiment: config.name.clone(),
         task: config.task.kind.name().into(),
         seed: loaded.champion.seed,
+        trials_seed,
         trials,
         evolved_noise: evolved,
         levels: reports,

@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 
 use crate::atomic::write_json_atomic;
-use crate::{EvoError, GenerationStats, Observer, Population};
+use crate::{EvoError, GenerationReport, Observer, Progress};
 
-/// Writes the whole `history` of the state, a JSON array of [`GenerationStats`], to a file
-/// after every generation (and at the end), atomically.
+/// Writes the whole history of the run, a JSON array of
+/// [`GenerationStats`](crate::GenerationStats), to a file after every generation (and at the
+/// end), atomically.
 #[derive(Clone, Debug)]
 pub struct FitnessCurveWriter {
     path: PathBuf,
@@ -20,11 +21,15 @@ impl FitnessCurveWriter {
 }
 
 impl Observer for FitnessCurveWriter {
-    fn observe(&mut self, state: &Population, _stats: &GenerationStats) -> Result<(), EvoError> {
-        write_json_atomic(&self.path, &state.history, true)
+    fn generation(
+        &mut self,
+        progress: &Progress,
+        _report: &GenerationReport<'_>,
+    ) -> Result<(), EvoError> {
+        write_json_atomic(&self.path, &progress.history, true)
     }
 
-    fn finish(&mut self, state: &Population) -> Result<(), EvoError> {
-        write_json_atomic(&self.path, &state.history, true)
+    fn finish(&mut self, progress: &Progress) -> Result<(), EvoError> {
+        write_json_atomic(&self.path, &progress.history, true)
     }
 }

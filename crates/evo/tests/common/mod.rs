@@ -3,7 +3,9 @@
 
 use std::path::PathBuf;
 
-use ares_evo::{EvalContext, GenerationStats, Population};
+use ares_evo::{EvalContext, GaParams, GenerationStats, OptimizerConfig, Progress};
+use ares_rng::Purpose;
+use rand_distr::{Distribution, StandardNormal};
 
 /// Rastrigin's function with A = 10: minimum 0 at the origin.
 pub fn rastrigin(x: &[f64]) -> f64 {
@@ -21,6 +23,23 @@ pub fn sphere(x: &[f64]) -> f64 {
 /// Maximise -rastrigin.
 pub fn neg_rastrigin(g: &[f64], _: &EvalContext) -> f64 {
     -rastrigin(g)
+}
+
+/// A noisy fitness: Rastrigin plus noise drawn from the individual's own stream, so any
+/// mix-up of individuals between threads would show.
+pub fn noisy(g: &[f64], ctx: &EvalContext) -> f64 {
+    let z: f64 = StandardNormal.sample(&mut ctx.rng_key(0).stream(Purpose::StartPose));
+    -rastrigin(g) + 0.5 * z
+}
+
+/// One small configuration of every optimiser kind, for tests that must hold for each.
+pub fn every_optimizer() -> Vec<OptimizerConfig> {
+    vec![OptimizerConfig::Ga(GaParams {
+        population: 40,
+        elites: 2,
+        tournament_size: 3,
+        ..GaParams::default()
+    })]
 }
 
 /// A fresh, empty folder for one test.
@@ -42,26 +61,10 @@ pub fn timeless(history: &[GenerationStats]) -> Vec<GenerationStats> {
         .collect()
 }
 
-/// The population with its history's wall times zeroed.
-pub fn timeless_population(p: &Population) -> Population {
-    Population {
+/// The progress with its history's wall times zeroed.
+pub fn timeless_progress(p: &Progress) -> Progress {
+    Progress {
         history: timeless(&p.history),
         ..p.clone()
     }
-}
-
-/// Bit patterns of every float a history holds (except wall times).
-pub fn history_bits(history: &[GenerationStats]) -> Vec<[u64; 5]> {
-    history
-        .iter()
-        .map(|s| {
-            [
-                s.best.to_bits(),
-                s.mean.to_bits(),
-                s.median.to_bits(),
-                s.min.to_bits(),
-                s.std.to_bits(),
-            ]
-        })
-        .collect()
 }

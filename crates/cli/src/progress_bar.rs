@@ -4,7 +4,7 @@ use std::io::IsTerminal;
 
 use indicatif::{ProgressDrawTarget, ProgressStyle};
 
-use crate::{EvoError, GenerationStats, GeneticAlgorithm, Observer, Population};
+use ares_evo::{EvoError, GenerationReport, Observer, Progress};
 
 /// Shows "generation / total, best, mean, evaluations per second, ETA" on stderr.
 pub struct ProgressBar {
@@ -29,37 +29,31 @@ impl ProgressBar {
         bar.set_position(start_generation.min(total_generations));
         Self { bar }
     }
-
-    /// Whether the bar draws nothing.
-    pub fn is_hidden(&self) -> bool {
-        self.bar.is_hidden()
-    }
-
-    /// Generations done so far, as shown.
-    pub fn position(&self) -> u64 {
-        self.bar.position()
-    }
 }
 
 impl Observer for ProgressBar {
-    fn start(
-        &mut self,
-        _ga: &GeneticAlgorithm,
-        state: &Population,
-        _until_generation: u64,
-    ) -> Result<(), EvoError> {
-        self.bar
-            .set_position(state.generation + u64::from(state.is_evaluated()));
+    fn start(&mut self, progress: &Progress, _until_generation: u64) -> Result<(), EvoError> {
+        self.bar.set_position(progress.generation);
         Ok(())
     }
 
-    fn observe(&mut self, state: &Population, stats: &GenerationStats) -> Result<(), EvoError> {
+    fn generation(
+        &mut self,
+        progress: &Progress,
+        report: &GenerationReport<'_>,
+    ) -> Result<(), EvoError> {
+        let stats = report.stats;
+        let n = progress.history.len();
+        let before = n
+            .checked_sub(2)
+            .map_or(0, |i| progress.history[i].evaluations);
+        let evaluated = stats.evaluations.saturating_sub(before);
         let per_second = if stats.seconds > 0.0 {
-            state.len() as f64 / stats.seconds
+            evaluated as f64 / stats.seconds
         } else {
             0.0
         };
-        self.bar.set_position(stats.generation + 1);
+        self.bar.set_position(progress.generation);
         self.bar.set_message(format!(
             "best {:.4} mean {:.4} {per_second:.0} evaluations/s",
             stats.best, stats.mean
@@ -67,7 +61,7 @@ impl Observer for ProgressBar {
         Ok(())
     }
 
-    fn finish(&mut self, _state: &Population) -> Result<(), EvoError> {
+    fn finish(&mut self, _progress: &Progress) -> Result<(), EvoError> {
         self.bar.finish();
         if !self.bar.is_hidden() {
             // The bar leaves the cursor on its line; what the command prints next starts anew.

@@ -4,7 +4,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::MutationKind;
+use super::MutationKind;
 
 /// A gene drawn uniformly in `[lo, hi]` (one draw).
 pub(crate) fn uniform_gene((lo, hi): (f64, f64), rng: &mut ChaCha8Rng) -> f64 {

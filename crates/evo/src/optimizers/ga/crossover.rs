@@ -3,7 +3,7 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use crate::Crossover;
+use super::Crossover;
 
 /// The child of `a` and `b` under `kind`. Draws: single-point — one cut point in
 /// `1..len` (none for a genome of one gene, which is copied from `a`); uniform — one draw per

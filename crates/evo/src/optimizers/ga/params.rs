@@ -1,11 +1,11 @@
 //! [`GaParams`]: the parameters of the genetic algorithm, as written in an experiment file's
-//! `[ga]` table, and their one [`check`](GaParams::check).
+//! `[optimizer]` table (`kind = "ga"`), and their one [`check`](GaParams::check).
 
 use serde::{Deserialize, Serialize};
 
 use crate::EvoError;
 
-/// GA parameters as written in an experiment file's `[ga]` table.
+/// GA parameters as written in an experiment file's `[optimizer]` table with `kind = "ga"`.
 ///
 /// Every field has a default, so an empty table is valid; unknown keys are refused. Values are
 /// unchecked until [`GaParams::check`] (which [`GeneticAlgorithm::new`](crate::GeneticAlgorithm::new)
@@ -15,8 +15,10 @@ use crate::EvoError;
 pub struct GaParams {
     /// Number of individuals per generation. Default 100; at least 2.
     pub population: usize,
-    /// Number of generations of a full run. Default 100; at least 1.
+    /// Number of generations of a full run (the executor's budget). Default 100; at least 1.
     pub generations: u64,
+    /// Evaluations of a full run (the executor's budget; 0: no limit). Default 0.
+    pub evaluations: u64,
     /// How parents are selected. Default [`Selection::Tournament`].
     pub selection: Selection,
     /// Number of distinct individuals in a tournament. Default 2; from 1 to `population`.
@@ -87,6 +89,7 @@ impl Default for GaParams {
         Self {
             population: 100,
             generations: 100,
+            evaluations: 0,
             selection: Selection::Tournament,
             tournament_size: 2,
             tournament_probability: 0.75,
@@ -126,21 +129,21 @@ impl GaParams {
     pub fn check(&self) -> Result<(), EvoError> {
         if self.population < 2 {
             return Err(invalid(
-                "ga.population",
+                "optimizer.population",
                 self.population,
                 "must be at least 2",
             ));
         }
         if self.generations < 1 {
             return Err(invalid(
-                "ga.generations",
+                "optimizer.generations",
                 self.generations,
                 "must be at least 1",
             ));
         }
         if !(1..=self.population).contains(&self.tournament_size) {
             return Err(invalid(
-                "ga.tournament_size",
+                "optimizer.tournament_size",
                 self.tournament_size,
                 format!(
                     "must be from 1 to the population size ({})",
@@ -148,21 +151,27 @@ impl GaParams {
                 ),
             ));
         }
-        probability("ga.tournament_probability", self.tournament_probability)?;
-        probability("ga.crossover_probability", self.crossover_probability)?;
+        probability(
+            "optimizer.tournament_probability",
+            self.tournament_probability,
+        )?;
+        probability(
+            "optimizer.crossover_probability",
+            self.crossover_probability,
+        )?;
         if let Some(p) = self.mutation_probability {
-            probability("ga.mutation_probability", p)?;
+            probability("optimizer.mutation_probability", p)?;
         }
         if !(self.creep_width.is_finite() && self.creep_width > 0.0) {
             return Err(invalid(
-                "ga.creep_width",
+                "optimizer.creep_width",
                 self.creep_width,
                 "must be a finite number above 0 (a fraction of each gene's range)",
             ));
         }
         if self.elites >= self.population {
             return Err(invalid(
-                "ga.elites",
+                "optimizer.elites",
                 self.elites,
                 format!("must be below the population size ({})", self.population),
             ));
@@ -211,7 +220,7 @@ mod tests {
                 population: 1,
                 ..d()
             },
-            "ga.population",
+            "optimizer.population",
         );
         assert!(m.contains("at least 2"), "{m}");
         refused(
@@ -219,7 +228,7 @@ mod tests {
                 generations: 0,
                 ..d()
             },
-            "ga.generations",
+            "optimizer.generations",
         );
         let m = refused(
             GaParams {
@@ -227,7 +236,7 @@ mod tests {
                 tournament_size: 11,
                 ..d()
             },
-            "ga.tournament_size",
+            "optimizer.tournament_size",
         );
         assert!(m.contains("(10)"), "{m}");
         refused(
@@ -235,7 +244,7 @@ mod tests {
                 tournament_size: 0,
                 ..d()
             },
-            "ga.tournament_size",
+            "optimizer.tournament_size",
         );
         for bad in [-0.1, 1.5, f64::NAN, f64::INFINITY] {
             let m = refused(
@@ -243,7 +252,7 @@ mod tests {
                     tournament_probability: bad,
                     ..d()
                 },
-                "ga.tournament_probability",
+                "optimizer.tournament_probability",
             );
             assert!(m.contains("from 0 to 1"), "{m}");
             refused(
@@ -251,14 +260,14 @@ mod tests {
                     crossover_probability: bad,
                     ..d()
                 },
-                "ga.crossover_probability",
+                "optimizer.crossover_probability",
             );
             refused(
                 GaParams {
                     mutation_probability: Some(bad),
                     ..d()
                 },
-                "ga.mutation_probability",
+                "optimizer.mutation_probability",
             );
         }
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
@@ -267,7 +276,7 @@ mod tests {
                     creep_width: bad,
                     ..d()
                 },
-                "ga.creep_width",
+                "optimizer.creep_width",
             );
         }
         let m = refused(
@@ -276,7 +285,7 @@ mod tests {
                 elites: 5,
                 ..d()
             },
-            "ga.elites",
+            "optimizer.elites",
         );
         assert!(m.contains("below the population size (5)"), "{m}");
     }

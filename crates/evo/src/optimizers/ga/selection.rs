@@ -3,7 +3,7 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use crate::{GaParams, Selection};
+use super::{GaParams, Selection};
 
 /// A parent selector for one generation, prepared once from its fitnesses.
 #[derive(Clone, Debug)]
@@ -77,7 +77,7 @@ impl Selector {
         }
     }
 
-    /// One parent's index. Draws, in order: tournament — `size` contestant draws, then (if
+    /// One parent's index. Draws, in order: tournament — the contestant draws, then (if
     /// `size > 1`) one uniform for the winner and, if the best loses, one for the other
     /// winner; wheel or uniform — one draw.
     pub(crate) fn select(&self, fitness: &[f64], rng: &mut ChaCha8Rng) -> usize {
@@ -98,17 +98,32 @@ impl Selector {
     }
 }
 
-/// A tournament among `size` distinct individuals drawn uniformly (a partial Fisher-Yates
-/// shuffle); the best (ties: lower index) wins with `probability`, else a uniformly chosen
-/// other contestant.
+/// A tournament among `size` distinct individuals drawn uniformly; the best (ties: lower
+/// index) wins with `probability`, else a uniformly chosen other contestant.
+///
+/// Contestants are drawn by rejection (redraw an index already in the tournament) while the
+/// tournament is at most half the population, so a selection costs O(size^2) whatever the
+/// population; larger tournaments use a partial Fisher-Yates shuffle of all indices.
 fn tournament(fitness: &[f64], size: usize, probability: f64, rng: &mut ChaCha8Rng) -> usize {
     let n = fitness.len();
-    let mut order: Vec<usize> = (0..n).collect();
-    for j in 0..size {
-        let r = rng.random_range(j..n);
-        order.swap(j, r);
-    }
-    let contestants = &order[..size];
+    let contestants: Vec<usize> = if size * 2 <= n {
+        let mut chosen = Vec::with_capacity(size);
+        while chosen.len() < size {
+            let r = rng.random_range(0..n);
+            if !chosen.contains(&r) {
+                chosen.push(r);
+            }
+        }
+        chosen
+    } else {
+        let mut order: Vec<usize> = (0..n).collect();
+        for j in 0..size {
+            let r = rng.random_range(j..n);
+            order.swap(j, r);
+        }
+        order.truncate(size);
+        order
+    };
     let best_pos = (0..size)
         .reduce(|a, b| {
             let (ia, ib) = (contestants[a], contestants[b]);

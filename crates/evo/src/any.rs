@@ -1,0 +1,168 @@
+//! [`OptimizerConfig`] and [`AnyOptimizer`]: the optimiser an experiment file names, behind
+//! one type, so the command line runs any of them the same way.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Budget, EvoError, GaParams, GaState, GeneticAlgorithm, Optimizer};
+
+/// An experiment file's `[optimizer]` table: `kind` and that kind's own keys (a key of
+/// another kind is refused, never ignored).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum OptimizerConfig {
+    /// `kind = "ga"`: the genetic algorithm.
+    Ga(GaParams),
+}
+
+impl Default for OptimizerConfig {
+    fn default() -> Self {
+        Self::Ga(GaParams::default())
+    }
+}
+
+impl OptimizerConfig {
+    /// The kind's name as written in experiment files.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Ga(_) => "ga",
+        }
+    }
+
+    /// When a run of it stops.
+    pub fn budget(&self) -> Budget {
+        let (generations, evaluations) = match self {
+            Self::Ga(p) => (p.generations, p.evaluations),
+        };
+        Budget {
+            generations,
+            evaluations,
+        }
+    }
+
+    /// Sets the generation budget (`ares evolve --generations`).
+    pub fn set_generations(&mut self, generations: u64) {
+        match self {
+            Self::Ga(p) => p.generations = generations,
+        }
+    }
+
+    /// Sets the evaluation budget (0: none).
+    pub fn set_evaluations(&mut self, evaluations: u64) {
+        match self {
+            Self::Ga(p) => p.evaluations = evaluations,
+        }
+    }
+
+    /// Checks the parameters for genomes of `genome_len` genes; the error names the key
+    /// (`optimizer.population`, ...).
+    pub fn check(&self, _genome_len: usize) -> Result<(), EvoError> {
+        match self {
+            Self::Ga(p) => p.check(),
+        }
+    }
+}
+
+/// The optimiser of an [`OptimizerConfig`].
+#[derive(Clone, Debug)]
+pub enum AnyOptimizer {
+    /// The genetic algorithm.
+    Ga(GeneticAlgorithm),
+}
+
+/// The state of an [`AnyOptimizer`], tagged by its kind in checkpoints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AnyState {
+    /// The genetic algorithm's.
+    Ga(GaState),
+}
+
+impl AnyOptimizer {
+    /// The optimiser `config` describes over genomes with `bounds`, for master seed `seed`.
+    pub fn new(
+        config: &OptimizerConfig,
+        bounds: Vec<(f64, f64)>,
+        seed: u64,
+    ) -> Result<Self, EvoError> {
+        Ok(match config {
+            OptimizerConfig::Ga(p) => Self::Ga(GeneticAlgorithm::new(p.clone(), bounds, seed)?),
+        })
+    }
+}
+
+fn mismatch(kind: &str, state: &AnyState) -> String {
+    let found = match state {
+        AnyState::Ga(_) => "ga",
+    };
+    format!("the state of a {found:?} optimiser, this run's is {kind:?}")
+}
+
+impl Optimizer for AnyOptimizer {
+    type State = AnyState;
+
+    fn kind(&self) -> &'static str {
+        match self {
+            Self::Ga(o) => o.kind(),
+        }
+    }
+
+    fn bounds(&self) -> &[(f64, f64)] {
+        match self {
+            Self::Ga(o) => o.bounds(),
+        }
+    }
+
+    fn init(&self) -> AnyState {
+        match self {
+            Self::Ga(o) => AnyState::Ga(o.init()),
+        }
+    }
+
+    fn ask(&self, state: &AnyState, generation: u64) -> Vec<Vec<f64>> {
+        match (self, state) {
+            (Self::Ga(o), AnyState::Ga(s)) => o.ask(s, generation),
+        }
+    }
+
+    fn tell(
+        &self,
+        state: AnyState,
+        generation: u64,
+        genomes: &[Vec<f64>],
+        fitness: &[f64],
+    ) -> AnyState {
+        match (self, state) {
+            (Self::Ga(o), AnyState::Ga(s)) => AnyState::Ga(o.tell(s, generation, genomes, fitness)),
+        }
+    }
+
+    fn check_state(&self, state: &AnyState) -> Result<(), String> {
+        match (self, state) {
+            (Self::Ga(o), AnyState::Ga(s)) => o.check_state(s),
+            #[allow(unreachable_patterns)]
+            _ => Err(mismatch(self.kind(), state)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_table_names_its_kind_and_refuses_keys_of_another() {
+        let ga: OptimizerConfig =
+            serde_json::from_str(r#"{"kind": "ga", "population": 12}"#).unwrap();
+        assert_eq!(ga.kind(), "ga");
+        let OptimizerConfig::Ga(p) = &ga;
+        assert_eq!(p.population, 12);
+        let e = serde_json::from_str::<OptimizerConfig>(r#"{"kind": "ga", "sigma": 0.3}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `sigma`"), "{e}");
+        let e = serde_json::from_str::<OptimizerConfig>(r#"{"kind": "gaa"}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown variant `gaa`"), "{e}");
+    }
+}

@@ -1,0 +1,3 @@
+//! The optimisers, each behind the [`Optimizer`](crate::Optimizer) trait.
+
+pub mod ga;
