@@ -1,0 +1,4 @@
+//! Search algorithms behind the [`Optimizer`](crate::Optimizer) seam, other than the genetic
+//! algorithm.
+
+pub mod cmaes;
