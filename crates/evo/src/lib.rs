@@ -16,6 +16,9 @@
 //!   individual): results never depend on the number of threads, and a run resumed from a
 //!   [`Checkpoint`] gives the same bits as an uninterrupted one (see [`GeneticAlgorithm`] and
 //!   [`GeneticAlgorithm::run`]).
+//! - [`CmaEs`] (IPOP-CMA-ES, full or separable covariance, experiment kinds `cmaes` and
+//!   `sep-cmaes`) is a second search algorithm, behind the ask/tell trait [`Optimizer`], with
+//!   its parameters in [`CmaesParams`] and its checkpointable state in [`CmaesState`].
 //! - A fitness that comes out NaN or infinite is scored as the worst, `f64::MIN`, and counted;
 //!   nothing non-finite is ever stored or written.
 //!
