@@ -3,7 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Budget, EvoError, GaParams, GaState, GeneticAlgorithm, Optimizer};
+use crate::{
+    Budget, CmaEs, CmaesParams, CmaesState, EvoError, GaParams, GaState, GeneticAlgorithm,
+    Optimizer,
+};
 
 /// An experiment file's `[optimizer]` table: `kind` and that kind's own keys (a key of
 /// another kind is refused, never ignored).
@@ -12,6 +15,10 @@ use crate::{Budget, EvoError, GaParams, GaState, GeneticAlgorithm, Optimizer};
 pub enum OptimizerConfig {
     /// `kind = "ga"`: the genetic algorithm.
     Ga(GaParams),
+    /// `kind = "cmaes"`: CMA-ES with a full covariance matrix (IPOP restarts by default).
+    Cmaes(CmaesParams),
+    /// `kind = "sep-cmaes"`: CMA-ES with a diagonal covariance, for long genomes.
+    SepCmaes(CmaesParams),
 }
 
 impl Default for OptimizerConfig {
@@ -25,6 +32,8 @@ impl OptimizerConfig {
     pub fn kind(&self) -> &'static str {
         match self {
             Self::Ga(_) => "ga",
+            Self::Cmaes(_) => "cmaes",
+            Self::SepCmaes(_) => "sep-cmaes",
         }
     }
 
@@ -32,6 +41,7 @@ impl OptimizerConfig {
     pub fn budget(&self) -> Budget {
         let (generations, evaluations) = match self {
             Self::Ga(p) => (p.generations, p.evaluations),
+            Self::Cmaes(p) | Self::SepCmaes(p) => (p.generations, p.evaluations),
         };
         Budget {
             generations,
@@ -43,6 +53,7 @@ impl OptimizerConfig {
     pub fn set_generations(&mut self, generations: u64) {
         match self {
             Self::Ga(p) => p.generations = generations,
+            Self::Cmaes(p) | Self::SepCmaes(p) => p.generations = generations,
         }
     }
 
@@ -50,14 +61,16 @@ impl OptimizerConfig {
     pub fn set_evaluations(&mut self, evaluations: u64) {
         match self {
             Self::Ga(p) => p.evaluations = evaluations,
+            Self::Cmaes(p) | Self::SepCmaes(p) => p.evaluations = evaluations,
         }
     }
 
     /// Checks the parameters for genomes of `genome_len` genes; the error names the key
     /// (`optimizer.population`, ...).
-    pub fn check(&self, _genome_len: usize) -> Result<(), EvoError> {
+    pub fn check(&self, genome_len: usize) -> Result<(), EvoError> {
         match self {
             Self::Ga(p) => p.check(),
+            Self::Cmaes(p) | Self::SepCmaes(p) => p.check(genome_len),
         }
     }
 }
@@ -67,6 +80,8 @@ impl OptimizerConfig {
 pub enum AnyOptimizer {
     /// The genetic algorithm.
     Ga(GeneticAlgorithm),
+    /// CMA-ES, full or separable.
+    Cmaes(CmaEs),
 }
 
 /// The state of an [`AnyOptimizer`], tagged by its kind in checkpoints.
@@ -75,6 +90,8 @@ pub enum AnyOptimizer {
 pub enum AnyState {
     /// The genetic algorithm's.
     Ga(GaState),
+    /// CMA-ES's (full or separable).
+    Cmaes(CmaesState),
 }
 
 impl AnyOptimizer {
@@ -86,6 +103,8 @@ impl AnyOptimizer {
     ) -> Result<Self, EvoError> {
         Ok(match config {
             OptimizerConfig::Ga(p) => Self::Ga(GeneticAlgorithm::new(p.clone(), bounds, seed)?),
+            OptimizerConfig::Cmaes(p) => Self::Cmaes(CmaEs::new(p.clone(), bounds, seed)?),
+            OptimizerConfig::SepCmaes(p) => Self::Cmaes(CmaEs::separable(p.clone(), bounds, seed)?),
         })
     }
 }
@@ -93,6 +112,7 @@ impl AnyOptimizer {
 fn mismatch(kind: &str, state: &AnyState) -> String {
     let found = match state {
         AnyState::Ga(_) => "ga",
+        AnyState::Cmaes(_) => "cmaes",
     };
     format!("the state of a {found:?} optimiser, this run's is {kind:?}")
 }
@@ -103,24 +123,30 @@ impl Optimizer for AnyOptimizer {
     fn kind(&self) -> &'static str {
         match self {
             Self::Ga(o) => o.kind(),
+            Self::Cmaes(o) => o.kind(),
         }
     }
 
     fn bounds(&self) -> &[(f64, f64)] {
         match self {
             Self::Ga(o) => o.bounds(),
+            Self::Cmaes(o) => o.bounds(),
         }
     }
 
     fn init(&self) -> AnyState {
         match self {
             Self::Ga(o) => AnyState::Ga(o.init()),
+            Self::Cmaes(o) => AnyState::Cmaes(o.init()),
         }
     }
 
     fn ask(&self, state: &AnyState, generation: u64) -> Vec<Vec<f64>> {
         match (self, state) {
             (Self::Ga(o), AnyState::Ga(s)) => o.ask(s, generation),
+            (Self::Cmaes(o), AnyState::Cmaes(s)) => o.ask(s, generation),
+            // The executor checks the state before it asks; a mismatch cannot reach here.
+            _ => Vec::new(),
         }
     }
 
@@ -133,13 +159,17 @@ impl Optimizer for AnyOptimizer {
     ) -> AnyState {
         match (self, state) {
             (Self::Ga(o), AnyState::Ga(s)) => AnyState::Ga(o.tell(s, generation, genomes, fitness)),
+            (Self::Cmaes(o), AnyState::Cmaes(s)) => {
+                AnyState::Cmaes(o.tell(s, generation, genomes, fitness))
+            }
+            (_, state) => state,
         }
     }
 
     fn check_state(&self, state: &AnyState) -> Result<(), String> {
         match (self, state) {
             (Self::Ga(o), AnyState::Ga(s)) => o.check_state(s),
-            #[allow(unreachable_patterns)]
+            (Self::Cmaes(o), AnyState::Cmaes(s)) => o.check_state(s),
             _ => Err(mismatch(self.kind(), state)),
         }
     }
@@ -154,8 +184,17 @@ mod tests {
         let ga: OptimizerConfig =
             serde_json::from_str(r#"{"kind": "ga", "population": 12}"#).unwrap();
         assert_eq!(ga.kind(), "ga");
-        let OptimizerConfig::Ga(p) = &ga;
+        let OptimizerConfig::Ga(p) = &ga else {
+            panic!("{ga:?}")
+        };
         assert_eq!(p.population, 12);
+        let cmaes: OptimizerConfig =
+            serde_json::from_str(r#"{"kind": "sep-cmaes", "sigma": 0.1}"#).unwrap();
+        assert_eq!(cmaes.kind(), "sep-cmaes");
+        let e = serde_json::from_str::<OptimizerConfig>(r#"{"kind": "cmaes", "elites": 2}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `elites`"), "{e}");
         let e = serde_json::from_str::<OptimizerConfig>(r#"{"kind": "ga", "sigma": 0.3}"#)
             .unwrap_err()
             .to_string();

@@ -6,9 +6,10 @@
 //!
 //! The shape follows argmin:
 //!
-//! - [`Optimizer`]: the ask/tell seam, over an owned, serialisable state. The
-//!   [`GeneticAlgorithm`] sits behind it, and [`AnyOptimizer`] picks one from an experiment
-//!   file's `[optimizer]` table ([`OptimizerConfig`]).
+//! - [`Optimizer`]: the ask/tell seam, over an owned, serialisable state. Behind it: the
+//!   [`GeneticAlgorithm`] (`ga`), [`CmaEs`] (IPOP-CMA-ES with full or separable covariance,
+//!   `cmaes` and `sep-cmaes`); [`AnyOptimizer`] picks one from an experiment file's
+//!   `[optimizer]` table ([`OptimizerConfig`]).
 //! - [`Evaluator`]: where the work runs ([`ParallelEvaluator`] on rayon threads,
 //!   [`SerialEvaluator`]); results come back in order, so the thread count never changes them.
 //! - [`Executor`]: runs optimiser, evaluator, [`Observer`]s, [`Checkpoint`]s and the
@@ -62,5 +63,6 @@ pub use fitness::{EvalContext, EvalPurpose, FitnessFunction};
 pub use observer::{GenerationReport, Observer};
 pub use observers::FitnessCurveWriter;
 pub use optimizer::Optimizer;
+pub use optimizers::cmaes::{CmaEs, CmaesParams, CmaesState};
 pub use optimizers::ga::{Crossover, GaParams, GaState, GeneticAlgorithm, MutationKind, Selection};
 pub use stats::GenerationStats;

@@ -428,7 +428,7 @@ impl Experiment {
             }
         }
         self.robot_steps.fetch_add(world.steps(), Ordering::Relaxed);
-        scorer.finish(full, world.steps(), collided)
+        scorer.finish(full, world.steps(), collided, self.config.task.collision)
     }
 
     /// A new world for recording a trial (its columns match [`Experiment::run_trial`]'s rows).

@@ -38,5 +38,5 @@ pub use champion_writer::ChampionWriter;
 pub use config::{ExperimentConfig, NoiseConfig, SimulationConfig};
 pub use error::ExperimentError;
 pub use experiment::Experiment;
-pub use task::{Combine, StartRegion, TaskConfig, TaskKind};
+pub use task::{CollisionCost, Combine, StartRegion, TaskConfig, TaskKind};
 pub use tasks::TrialOutcome;

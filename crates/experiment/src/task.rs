@@ -40,6 +40,19 @@ pub enum Combine {
     Min,
 }
 
+/// What a collision costs a trial.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CollisionCost {
+    /// The whole trial scores 0: a brain that collides in a fifth of its trials loses a fifth
+    /// of its fitness at least, so evolved brains rarely collide.
+    #[default]
+    ZeroTrial,
+    /// The trial keeps what it scored before the collision and forfeits only the steps it did
+    /// not run (ARSim's way: the run ends at a collision).
+    ForfeitRest,
+}
+
 /// Where the start poses of trials are drawn from (uniformly, rejecting poses closer than the
 /// clearance to an edge or inside a polygon).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -91,6 +104,8 @@ pub struct TaskConfig {
     /// How many of each generation's best (by their evaluation) are re-tested on the
     /// selection set. Default 2; from 1 to 100.
     pub selection_candidates: usize,
+    /// What a collision costs a trial: "zero-trial" (default) or "forfeit-rest".
+    pub collision: CollisionCost,
     /// Homing: index of the light to approach (0-based). Default 0.
     pub light: usize,
     /// Homing: a trial succeeds if the robot comes this close to the light (m). Default 0.2.
@@ -114,6 +129,7 @@ impl Default for TaskConfig {
             max_speed: None,
             selection_trials: 20,
             selection_candidates: 2,
+            collision: CollisionCost::ZeroTrial,
             light: 0,
             success_radius: 0.2,
             cell_size: 0.2,

@@ -1,3 +1,4 @@
 //! The optimisers, each behind the [`Optimizer`](crate::Optimizer) trait.
 
+pub mod cmaes;
 pub mod ga;

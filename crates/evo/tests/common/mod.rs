@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use ares_evo::{EvalContext, GaParams, GenerationStats, OptimizerConfig, Progress};
+use ares_evo::{CmaesParams, EvalContext, GaParams, GenerationStats, OptimizerConfig, Progress};
 use ares_rng::Purpose;
 use rand_distr::{Distribution, StandardNormal};
 
@@ -34,12 +34,20 @@ pub fn noisy(g: &[f64], ctx: &EvalContext) -> f64 {
 
 /// One small configuration of every optimiser kind, for tests that must hold for each.
 pub fn every_optimizer() -> Vec<OptimizerConfig> {
-    vec![OptimizerConfig::Ga(GaParams {
-        population: 40,
-        elites: 2,
-        tournament_size: 3,
-        ..GaParams::default()
-    })]
+    let cmaes = CmaesParams {
+        population: Some(12),
+        ..CmaesParams::default()
+    };
+    vec![
+        OptimizerConfig::Ga(GaParams {
+            population: 40,
+            elites: 2,
+            tournament_size: 3,
+            ..GaParams::default()
+        }),
+        OptimizerConfig::Cmaes(cmaes.clone()),
+        OptimizerConfig::SepCmaes(cmaes),
+    ]
 }
 
 /// A fresh, empty folder for one test.

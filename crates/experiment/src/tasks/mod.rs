@@ -7,7 +7,8 @@
 //! - turning `D = clamp(|v_L - v_R| / (2 v_max), 0, 1)`.
 //!
 //! Each per-step term is summed and divided by the trial's full length in steps, so a trial cut
-//! short by a collision scores nothing for the steps it did not run.
+//! short by a collision scores nothing for the steps it did not run; under the task's default
+//! collision cost ([`CollisionCost::ZeroTrial`]) a trial with a collision scores 0 in all.
 
 mod exploration;
 mod homing;
@@ -19,6 +20,7 @@ pub use homing::Homing;
 pub use obstacle_avoidance::ObstacleAvoidance;
 pub use wall_following::WallFollowing;
 
+use crate::task::CollisionCost;
 use ares_sim::World;
 use serde::{Deserialize, Serialize};
 
@@ -69,8 +71,15 @@ impl Scorer {
         }
     }
 
-    /// The trial's fitness and success, for a trial of `full_steps` steps of which `steps` ran.
-    pub fn finish(&self, full_steps: u64, steps: u64, collided: bool) -> TrialOutcome {
+    /// The trial's fitness and success, for a trial of `full_steps` steps of which `steps` ran,
+    /// a collision costing what `cost` says.
+    pub fn finish(
+        &self,
+        full_steps: u64,
+        steps: u64,
+        collided: bool,
+        cost: CollisionCost,
+    ) -> TrialOutcome {
         let n = full_steps.max(1) as f64;
         let (total, success) = match self {
             Scorer::ObstacleAvoidance(s) => (
@@ -85,7 +94,10 @@ impl Scorer {
             Scorer::Exploration(s) => (s.coverage() * n, s.coverage()),
             Scorer::WallFollowing(s) => (s.total, s.on_target as f64 / n),
         };
-        let fitness = total / n;
+        let fitness = match cost {
+            CollisionCost::ZeroTrial if collided => 0.0,
+            _ => total / n,
+        };
         TrialOutcome {
             fitness: if fitness.is_finite() {
                 fitness
