@@ -91,7 +91,7 @@ pub enum AnyState {
     /// The genetic algorithm's.
     Ga(GaState),
     /// CMA-ES's (full or separable).
-    Cmaes(CmaesState),
+    Cmaes(Box<CmaesState>),
 }
 
 impl AnyOptimizer {
@@ -137,7 +137,7 @@ impl Optimizer for AnyOptimizer {
     fn init(&self) -> AnyState {
         match self {
             Self::Ga(o) => AnyState::Ga(o.init()),
-            Self::Cmaes(o) => AnyState::Cmaes(o.init()),
+            Self::Cmaes(o) => AnyState::Cmaes(Box::new(o.init())),
         }
     }
 
@@ -160,7 +160,7 @@ impl Optimizer for AnyOptimizer {
         match (self, state) {
             (Self::Ga(o), AnyState::Ga(s)) => AnyState::Ga(o.tell(s, generation, genomes, fitness)),
             (Self::Cmaes(o), AnyState::Cmaes(s)) => {
-                AnyState::Cmaes(o.tell(s, generation, genomes, fitness))
+                AnyState::Cmaes(Box::new(o.tell(*s, generation, genomes, fitness)))
             }
             (_, state) => state,
         }
