@@ -16,6 +16,8 @@
 //!   individual): results never depend on the number of threads, and a run resumed from a
 //!   [`Checkpoint`] gives the same bits as an uninterrupted one (see [`GeneticAlgorithm`] and
 //!   [`GeneticAlgorithm::run`]).
+//! - Other search algorithms sit behind the ask/tell [`Optimizer`] trait, in [`optimizers`]:
+//!   [`OpenAiEs`] (Salimans et al. 2017, as evorobotpy2 runs it).
 //! - A fitness that comes out NaN or infinite is scored as the worst, `f64::MIN`, and counted;
 //!   nothing non-finite is ever stored or written.
 //!
