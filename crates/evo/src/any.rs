@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::{
     Budget, CmaEs, CmaesParams, CmaesState, EvoError, GaParams, GaState, GeneticAlgorithm,
-    Optimizer,
+    OpenAiEs, OpenAiEsParams, OpenAiEsState, Optimizer,
 };
 
 /// An experiment file's `[optimizer]` table: `kind` and that kind's own keys (a key of
@@ -19,6 +19,8 @@ pub enum OptimizerConfig {
     Cmaes(CmaesParams),
     /// `kind = "sep-cmaes"`: CMA-ES with a diagonal covariance, for long genomes.
     SepCmaes(CmaesParams),
+    /// `kind = "openai-es"`: Salimans et al.'s evolution strategy, as evorobotpy2 runs it.
+    OpenaiEs(OpenAiEsParams),
 }
 
 impl Default for OptimizerConfig {
@@ -34,6 +36,7 @@ impl OptimizerConfig {
             Self::Ga(_) => "ga",
             Self::Cmaes(_) => "cmaes",
             Self::SepCmaes(_) => "sep-cmaes",
+            Self::OpenaiEs(_) => "openai-es",
         }
     }
 
@@ -42,6 +45,7 @@ impl OptimizerConfig {
         let (generations, evaluations) = match self {
             Self::Ga(p) => (p.generations, p.evaluations),
             Self::Cmaes(p) | Self::SepCmaes(p) => (p.generations, p.evaluations),
+            Self::OpenaiEs(p) => (p.generations, p.evaluations),
         };
         Budget {
             generations,
@@ -54,6 +58,7 @@ impl OptimizerConfig {
         match self {
             Self::Ga(p) => p.generations = generations,
             Self::Cmaes(p) | Self::SepCmaes(p) => p.generations = generations,
+            Self::OpenaiEs(p) => p.generations = generations,
         }
     }
 
@@ -62,6 +67,7 @@ impl OptimizerConfig {
         match self {
             Self::Ga(p) => p.evaluations = evaluations,
             Self::Cmaes(p) | Self::SepCmaes(p) => p.evaluations = evaluations,
+            Self::OpenaiEs(p) => p.evaluations = evaluations,
         }
     }
 
@@ -71,6 +77,7 @@ impl OptimizerConfig {
         match self {
             Self::Ga(p) => p.check(),
             Self::Cmaes(p) | Self::SepCmaes(p) => p.check(genome_len),
+            Self::OpenaiEs(p) => p.check(genome_len),
         }
     }
 }
@@ -82,6 +89,8 @@ pub enum AnyOptimizer {
     Ga(GeneticAlgorithm),
     /// CMA-ES, full or separable.
     Cmaes(CmaEs),
+    /// OpenAI-ES.
+    OpenaiEs(OpenAiEs),
 }
 
 /// The state of an [`AnyOptimizer`], tagged by its kind in checkpoints.
@@ -92,6 +101,8 @@ pub enum AnyState {
     Ga(GaState),
     /// CMA-ES's (full or separable).
     Cmaes(Box<CmaesState>),
+    /// OpenAI-ES's.
+    OpenaiEs(OpenAiEsState),
 }
 
 impl AnyOptimizer {
@@ -105,6 +116,7 @@ impl AnyOptimizer {
             OptimizerConfig::Ga(p) => Self::Ga(GeneticAlgorithm::new(p.clone(), bounds, seed)?),
             OptimizerConfig::Cmaes(p) => Self::Cmaes(CmaEs::new(p.clone(), bounds, seed)?),
             OptimizerConfig::SepCmaes(p) => Self::Cmaes(CmaEs::separable(p.clone(), bounds, seed)?),
+            OptimizerConfig::OpenaiEs(p) => Self::OpenaiEs(OpenAiEs::new(p.clone(), bounds, seed)?),
         })
     }
 }
@@ -113,6 +125,7 @@ fn mismatch(kind: &str, state: &AnyState) -> String {
     let found = match state {
         AnyState::Ga(_) => "ga",
         AnyState::Cmaes(_) => "cmaes",
+        AnyState::OpenaiEs(_) => "openai-es",
     };
     format!("the state of a {found:?} optimiser, this run's is {kind:?}")
 }
@@ -124,6 +137,7 @@ impl Optimizer for AnyOptimizer {
         match self {
             Self::Ga(o) => o.kind(),
             Self::Cmaes(o) => o.kind(),
+            Self::OpenaiEs(o) => o.kind(),
         }
     }
 
@@ -131,6 +145,7 @@ impl Optimizer for AnyOptimizer {
         match self {
             Self::Ga(o) => o.bounds(),
             Self::Cmaes(o) => o.bounds(),
+            Self::OpenaiEs(o) => o.bounds(),
         }
     }
 
@@ -138,6 +153,7 @@ impl Optimizer for AnyOptimizer {
         match self {
             Self::Ga(o) => AnyState::Ga(o.init()),
             Self::Cmaes(o) => AnyState::Cmaes(Box::new(o.init())),
+            Self::OpenaiEs(o) => AnyState::OpenaiEs(o.init()),
         }
     }
 
@@ -145,6 +161,7 @@ impl Optimizer for AnyOptimizer {
         match (self, state) {
             (Self::Ga(o), AnyState::Ga(s)) => o.ask(s, generation),
             (Self::Cmaes(o), AnyState::Cmaes(s)) => o.ask(s, generation),
+            (Self::OpenaiEs(o), AnyState::OpenaiEs(s)) => o.ask(s, generation),
             // The executor checks the state before it asks; a mismatch cannot reach here.
             _ => Vec::new(),
         }
@@ -162,6 +179,9 @@ impl Optimizer for AnyOptimizer {
             (Self::Cmaes(o), AnyState::Cmaes(s)) => {
                 AnyState::Cmaes(Box::new(o.tell(*s, generation, genomes, fitness)))
             }
+            (Self::OpenaiEs(o), AnyState::OpenaiEs(s)) => {
+                AnyState::OpenaiEs(o.tell(s, generation, genomes, fitness))
+            }
             (_, state) => state,
         }
     }
@@ -170,6 +190,7 @@ impl Optimizer for AnyOptimizer {
         match (self, state) {
             (Self::Ga(o), AnyState::Ga(s)) => o.check_state(s),
             (Self::Cmaes(o), AnyState::Cmaes(s)) => o.check_state(s),
+            (Self::OpenaiEs(o), AnyState::OpenaiEs(s)) => o.check_state(s),
             _ => Err(mismatch(self.kind(), state)),
         }
     }

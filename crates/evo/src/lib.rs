@@ -8,7 +8,8 @@
 //!
 //! - [`Optimizer`]: the ask/tell seam, over an owned, serialisable state. Behind it: the
 //!   [`GeneticAlgorithm`] (`ga`), [`CmaEs`] (IPOP-CMA-ES with full or separable covariance,
-//!   `cmaes` and `sep-cmaes`); [`AnyOptimizer`] picks one from an experiment file's
+//!   `cmaes` and `sep-cmaes`) and [`OpenAiEs`] (Salimans et al. 2017 as
+//!   evorobotpy2 runs it, `openai-es`); [`AnyOptimizer`] picks one from an experiment file's
 //!   `[optimizer]` table ([`OptimizerConfig`]).
 //! - [`Evaluator`]: where the work runs ([`ParallelEvaluator`] on rayon threads,
 //!   [`SerialEvaluator`]); results come back in order, so the thread count never changes them.
@@ -65,4 +66,5 @@ pub use observers::FitnessCurveWriter;
 pub use optimizer::Optimizer;
 pub use optimizers::cmaes::{CmaEs, CmaesParams, CmaesState};
 pub use optimizers::ga::{Crossover, GaParams, GaState, GeneticAlgorithm, MutationKind, Selection};
+pub use optimizers::openai_es::{OpenAiEs, OpenAiEsParams, OpenAiEsState};
 pub use stats::GenerationStats;

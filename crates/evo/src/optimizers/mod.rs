@@ -2,3 +2,9 @@
 
 pub mod cmaes;
 pub mod ga;
+pub mod openai_es;
+
+#[cfg(test)]
+pub(crate) mod test_loop;
+
+pub(crate) use crate::bounds::check_bounds;

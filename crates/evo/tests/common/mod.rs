@@ -3,7 +3,9 @@
 
 use std::path::PathBuf;
 
-use ares_evo::{CmaesParams, EvalContext, GaParams, GenerationStats, OptimizerConfig, Progress};
+use ares_evo::{
+    CmaesParams, EvalContext, GaParams, GenerationStats, OpenAiEsParams, OptimizerConfig, Progress,
+};
 use ares_rng::Purpose;
 use rand_distr::{Distribution, StandardNormal};
 
@@ -47,6 +49,10 @@ pub fn every_optimizer() -> Vec<OptimizerConfig> {
         }),
         OptimizerConfig::Cmaes(cmaes.clone()),
         OptimizerConfig::SepCmaes(cmaes),
+        OptimizerConfig::OpenaiEs(OpenAiEsParams {
+            population: 10,
+            ..OpenAiEsParams::default()
+        }),
     ]
 }
 

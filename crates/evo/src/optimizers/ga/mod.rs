@@ -13,7 +13,8 @@ use crate::bounds::check_bounds;
 use crate::executor::ranking;
 use crate::{EvoError, Optimizer};
 use crossover::crossover;
-use mutation::{mutate, uniform_gene};
+use mutation::mutate;
+pub(crate) use mutation::uniform_gene;
 pub use params::{Crossover, GaParams, MutationKind, Selection};
 use selection::Selector;
 
