@@ -519,7 +519,7 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
     assert_eq!(e["optimizer"]["generations"], GENERATIONS);
     assert_eq!(e["optimizer"]["elites"], 1, "default elites filled in");
     assert_eq!(
-        e["optimizer"]["tournament_size"], 2,
+        e["optimizer"]["tournament_size"], 3,
         "default tournament_size"
     );
     assert_eq!(e["task"]["kind"], "obstacle-avoidance");
@@ -562,8 +562,11 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
     // selection set (if the experiment has one).
     let selection_trials = e["task"]["selection_trials"].as_u64().unwrap_or(0);
     let candidates = e["task"]["selection_candidates"].as_u64().unwrap();
+    // And the final champion is re-measured on the measure trials.
+    let measure_trials = e["task"]["measure_trials"].as_u64().unwrap();
     let most = (evaluations + GENERATIONS) * TRIALS * STEPS
-        + GENERATIONS * candidates * selection_trials * STEPS;
+        + GENERATIONS * candidates * selection_trials * STEPS
+        + measure_trials * STEPS;
     assert!(
         robot_steps >= evaluations * TRIALS && robot_steps <= most,
         "robot_steps {robot_steps}, at most {most}"
@@ -1085,5 +1088,147 @@ fn evolve_resume_of_a_finished_run_continues_it() {
     assert_eq!(
         json(&run.join("checkpoint.json"))["state"]["progress"]["generation"],
         6
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Every optimiser, replicates
+// ---------------------------------------------------------------------------------------------
+
+/// The `[optimizer]` edits of a tiny run of each kind.
+fn optimizer_edits(kind: &str) -> Vec<(&'static str, &'static str, String)> {
+    let population = match kind {
+        "cmaes" | "sep-cmaes" => "6",
+        _ => "8",
+    };
+    vec![
+        ("optimizer", "kind", format!("\"{kind}\"")),
+        ("optimizer", "population", population.to_string()),
+    ]
+}
+
+fn edits_of<'a>(
+    list: &'a [(&'static str, &'static str, String)],
+) -> Vec<(&'static str, &'static str, &'a str)> {
+    list.iter().map(|(s, k, v)| (*s, *k, v.as_str())).collect()
+}
+
+#[test]
+fn evolve_every_optimizer_is_the_same_on_any_threads_and_after_a_resume() {
+    for kind in ["ga", "cmaes", "sep-cmaes", "openai-es"] {
+        let dir = TempDir::new(&format!("evolve-kind-{kind}"));
+        let edits = optimizer_edits(kind);
+        let file = dir.write(
+            "tiny.toml",
+            &experiment(&dir.join("results"), &edits_of(&edits)),
+        );
+        let (one, two, resumed) = (dir.join("one"), dir.join("two"), dir.join("resumed"));
+        evolve_new(&file, &one, &["--threads", "1"]);
+        evolve_new(&file, &two, &["--threads", "2"]);
+        evolve_new(&file, &resumed, &["--threads", "2", "--generations", "2"]);
+        evolve_resume(
+            &resumed,
+            &["--threads", "1", "--generations", &GENERATIONS.to_string()],
+        );
+        for other in [&two, &resumed] {
+            assert_eq!(curve(&one), curve(other), "{kind}: fitness.json");
+            assert!(
+                champion_bytes(&one) == champion_bytes(other),
+                "{kind}: champion.json byte for byte"
+            );
+            assert_eq!(
+                checkpoint_population(&one),
+                checkpoint_population(other),
+                "{kind}: the checkpoint's state"
+            );
+        }
+        let checkpoint = json(&one.join("checkpoint.json"));
+        assert_eq!(checkpoint["kind"], kind);
+        assert_eq!(json(&one.join("run.json"))["optimizer"], kind);
+    }
+}
+
+#[test]
+fn evolve_refuses_a_key_of_another_optimizer_at_its_line() {
+    let dir = TempDir::new("evolve-other-kind");
+    for (kind, key) in [
+        ("cmaes", "tournament_size"),
+        ("ga", "sigma"),
+        ("openai-es", "elites"),
+    ] {
+        let text = experiment(
+            &dir.join("results"),
+            &[
+                ("optimizer", "kind", &format!("\"{kind}\"")),
+                ("optimizer", key, "3"),
+            ],
+        );
+        let file = dir.write("other.toml", &text);
+        let never = dir.join("never");
+        let out = ares([
+            "evolve".as_ref(),
+            file.as_os_str(),
+            "--out".as_ref(),
+            never.as_os_str(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{kind} with {key}");
+        let message = stderr(&out);
+        let line = line_of(&text, &format!("{key} = 3"));
+        assert!(
+            message.contains(&format!("other.toml:{line}:"))
+                && message.contains(&format!("key `optimizer.{key}`"))
+                && message.contains(&format!("unknown field `{key}`"))
+                && message.contains("expected one of"),
+            "{message}"
+        );
+        assert!(!dir.join("never").exists(), "nothing written");
+    }
+}
+
+#[test]
+fn evolve_replicates_are_the_runs_of_their_seeds_alone() {
+    let dir = TempDir::new("evolve-replicates");
+    let file = dir.write("tiny.toml", &experiment(&dir.join("results"), &[]));
+    let many = dir.join("many");
+    let printed = evolve_ok(&[
+        file.as_os_str(),
+        "--out".as_ref(),
+        many.as_os_str(),
+        "--replicates".as_ref(),
+        "3".as_ref(),
+        "--seed".as_ref(),
+        "5".as_ref(),
+        "--quiet".as_ref(),
+    ]);
+    assert!(printed.contains("replicates  3 seeds 5..7"), "{printed}");
+    let summary = json(&many.join("replicates.json"));
+    assert_eq!(summary["seeds"], serde_json::json!([5, 6, 7]));
+    assert_eq!(summary["runs"].as_array().unwrap().len(), 3);
+    assert_eq!(summary["runs"][1]["folder"], "seed-6");
+    assert_eq!(summary["runs"][1]["generations"], GENERATIONS);
+    let alone = dir.join("alone");
+    evolve_new(&file, &alone, &["--seed", "6"]);
+    let six = many.join("seed-6");
+    assert_eq!(curve(&six), curve(&alone));
+    assert!(champion_bytes(&six) == champion_bytes(&alone));
+    assert_eq!(checkpoint_population(&six), checkpoint_population(&alone));
+    assert_ne!(curve(&six), curve(&many.join("seed-5")));
+    // --resume resumes every replicate, to a new total.
+    let resumed = evolve_ok(&[
+        "--resume".as_ref(),
+        many.as_os_str(),
+        "--generations".as_ref(),
+        "6".as_ref(),
+        "--quiet".as_ref(),
+    ]);
+    assert_eq!(resumed.matches("run folder").count(), 3, "{resumed}");
+    let summary = json(&many.join("replicates.json"));
+    assert!(
+        summary["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["generations"] == 6),
+        "{summary}"
     );
 }

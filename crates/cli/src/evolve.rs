@@ -26,6 +26,8 @@ pub const FITNESS_FILE: &str = "fitness.json";
 pub const CHAMPION_FILE: &str = "champion.json";
 /// The latest checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
+/// The summary of a replicates folder.
+pub const REPLICATES_FILE: &str = "replicates.json";
 
 /// Arguments of `ares evolve`.
 #[derive(Debug, Args)]
@@ -40,9 +42,14 @@ pub struct EvolveArgs {
     /// `<output>/<name>-2`, `-3`, ... if taken.
     #[arg(long, value_name = "DIR", conflicts_with = "resume")]
     out: Option<PathBuf>,
-    /// Master seed, instead of the file's.
+    /// Master seed, instead of the file's (with --replicates: the first seed).
     #[arg(long, conflicts_with = "resume")]
     seed: Option<u64>,
+    /// Run N replicates, seeds S, S+1, ..., S+N-1 (S: --seed or the file's), each in its own
+    /// folder `seed-<s>` under the run folder, with a summary in `replicates.json`. Each
+    /// replicate is bit for bit the run of its seed alone.
+    #[arg(long, value_name = "N", conflicts_with = "resume")]
+    replicates: Option<u64>,
     /// Threads evaluating the population (default: all cores). Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -142,28 +149,215 @@ pub fn run(args: &EvolveArgs) -> Result<(), Failure> {
         ));
     }
     let evaluator = ParallelEvaluator::new(threads).context("starting the evaluation threads")?;
-    match &args.resume {
-        Some(dir) => resume(dir, args, threads, &evaluator),
-        None => start(args, threads, &evaluator),
+    match (&args.resume, args.replicates) {
+        (Some(dir), _) if dir.join(REPLICATES_FILE).exists() => {
+            resume_replicates(dir, args, threads, &evaluator)
+        }
+        (Some(dir), _) => resume(dir, args, threads, &evaluator),
+        (None, Some(n)) => start_replicates(n, args, threads, &evaluator),
+        (None, None) => start(args, threads, &evaluator),
     }
 }
 
-fn start(args: &EvolveArgs, threads: usize, evaluator: &ParallelEvaluator) -> Result<(), Failure> {
-    let file = args.experiment.as_deref().unwrap_or(Path::new(""));
-    let src = std::fs::read_to_string(file).map_err(|e| {
+/// `replicates.json`: the runs of one experiment with consecutive seeds.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Replicates {
+    /// Always "ares-replicates-1".
+    pub format: String,
+    /// The experiment's name.
+    pub experiment: String,
+    /// The seeds, in order.
+    pub seeds: Vec<u64>,
+    /// One entry per replicate, filled in as each finishes.
+    pub runs: Vec<ReplicateSummary>,
+}
+
+/// One replicate as `replicates.json` records it.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct ReplicateSummary {
+    /// Its seed.
+    pub seed: u64,
+    /// Its folder, relative to the replicates folder.
+    pub folder: String,
+    /// Generations completed.
+    pub generations: u64,
+    /// Evaluations spent.
+    pub evaluations: u64,
+    /// The champion's evaluation fitness and selection-set fitness.
+    pub champion: Option<ChampionSummary>,
+}
+
+fn replicate_folder(seed: u64) -> String {
+    format!("seed-{seed}")
+}
+
+fn summarise(dir: &Path, seed: u64) -> ReplicateSummary {
+    let folder = replicate_folder(seed);
+    let record: Option<RunRecord> = std::fs::read_to_string(dir.join(&folder).join(RUN_FILE))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    ReplicateSummary {
+        seed,
+        folder,
+        generations: record.as_ref().map_or(0, |r| r.generations),
+        evaluations: record.as_ref().map_or(0, |r| r.evaluations),
+        champion: record.and_then(|r| r.champion),
+    }
+}
+
+fn write_replicates(dir: &Path, experiment: &str, seeds: &[u64]) -> Result<(), Failure> {
+    let summary = Replicates {
+        format: "ares-replicates-1".into(),
+        experiment: experiment.into(),
+        seeds: seeds.to_vec(),
+        runs: seeds
+            .iter()
+            .filter(|&&s| dir.join(replicate_folder(s)).join(RUN_FILE).exists())
+            .map(|&s| summarise(dir, s))
+            .collect(),
+    };
+    write_json(&dir.join(REPLICATES_FILE), &summary)
+}
+
+fn start_replicates(
+    n: u64,
+    args: &EvolveArgs,
+    threads: usize,
+    evaluator: &ParallelEvaluator,
+) -> Result<(), Failure> {
+    if !(1..=10_000).contains(&n) {
+        return Err(Failure::bad_input(format!(
+            "--replicates {n}: give a number of replicates from 1 to 10000"
+        )));
+    }
+    let (src, file, config) = read_experiment(args)?;
+    // Check the experiment once, before any folder is made.
+    Experiment::from_config(config.clone())
+        .map_err(|p| Failure::bad_input(locate_problem(&src, &file, p)))?;
+    let first = config.seed;
+    let seeds: Vec<u64> = (0..n)
+        .map(|i| first.checked_add(i))
+        .collect::<Option<_>>()
+        .ok_or_else(|| {
+            Failure::bad_input(format!(
+                "--seed {first} --replicates {n}: the seeds would pass {}",
+                u64::MAX
+            ))
+        })?;
+    let dir = run_folder(args.out.as_deref(), &config)?;
+    std::fs::create_dir_all(&dir)
+        .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+    write_replicates(&dir, &config.name, &seeds)?;
+    for &seed in &seeds {
+        let mut one = config.clone();
+        one.seed = seed;
+        let experiment = Experiment::from_config(one)
+            .map_err(|p| Failure::bad_input(locate_problem(&src, &file, p)))?;
+        run_new(
+            &experiment,
+            &dir.join(replicate_folder(seed)),
+            threads,
+            evaluator,
+            args.quiet,
+        )?;
+        write_replicates(&dir, &config.name, &seeds)?;
+    }
+    write_stdout(&format!(
+        "replicates  {} seeds {}..{} in {}\n",
+        seeds.len(),
+        first,
+        seeds[seeds.len() - 1],
+        dir.display()
+    ))
+}
+
+fn resume_replicates(
+    dir: &Path,
+    args: &EvolveArgs,
+    threads: usize,
+    evaluator: &ParallelEvaluator,
+) -> Result<(), Failure> {
+    let path = dir.join(REPLICATES_FILE);
+    let summary: Replicates = std::fs::read_to_string(&path)
+        .map_err(|e| e.to_string())
+        .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
+        .map_err(|e| {
+            Failure::bad_input(format!(
+                "{}: not an ares replicates file: {e}",
+                path.display()
+            ))
+        })?;
+    for &seed in &summary.seeds {
+        let one = dir.join(replicate_folder(seed));
+        if one.join(CHECKPOINT_FILE).exists() {
+            resume(&one, args, threads, evaluator)?;
+        } else {
+            // Killed before this replicate began: start it afresh from the first one's record.
+            let first = dir.join(replicate_folder(summary.seeds[0]));
+            let record: RunRecord = std::fs::read_to_string(first.join(RUN_FILE))
+                .ok()
+                .and_then(|t| serde_json::from_str(&t).ok())
+                .ok_or_else(|| {
+                    Failure::bad_input(format!(
+                        "{}: no run record to restart replicate {seed} from",
+                        first.display()
+                    ))
+                })?;
+            let mut config = record.experiment;
+            config.seed = seed;
+            if let Some(g) = args.generations {
+                config.optimizer.set_generations(g);
+            }
+            let experiment = Experiment::from_config(config).map_err(|p| {
+                Failure::bad_input(format!(
+                    "{}: key `{}`: {}",
+                    first.display(),
+                    p.key,
+                    p.message
+                ))
+            })?;
+            let _ = std::fs::remove_dir_all(&one);
+            run_new(&experiment, &one, threads, evaluator, args.quiet)?;
+        }
+        write_replicates(dir, &summary.experiment, &summary.seeds)?;
+    }
+    Ok(())
+}
+
+/// The experiment file of `args` with `--seed` and `--generations` applied: its text, its
+/// path and the parsed configuration.
+fn read_experiment(args: &EvolveArgs) -> Result<(String, PathBuf, ExperimentConfig), Failure> {
+    let file = args.experiment.clone().unwrap_or_default();
+    let src = std::fs::read_to_string(&file).map_err(|e| {
         Failure::bad_input(format!("{}: cannot read the file: {e}", file.display()))
     })?;
-    let mut config: ExperimentConfig = parse_toml(&src, file).map_err(Failure::bad_input)?;
+    let mut config: ExperimentConfig = parse_toml(&src, &file).map_err(Failure::bad_input)?;
     if let Some(seed) = args.seed {
         config.seed = seed;
     }
     if let Some(g) = args.generations {
         config.optimizer.set_generations(g);
     }
+    Ok((src, file, config))
+}
+
+fn start(args: &EvolveArgs, threads: usize, evaluator: &ParallelEvaluator) -> Result<(), Failure> {
+    let (src, file, config) = read_experiment(args)?;
     let experiment = Experiment::from_config(config)
-        .map_err(|p| Failure::bad_input(locate_problem(&src, file, p)))?;
+        .map_err(|p| Failure::bad_input(locate_problem(&src, &file, p)))?;
     let dir = run_folder(args.out.as_deref(), experiment.config())?;
-    std::fs::create_dir_all(&dir)
+    run_new(&experiment, &dir, threads, evaluator, args.quiet)
+}
+
+/// A new run of `experiment` in the folder `dir` (made here).
+fn run_new(
+    experiment: &Experiment,
+    dir: &Path,
+    threads: usize,
+    evaluator: &ParallelEvaluator,
+    quiet: bool,
+) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir)
         .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
     let started = now_utc();
     let mut record = RunRecord {
@@ -187,18 +381,18 @@ fn start(args: &EvolveArgs, threads: usize, evaluator: &ParallelEvaluator) -> Re
         sessions: Vec::new(),
     };
     write_json(&dir.join(RUN_FILE), &record)?;
-    let optimizer = optimizer(&experiment)?;
+    let optimizer = optimizer(experiment)?;
     let state = RunState::new(optimizer.init());
     evolve(
-        &experiment,
+        experiment,
         &optimizer,
         state,
-        &dir,
+        dir,
         &mut record,
         started,
         threads,
         evaluator,
-        args.quiet,
+        quiet,
     )
 }
 
@@ -352,7 +546,7 @@ fn evolve(
     write_json(&dir.join(RUN_FILE), record)?;
     let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE));
-    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment);
+    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment, evaluator);
     let clock = Instant::now();
     let mut run_record = RunRecordWriter {
         path: dir.join(RUN_FILE),

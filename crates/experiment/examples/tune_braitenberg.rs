@@ -23,7 +23,7 @@
 //! +-step while that helps, the step halved from 0.5 down to 1/32.
 
 use ares_evo::{Champion, Evaluator, ParallelEvaluator};
-use ares_experiment::{ChampionWriter, Experiment, ExperimentConfig};
+use ares_experiment::{ChampionFile, Experiment, ExperimentConfig};
 use ares_sim::scenario::parse_toml;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -156,8 +156,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         individual: 0,
         selection_fitness: Some(fitness),
     };
-    let mut file = ChampionWriter::file(&experiment, &champion).ok_or("no champion")?;
+    let mut file = ChampionFile::of(&experiment, &champion).ok_or("no champion")?;
     file.selection_trials = TUNING_TRIALS;
+    file.measured_fitness = experiment.measured_fitness(&file.network, &evaluator);
+    file.measured_trials = experiment.config().task.measure_trials;
     std::fs::write(
         dir.join("champion.json"),
         serde_json::to_string_pretty(&file)? + "\n",

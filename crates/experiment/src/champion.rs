@@ -37,6 +37,14 @@ pub struct ChampionFile {
     /// How many trials `selection_fitness` rests on (0 without one).
     #[serde(default)]
     pub selection_trials: u64,
+    /// Its fitness re-measured on `measured_trials` fresh trials when the session that found
+    /// it ended (trials never used to choose it, so an unbiased record; None until then, or
+    /// when `task.measure_trials` is 0).
+    #[serde(default)]
+    pub measured_fitness: Option<f64>,
+    /// How many trials `measured_fitness` rests on.
+    #[serde(default)]
+    pub measured_trials: u64,
     /// The genome (layout: see ares-brain).
     pub genome: Vec<f64>,
     /// The decoded network.

@@ -144,6 +144,15 @@ impl Experiment {
                 ),
             ));
         }
+        if t.measure_trials > 10_000 {
+            return Err(problem(
+                "task.measure_trials",
+                format!(
+                    "{} is out of range: allowed are whole numbers from 0 to 10000",
+                    t.measure_trials
+                ),
+            ));
+        }
         if !(1..=100).contains(&t.selection_candidates) {
             return Err(problem(
                 "task.selection_candidates",
@@ -457,6 +466,21 @@ impl Experiment {
     /// combined as the task says, on `evaluator`'s workers.
     pub fn selection_fitness(&self, network: &Network, evaluator: &impl Evaluator) -> f64 {
         self.combine(&self.run_trials(network, &self.selection_keys(), evaluator, &|| {}))
+    }
+
+    /// The generation number of the trials a final champion is re-measured on: neither
+    /// evolution, the selection set, validation nor replay uses it.
+    pub const MEASURE_GENERATION: u64 = u64::MAX - 3;
+
+    /// The fitness of a network on `task.measure_trials` fresh trials (combined as the task
+    /// says), on `evaluator`'s workers: an unbiased figure for a champion chosen on other
+    /// trials. None when the experiment measures none.
+    pub fn measured_fitness(&self, network: &Network, evaluator: &impl Evaluator) -> Option<f64> {
+        let n = self.config.task.measure_trials;
+        let keys: Vec<RngKey> = (0..n)
+            .map(|t| self.trial_key(Self::MEASURE_GENERATION, t))
+            .collect();
+        (n > 0).then(|| self.combine(&self.run_trials(network, &keys, evaluator, &|| {})))
     }
 
     /// The keys of the selection set's trials.

@@ -104,6 +104,10 @@ pub struct TaskConfig {
     /// How many of each generation's best (by their evaluation) are re-tested on the
     /// selection set. Default 2; from 1 to 100.
     pub selection_candidates: usize,
+    /// Fresh trials on which the run's final champion is re-measured when a session ends, for
+    /// an honest record of its fitness (trials never used to choose it). Default 100; 0 to
+    /// 10 000 (0: no re-measurement).
+    pub measure_trials: u64,
     /// What a collision costs a trial: "zero-trial" (default) or "forfeit-rest".
     pub collision: CollisionCost,
     /// Homing: index of the light to approach (0-based). Default 0.
@@ -129,6 +133,7 @@ impl Default for TaskConfig {
             max_speed: None,
             selection_trials: 20,
             selection_candidates: 2,
+            measure_trials: 100,
             collision: CollisionCost::ZeroTrial,
             light: 0,
             success_radius: 0.2,

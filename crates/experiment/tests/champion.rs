@@ -85,7 +85,7 @@ fn population(e: &Experiment) -> (Vec<Vec<f64>>, Vec<f64>, Progress) {
 
 fn champion_json(e: &Experiment) -> Value {
     let (_, _, p) = population(e);
-    let champion = ChampionWriter::file(e, p.champion.as_ref().unwrap()).expect("a champion");
+    let champion = ChampionFile::of(e, p.champion.as_ref().unwrap()).expect("a champion");
     serde_json::to_value(&champion).unwrap()
 }
 
@@ -114,7 +114,7 @@ fn the_champion_holds_the_best_individual_and_its_run() {
     let e = experiment();
     let (_, _, p) = population(&e);
     let best = p.champion.clone().unwrap();
-    let c = ChampionWriter::file(&e, &best).unwrap();
+    let c = ChampionFile::of(&e, &best).unwrap();
     assert_eq!(c.format, CHAMPION_FORMAT);
     assert_eq!(c.ares_version, env!("CARGO_PKG_VERSION"));
     assert_eq!(&c.experiment, e.config());
@@ -135,7 +135,7 @@ fn a_written_champion_loads_and_replays_bit_for_bit() {
     let dir = scratch("roundtrip");
     let path = dir.join("champion.json");
     let (_, _, p) = population(&e);
-    let written = ChampionWriter::file(&e, p.champion.as_ref().unwrap()).unwrap();
+    let written = ChampionFile::of(&e, p.champion.as_ref().unwrap()).unwrap();
     std::fs::write(&path, serde_json::to_string_pretty(&written).unwrap()).unwrap();
 
     let (champion, replay) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
@@ -255,7 +255,7 @@ fn the_writer_writes_when_the_champion_changes_and_when_a_session_starts() {
     let e = experiment();
     let dir = scratch("writer");
     let path = dir.join("champion.json");
-    let mut writer = ChampionWriter::new(path.clone(), &e);
+    let mut writer = ChampionWriter::new(path.clone(), &e, &ares_evo::SerialEvaluator);
     let (genomes, fitness, mut p) = population(&e);
     let stats = GenerationStats::from_fitness(2, &fitness, 0, 12, 0.0);
 
@@ -336,7 +336,7 @@ fn the_selection_set_is_fixed_and_evaluated_as_the_executor_asks() {
     assert_eq!(e.selection_fitness(&still, &ares_evo::SerialEvaluator), 0.0);
     assert!(direct > 0.0, "{direct}");
     // The champion file says how many trials its selection fitness rests on.
-    let c = ChampionWriter::file(
+    let c = ChampionFile::of(
         &e,
         &Champion {
             genome: g.clone(),

@@ -21,12 +21,12 @@ pub struct GaParams {
     pub evaluations: u64,
     /// How parents are selected. Default [`Selection::Tournament`].
     pub selection: Selection,
-    /// Number of distinct individuals in a tournament. Default 2; from 1 to `population`.
+    /// Number of distinct individuals in a tournament. Default 3; from 1 to `population`.
     pub tournament_size: usize,
     /// Probability that the best individual of a tournament wins it; otherwise one of the
-    /// other contestants, chosen uniformly, wins. Default 0.75; in \[0, 1\].
+    /// other contestants, chosen uniformly, wins. Default 1; in \[0, 1\].
     pub tournament_probability: f64,
-    /// How two parents are recombined. Default [`Crossover::SinglePoint`].
+    /// How two parents are recombined. Default [`Crossover::Uniform`].
     pub crossover: Crossover,
     /// Probability that a child is a crossover of two parents rather than a copy of the first
     /// one. Default 0.8; in \[0, 1\].
@@ -38,7 +38,7 @@ pub struct GaParams {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mutation_probability: Option<f64>,
     /// Standard deviation of a creep mutation, relative to the width `hi - lo` of the gene's
-    /// bounds. Default 0.1; finite and above 0.
+    /// bounds. Default 0.05; finite and above 0.
     pub creep_width: f64,
     /// Number of best individuals copied unchanged into the next generation. Default 1; below
     /// `population`.
@@ -66,9 +66,9 @@ pub enum Selection {
 pub enum Crossover {
     /// The child takes the first parent's genes before a uniformly drawn cut point and the
     /// second parent's after it.
-    #[default]
     SinglePoint,
     /// Each gene comes from either parent with probability 1/2.
+    #[default]
     Uniform,
 }
 
@@ -91,13 +91,13 @@ impl Default for GaParams {
             generations: 100,
             evaluations: 0,
             selection: Selection::Tournament,
-            tournament_size: 2,
-            tournament_probability: 0.75,
-            crossover: Crossover::SinglePoint,
+            tournament_size: 3,
+            tournament_probability: 1.0,
+            crossover: Crossover::Uniform,
             crossover_probability: 0.8,
             mutation: MutationKind::Creep,
             mutation_probability: None,
-            creep_width: 0.1,
+            creep_width: 0.05,
             elites: 1,
         }
     }
@@ -203,12 +203,13 @@ mod tests {
         p.check().unwrap();
         assert_eq!(p.population, 100);
         assert_eq!(p.generations, 100);
-        assert_eq!(p.tournament_size, 2);
-        assert_eq!(p.tournament_probability, 0.75);
+        assert_eq!(p.tournament_size, 3);
+        assert_eq!(p.tournament_probability, 1.0);
+        assert_eq!(p.crossover, Crossover::Uniform);
         assert_eq!(p.crossover_probability, 0.8);
         assert_eq!(p.mutation_probability, None);
         assert_eq!(p.mutation_probability_for(8), 0.125);
-        assert_eq!(p.creep_width, 0.1);
+        assert_eq!(p.creep_width, 0.05);
         assert_eq!(p.elites, 1);
     }
 
