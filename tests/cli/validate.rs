@@ -625,7 +625,7 @@ fn validate_noise_zero_is_noise_free() {
     assert_eq!(z[0]["scale"], 0.0);
     assert_eq!(p[0]["label"], "ir=0,odometer=0,compass=0,motor=0");
     assert!(p[0]["scale"].is_null(), "a per-source level has no scale");
-    let silent = serde_json::json!({"ir": 0.0, "odometer": 0.0, "compass": 0.0, "motor": 0.0});
+    let silent = serde_json::json!({"ir": 0.0, "odometer": 0.0, "compass": 0.0, "motor": 0.0, "ir_gain": 0.0, "motor_gain": 0.0});
     assert_eq!(z[0]["noise"], silent);
     assert_eq!(p[0]["noise"], silent);
     assert_eq!(
@@ -663,7 +663,7 @@ fn validate_noise_zero_is_noise_free() {
     assert_eq!(x1["label"], "x1");
     assert_eq!(
         x1["noise"],
-        serde_json::json!({"ir": 0.02, "odometer": 0.0001, "compass": 0.0, "motor": 0.0})
+        serde_json::json!({"ir": 0.02, "odometer": 0.0001, "compass": 0.0, "motor": 0.0, "ir_gain": 0.0, "motor_gain": 0.0})
     );
     assert_eq!(x1["matched"], false);
 
@@ -814,7 +814,7 @@ fn validate_matrix_holds_each_runs_own_validations() {
         );
         assert_eq!(
             r["evolved_noise"],
-            serde_json::json!({"ir": ir, "odometer": 0.0, "compass": 0.0, "motor": 0.0})
+            serde_json::json!({"ir": ir, "odometer": 0.0, "compass": 0.0, "motor": 0.0, "ir_gain": 0.0, "motor_gain": 0.0})
         );
         assert_eq!(
             r["evolved_noise"],

@@ -79,7 +79,9 @@ impl Default for SimulationConfig {
     }
 }
 
-/// The `[noise]` table: standard deviations that replace the sensors' own, source by source.
+/// The `[noise]` table: standard deviations that replace the sensors' own, source by source,
+/// and per-trial perturbations of the robot's constants (the ways a real robot differs from
+/// its model beyond noise).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NoiseConfig {
@@ -95,10 +97,60 @@ pub struct NoiseConfig {
     /// Motor torque noise (N m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub motor: Option<f64>,
+    /// Miscalibrated IR sensors: each trial, each IR sensor's constants `a` and `b` (its
+    /// reading) are scaled by `max(0, 1 + e)`, `e` normal with this standard deviation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ir_gain: Option<f64>,
+    /// Unequal motors: each trial, the motors' torque constant is scaled by `max(0.05, 1 +
+    /// e)`, `e` normal with this standard deviation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor_gain: Option<f64>,
 }
 
 impl NoiseConfig {
-    /// Writes the given levels into every sensor of their kind.
+    /// Every source's key, in the table's order: the one list that checks, grids and reports
+    /// go through.
+    pub const SOURCES: [&'static str; 6] = [
+        "ir",
+        "odometer",
+        "compass",
+        "motor",
+        "ir_gain",
+        "motor_gain",
+    ];
+
+    /// The level of source `name` (one of [`NoiseConfig::SOURCES`]).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let mut copy = *self;
+        copy.slot(name).and_then(|v| *v)
+    }
+
+    /// The level of source `name`, to set it; None for an unknown name.
+    pub fn slot(&mut self, name: &str) -> Option<&mut Option<f64>> {
+        Some(match name {
+            "ir" => &mut self.ir,
+            "odometer" => &mut self.odometer,
+            "compass" => &mut self.compass,
+            "motor" => &mut self.motor,
+            "ir_gain" => &mut self.ir_gain,
+            "motor_gain" => &mut self.motor_gain,
+            _ => return None,
+        })
+    }
+
+    /// Every source's level mapped by `f`.
+    pub fn map(&self, f: impl Fn(Option<f64>) -> Option<f64>) -> Self {
+        let mut out = *self;
+        for name in Self::SOURCES {
+            if let Some(v) = out.slot(name) {
+                *v = f(*v);
+            }
+        }
+        out
+    }
+
+    /// Writes the given sensor and motor noise levels into every sensor of their kind (the
+    /// per-trial perturbations are drawn when each trial's world is built).
     pub fn apply(&self, robot: &mut RobotConfig) {
         if let Some(ir) = self.ir {
             robot.ir_sensors.iter_mut().for_each(|s| s.noise = ir);
@@ -116,13 +168,21 @@ impl NoiseConfig {
         }
     }
 
-    /// The levels actually in effect on `robot`, every source filled in.
-    pub fn of(robot: &RobotConfig) -> Self {
+    /// The levels actually in effect on `robot` with these perturbations, every source filled
+    /// in.
+    pub fn of(robot: &RobotConfig, perturbations: &NoiseConfig) -> Self {
         Self {
             ir: Some(robot.ir_sensors.first().map_or(0.0, |s| s.noise)),
             odometer: Some(robot.odometer.noise),
             compass: Some(robot.compass.map_or(0.0, |c| c.noise)),
             motor: Some(robot.motors.torque_noise),
+            ir_gain: Some(perturbations.ir_gain.unwrap_or(0.0)),
+            motor_gain: Some(perturbations.motor_gain.unwrap_or(0.0)),
         }
+    }
+
+    /// Whether any per-trial perturbation is set.
+    pub fn perturbs(&self) -> bool {
+        self.ir_gain.unwrap_or(0.0) > 0.0 || self.motor_gain.unwrap_or(0.0) > 0.0
     }
 }

@@ -70,18 +70,13 @@ impl Experiment {
                 ),
             ));
         }
-        for (key, level) in [
-            ("noise.ir", c.noise.ir),
-            ("noise.odometer", c.noise.odometer),
-            ("noise.compass", c.noise.compass),
-            ("noise.motor", c.noise.motor),
-        ] {
-            if let Some(v) = level
-                && !(v.is_finite() && v >= 0.0)
+        for name in NoiseConfig::SOURCES {
+            if let Some(v) = c.noise.get(name)
+                && !(v.is_finite() && (0.0..=10.0).contains(&v))
             {
                 return Err(problem(
-                    key,
-                    format!("{v} is out of range: allowed are finite numbers >= 0"),
+                    &format!("noise.{name}"),
+                    format!("{v} is out of range: allowed are numbers from 0 to 10"),
                 ));
             }
         }
@@ -270,7 +265,7 @@ impl Experiment {
         let mut resolved = config.clone();
         resolved.robot = resolved_scenario.robot;
         resolved.arena = resolved_scenario.arena;
-        resolved.noise = NoiseConfig::of(&resolved.robot);
+        resolved.noise = NoiseConfig::of(&resolved.robot, &c.noise);
         resolved.brain = spec.clone();
         resolved.task.start.x = Some(x);
         resolved.task.start.y = Some(y);
@@ -440,9 +435,27 @@ impl Experiment {
         scorer.finish(full, world.steps(), collided, self.config.task.collision)
     }
 
-    /// A new world for recording a trial (its columns match [`Experiment::run_trial`]'s rows).
+    /// The world of the trial with this key (its columns match [`Experiment::run_trial`]'s
+    /// rows): the experiment's, with the trial's perturbations of the robot's constants
+    /// (`noise.ir_gain`, `noise.motor_gain`) drawn from the key's own stream.
     pub fn world(&self, key: &RngKey) -> World {
-        World::new(&self.world, key)
+        let noise = &self.config.noise;
+        if !noise.perturbs() {
+            return World::new(&self.world, key);
+        }
+        let mut config = self.world.clone();
+        let mut rng = key.stream(Purpose::Perturbation);
+        let mut draw = |sd: Option<f64>| -> f64 {
+            let e: f64 = rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut rng);
+            e * sd.unwrap_or(0.0)
+        };
+        for sensor in &mut config.robot.ir_sensors {
+            let g = (1.0 + draw(noise.ir_gain)).max(0.0);
+            sensor.a *= g;
+            sensor.b *= g;
+        }
+        config.robot.motors.torque_constant *= (1.0 + draw(noise.motor_gain)).max(0.05);
+        World::new(&config, key)
     }
 
     /// Evaluates a network on the trials of generation `generation`: each trial's outcome, and

@@ -50,6 +50,8 @@ pub enum Purpose {
     Restart = 12,
     /// Validation trials (fresh start poses and noise draws that evolution never uses).
     Validation = 13,
+    /// Per-trial perturbations of a robot's constants (a reality that differs from the model).
+    Perturbation = 14,
 }
 
 /// The coordinates of one unit of work: a master seed and where in a run the work sits.

@@ -2,8 +2,10 @@
 //!
 //! A grid is written either as scales of the noise the champion was evolved with, all sources
 //! together (`0,0.5,1,2,4`, the default), or as levels per source, separated by `;`, each a list
-//! of `source=sigma` (`ir=0,odometer=0;ir=0.02,odometer=0.0001`), sources being `ir`,
-//! `odometer`, `compass` and `motor`; a source a level does not name keeps its evolved sigma.
+//! of `source=sigma` (`ir=0,odometer=0;ir=0.02,odometer=0.0001`), sources being those of
+//! [`NoiseConfig::SOURCES`] (`ir`, `odometer`, `compass`, `motor`, and the per-trial
+//! perturbations `ir_gain`, `motor_gain`); a source a level does not name keeps its evolved
+//! level.
 //!
 //! A champion evolved without any noise has nothing to scale; its scales apply to ARSim
 //! v1.1.9's noise instead ([`ARSIM_NOISE`]: IR sigma 0.02, odometer sigma 0.0001), so that its
@@ -22,13 +24,15 @@ pub const ARSIM_NOISE: NoiseConfig = NoiseConfig {
     odometer: Some(0.0001),
     compass: Some(0.0),
     motor: Some(0.0),
+    ir_gain: Some(0.0),
+    motor_gain: Some(0.0),
 };
 
 /// What the scales of a grid multiply: the evolved noise, or ARSim's if that is all zero.
 pub fn scale_unit(evolved: &NoiseConfig) -> NoiseConfig {
-    let all_zero = [evolved.ir, evolved.odometer, evolved.compass, evolved.motor]
+    let all_zero = NoiseConfig::SOURCES
         .iter()
-        .all(|v| v.unwrap_or(0.0) == 0.0);
+        .all(|name| evolved.get(name).unwrap_or(0.0) == 0.0);
     if all_zero { ARSIM_NOISE } else { *evolved }
 }
 
@@ -58,13 +62,7 @@ fn value(text: &str, what: &str) -> Result<f64, ValidateError> {
 
 /// The evolved noise times `scale`, every source.
 pub fn scaled(evolved: &NoiseConfig, scale: f64) -> NoiseConfig {
-    let s = |v: Option<f64>| Some(v.unwrap_or(0.0) * scale);
-    NoiseConfig {
-        ir: s(evolved.ir),
-        odometer: s(evolved.odometer),
-        compass: s(evolved.compass),
-        motor: s(evolved.motor),
-    }
+    evolved.map(|v| Some(v.unwrap_or(0.0) * scale))
 }
 
 /// The default grid for a champion evolved with `evolved`.
@@ -98,21 +96,19 @@ pub fn parse_grid(text: &str, evolved: &NoiseConfig) -> Result<Vec<NoiseLevel>, 
                 for part in level.split(',').filter(|p| !p.trim().is_empty()) {
                     let (source, sigma) = part.split_once('=').ok_or_else(|| {
                         ValidateError::BadNoise(format!(
-                            "{part:?}: write source=sigma, with source one of ir, odometer, compass, motor"
+                            "{part:?}: write source=sigma, with source one of {}",
+                            NoiseConfig::SOURCES.join(", ")
                         ))
                     })?;
                     let v = Some(value(sigma, source.trim())?);
-                    match source.trim() {
-                        "ir" => noise.ir = v,
-                        "odometer" => noise.odometer = v,
-                        "compass" => noise.compass = v,
-                        "motor" => noise.motor = v,
-                        other => {
-                            return Err(ValidateError::BadNoise(format!(
-                                "unknown noise source {other:?}: allowed are ir, odometer, compass, motor"
-                            )));
-                        }
-                    }
+                    let slot = noise.slot(source.trim()).ok_or_else(|| {
+                        ValidateError::BadNoise(format!(
+                            "unknown noise source {:?}: allowed are {}",
+                            source.trim(),
+                            NoiseConfig::SOURCES.join(", ")
+                        ))
+                    })?;
+                    *slot = v;
                 }
                 Ok(NoiseLevel {
                     label: level.trim().to_string(),
@@ -150,6 +146,8 @@ mod tests {
             odometer: Some(0.0001),
             compass: Some(0.0),
             motor: Some(0.0),
+            ir_gain: Some(0.1),
+            motor_gain: Some(0.0),
         }
     }
 
