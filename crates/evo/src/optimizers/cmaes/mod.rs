@@ -252,8 +252,8 @@ impl Optimizer for CmaEs {
 
     /// # Panics
     ///
-    /// If `genomes` or `fitness` do not hold one entry per sample of the state's population,
-    /// or a genome is not the one `ask` returned for this state and generation.
+    /// If `genomes` or `fitness` do not hold one entry per sample of the state's population
+    /// (and, in debug builds, if a selected genome is not the one `ask` returned).
     fn tell(
         &self,
         state: CmaesState,
@@ -278,19 +278,20 @@ impl Optimizer for CmaEs {
         );
         let st = Strategy::new(n, lambda, self.separable);
 
-        // Recover the samples behind the genomes.
-        let samples: Vec<(Vec<f64>, Vec<f64>)> =
-            (0..lambda).map(|k| self.draw(&s, generation, k)).collect();
-        for (k, (_, y)) in samples.iter().enumerate() {
-            assert!(
-                self.genome_of(&Self::genotype(&s, y)) == genomes[k],
-                "cmaes: genome {k} of generation {generation} is not the one asked for"
-            );
-        }
-
         // Rank, best (highest fitness) first; the sort is stable so ties keep index order.
         let mut order: Vec<usize> = (0..lambda).collect();
         order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]));
+
+        // Recover the samples behind the mu best genomes (only they enter the update).
+        let mu = st.weights.len();
+        let mut samples: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); lambda];
+        for &k in &order[..mu] {
+            samples[k] = self.draw(&s, generation, k);
+            debug_assert!(
+                self.genome_of(&Self::genotype(&s, &samples[k].1)) == genomes[k],
+                "cmaes: genome {k} of generation {generation} is not the one asked for"
+            );
+        }
         let best = order[0];
         if s.best.as_ref().is_none_or(|b| fitness[best] > b.fitness) {
             s.best = Some(Champion {
@@ -344,21 +345,32 @@ impl Optimizer for CmaEs {
         // Rank-one and rank-mu updates (the weights sum to 1).
         let delta_h = if h_sigma { 0.0 } else { cc * (2.0 - cc) };
         let keep = 1.0 + st.c_1 * delta_h - st.c_1 - st.c_mu;
-        let entries = if self.separable { n } else { n * n };
-        for e in 0..entries {
-            let (i, j) = if self.separable {
-                (e, e)
-            } else {
-                (e / n, e % n)
-            };
-            let rank_mu: f64 = st
-                .weights
-                .iter()
-                .zip(&order)
-                .map(|(w, &k)| w * samples[k].1[i] * samples[k].1[j])
-                .sum();
-            s.covariance[e] =
-                keep * s.covariance[e] + st.c_1 * s.path_c[i] * s.path_c[j] + st.c_mu * rank_mu;
+        let selected: Vec<(f64, &[f64])> = st
+            .weights
+            .iter()
+            .zip(&order)
+            .map(|(&w, &k)| (w, samples[k].1.as_slice()))
+            .collect();
+        let rank_mu =
+            |i: usize, j: usize| -> f64 { selected.iter().map(|(w, y)| w * y[i] * y[j]).sum() };
+        if self.separable {
+            for i in 0..n {
+                s.covariance[i] = keep * s.covariance[i]
+                    + st.c_1 * s.path_c[i] * s.path_c[i]
+                    + st.c_mu * rank_mu(i, i);
+            }
+        } else {
+            // The matrix is symmetric: compute the upper triangle and mirror it.
+            for i in 0..n {
+                for j in i..n {
+                    let e = i * n + j;
+                    let v = keep * s.covariance[e]
+                        + st.c_1 * s.path_c[i] * s.path_c[j]
+                        + st.c_mu * rank_mu(i, j);
+                    s.covariance[e] = v;
+                    s.covariance[j * n + i] = v;
+                }
+            }
         }
 
         // Cumulative step-size adaptation.
