@@ -102,7 +102,7 @@ pub struct TaskConfig {
     /// trials were). Default 20.
     pub selection_trials: u64,
     /// How many of each generation's best (by their evaluation) are re-tested on the
-    /// selection set. Default 2; from 1 to 100.
+    /// selection set. Default 1; from 1 to 100.
     pub selection_candidates: usize,
     /// Fresh trials on which the run's final champion is re-measured when a session ends, for
     /// an honest record of its fitness (trials never used to choose it). Default 100; 0 to
@@ -132,7 +132,7 @@ impl Default for TaskConfig {
             start: StartRegion::default(),
             max_speed: None,
             selection_trials: 20,
-            selection_candidates: 2,
+            selection_candidates: 1,
             measure_trials: 100,
             collision: CollisionCost::ZeroTrial,
             light: 0,

@@ -303,7 +303,7 @@ fn the_selection_set_is_fixed_and_evaluated_as_the_executor_asks() {
     let e = from_toml(&SRC.replace("selection_trials = 0", "selection_trials = 3"));
     assert_eq!(
         e.champion_policy(),
-        ChampionPolicy::Retest { candidates: 2 }
+        ChampionPolicy::Retest { candidates: 1 }
     );
     assert_eq!(
         experiment().champion_policy(),
