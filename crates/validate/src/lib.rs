@@ -10,7 +10,10 @@
 //!   random numbers across levels (trial i starts from the same pose and draws the same
 //!   deviates at every level);
 //! - [`reality_gap_matrix`] tests champions evolved at different noise levels at each of
-//!   those levels.
+//!   those levels;
+//! - [`compare`] tests groups of runs (say one per optimiser) on the very same fresh trials
+//!   and compares them with the Mann-Whitney U test ([`mann_whitney`]) and the Vargha-Delaney
+//!   A12 effect size ([`a12`]), summarising each by its median and quartiles ([`quantiles`]).
 //!
 //! Trials run in parallel through an `ares_evo::Evaluator` and are collected in order, so
 //! results do not depend on the number of threads.
@@ -28,17 +31,22 @@
 //! }
 //! ```
 
+pub mod a12;
 pub mod champion;
+pub mod comparison;
 pub mod error;
 pub mod keys;
 pub mod level;
+pub mod mann_whitney;
 pub mod matrix;
 pub mod noise_grid;
+pub mod quantiles;
 pub mod replay;
 pub mod stats;
 pub mod validation;
 
 pub use champion::{LoadedChampion, load_champion};
+pub use comparison::{Comparison, compare};
 pub use error::ValidateError;
 pub use matrix::{RealityGapMatrix, reality_gap_matrix};
 pub use replay::{Replay, replay};
