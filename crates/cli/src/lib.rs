@@ -8,11 +8,14 @@
 //! ```text
 //! ares simulate experiments/scenarios/arsim-default.toml --svg run.svg
 //! ares evolve experiments/obstacle-avoidance.toml
+//! ares compare --group ga=results/ga --group cmaes=results/cmaes --trials 100
 //! ares bench
 //! ```
 
 mod bench;
 mod clock;
+mod compare;
+mod compare_plot;
 mod evolve;
 mod failure;
 mod output;
@@ -50,6 +53,9 @@ enum Command {
     /// Test a champion on fresh trials under matched and mismatched noise, or build the
     /// reality-gap matrix of several runs.
     Validate(validate::ValidateArgs),
+    /// Compare groups of runs (for example optimisers) on common fresh trials: medians,
+    /// Mann-Whitney U, A12, pictures.
+    Compare(compare::CompareArgs),
     /// Measure robot-steps per second on one core for the fixed benchmark workloads.
     Bench(bench::BenchArgs),
 }
@@ -69,6 +75,7 @@ pub fn main() -> ExitCode {
         Command::Plot(args) => plot::run(&args),
         Command::Replay(args) => replay::run(&args),
         Command::Validate(args) => validate::run(&args),
+        Command::Compare(args) => compare::run(&args),
         Command::Bench(args) => bench::run(&args),
     };
     match result {

@@ -24,7 +24,8 @@ pub struct PlotArgs {
     out: Option<PathBuf>,
 }
 
-const COLOURS: [RGBColor; 6] = [
+/// The colours of series, in order.
+pub(crate) const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 95, 191),
     RGBColor(208, 74, 2),
     RGBColor(46, 139, 87),
@@ -33,7 +34,7 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(90, 90, 90),
 ];
 
-fn plot_error<E: std::fmt::Display>(e: E) -> Failure {
+pub(crate) fn plot_error<E: std::fmt::Display>(e: E) -> Failure {
     Failure::Other(anyhow!("drawing: {e}"))
 }
 

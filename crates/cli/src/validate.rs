@@ -44,7 +44,8 @@ pub struct ValidateArgs {
     quiet: bool,
 }
 
-fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
+/// A progress bar of `total` trials on stderr (hidden with `quiet` or when stderr is no terminal).
+pub(crate) fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
@@ -57,7 +58,8 @@ fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
-fn write(path: &Path, text: &str) -> Result<(), Failure> {
+/// Writes `text` to `path` atomically.
+pub(crate) fn write(path: &Path, text: &str) -> Result<(), Failure> {
     write_atomic(path, text.as_bytes())
         .with_context(|| format!("{}: cannot write the file", path.display()))?;
     Ok(())
