@@ -10,6 +10,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[path = "cli/browser.rs"]
 mod browser;
+#[path = "cli/compare.rs"]
+mod compare;
 #[path = "cli/evolve.rs"]
 mod evolve;
 #[path = "cli/plot.rs"]

@@ -31,11 +31,11 @@ const GENERATIONS: u64 = 3;
 const VALIDATION_TRIALS: u64 = 20;
 
 /// The `[noise]` lines of a champion evolved with ARSim v1.1.9's noise.
-const NOISY: &str = "ir = 0.02\nodometer = 0.0001";
+pub(super) const NOISY: &str = "ir = 0.02\nodometer = 0.0001";
 /// The `[noise]` lines of a champion evolved without noise.
 const NOISE_FREE: &str = "ir = 0.0\nodometer = 0.0";
 
-const FEEDFORWARD: &str = "hidden = [2]";
+pub(super) const FEEDFORWARD: &str = "hidden = [2]";
 const RECURRENT: &str = "kind = \"recurrent\"\nhidden = [2]";
 const CTRNN: &str = "kind = \"ctrnn\"\nhidden = [3]";
 
@@ -67,7 +67,7 @@ const WORLD_COLUMNS: [&str; 21] = [
 /// A tiny experiment (default arena and robot: two IR sensors) whose default run folders go
 /// under `output`, with these lines in its `[brain]`, `[task]` (besides `trials`) and `[noise]`
 /// tables.
-fn experiment(output: &Path, brain: &str, task: &str, noise: &str) -> String {
+pub(super) fn experiment(output: &Path, brain: &str, task: &str, noise: &str) -> String {
     format!(
         "name = \"tiny\"\nseed = 7\noutput = '{}'\n\n\
          [simulation]\nsteps = {STEPS}\n\n\
@@ -80,7 +80,7 @@ fn experiment(output: &Path, brain: &str, task: &str, noise: &str) -> String {
 }
 
 /// The arguments as owned strings, for [`ares`] and [`ares_ok`].
-fn argv(parts: &[&dyn AsRef<OsStr>]) -> Vec<OsString> {
+pub(super) fn argv(parts: &[&dyn AsRef<OsStr>]) -> Vec<OsString> {
     parts.iter().map(|p| p.as_ref().to_os_string()).collect()
 }
 
@@ -96,11 +96,11 @@ fn evolve(dir: &TempDir, name: &str, brain: &str, task: &str, noise: &str) -> Pa
     run
 }
 
-fn json(path: &Path) -> Value {
+pub(super) fn json(path: &Path) -> Value {
     serde_json::from_str(&read(path)).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-fn f64_of(value: &Value, what: &str) -> f64 {
+pub(super) fn f64_of(value: &Value, what: &str) -> f64 {
     value
         .as_f64()
         .unwrap_or_else(|| panic!("{what} is a number, got {value}"))
@@ -133,7 +133,7 @@ fn assert_run_folder_untouched(run: &Path, before: &BTreeMap<String, Vec<u8>>) {
 
 /// Runs `ares validate TARGET --trials N --quiet --out OUT EXTRA...`; returns stdout and the
 /// JSON written.
-fn validate(target: &Path, out: &Path, trials: u64, extra: &[&str]) -> (String, Value) {
+pub(super) fn validate(target: &Path, out: &Path, trials: u64, extra: &[&str]) -> (String, Value) {
     let mut args = argv(&[
         &"validate",
         &target,
@@ -154,14 +154,14 @@ fn levels(v: &Value) -> &[Value] {
 }
 
 /// The one matched level of a validation.
-fn matched(v: &Value) -> &Value {
+pub(super) fn matched(v: &Value) -> &Value {
     let matched: Vec<&Value> = levels(v).iter().filter(|l| l["matched"] == true).collect();
     assert_eq!(matched.len(), 1, "exactly one matched level: {v}");
     matched[0]
 }
 
 /// Asserts that two summaries are equal field by field, floats bit for bit.
-fn assert_same_summary(a: &Value, b: &Value, what: &str) {
+pub(super) fn assert_same_summary(a: &Value, b: &Value, what: &str) {
     let (ma, mb) = (
         a.as_object().expect("a summary is an object"),
         b.as_object().expect("a summary is an object"),
@@ -878,7 +878,7 @@ fn validate_matrix_holds_each_runs_own_validations() {
 
 /// Runs `ares ARGS`, checks it is refused as bad input with one `error:` line holding every
 /// string of `expected`, and that none of `outputs` exists afterwards; returns the line.
-fn assert_refused(args: &[OsString], expected: &[&str], outputs: &[&Path]) -> String {
+pub(super) fn assert_refused(args: &[OsString], expected: &[&str], outputs: &[&Path]) -> String {
     let refs: Vec<&OsStr> = args.iter().map(OsString::as_os_str).collect();
     let line = assert_bad_input_run(&refs, expected);
     for out in outputs {
