@@ -10,6 +10,9 @@
 //! - 'auto' takes the exact distribution of U when either sample has at most 8 values and no
 //!   value occurs twice in the pooled sample; otherwise the normal approximation, with the tie
 //!   correction of the variance and a continuity correction of 1/2 towards the mean.
+//!
+//! The exact frequencies are counted in 128-bit integers; for samples too large for them (the
+//! smaller of at most 8, the other of hundreds of thousands) the normal approximation is used.
 
 use serde::{Deserialize, Serialize};
 
