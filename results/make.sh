@@ -1,23 +1,46 @@
 #!/usr/bin/env bash
-# Remakes every shipped result with the commands results/README.md lists.
+# Remakes every shipped result with the commands results/README.md lists (about 25 minutes on
+# the 2-core development machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
+cargo build --release --quiet -p ares-experiment --example tune_braitenberg
 ares=target/release/ares
+
+# The shipped experiments, one run each.
 for e in obstacle-avoidance homing exploration wall-following; do
   rm -rf "results/$e"
   $ares evolve "experiments/$e.toml" --out "results/$e" --quiet
   $ares validate "results/$e" --quiet
   $ares plot "results/$e"
 done
-rm -rf results/reality-gap
-for v in zero matched double; do
-  $ares evolve "experiments/reality-gap/$v.toml" --out "results/reality-gap/$v" --quiet
-  $ares validate "results/reality-gap/$v" --quiet
-  $ares plot "results/reality-gap/$v"
-done
-$ares validate --matrix results/reality-gap/zero results/reality-gap/matched \
-  results/reality-gap/double --trials 200 --out results/reality-gap/matrix.json --quiet
-$ares plot results/reality-gap/zero results/reality-gap/matched results/reality-gap/double \
-  --out results/reality-gap
 $ares replay results/obstacle-avoidance --html results/obstacle-avoidance/replay.html
+
+# The baseline to beat: a hand-tuned Braitenberg obstacle avoider.
+rm -rf results/baselines/braitenberg
+target/release/examples/tune_braitenberg experiments/obstacle-avoidance.toml results/baselines/braitenberg
+$ares validate results/baselines/braitenberg --quiet
+
+# The optimisers on obstacle avoidance: 10 replicates each, equal budgets.
+for k in ga cmaes openai-es; do
+  rm -rf "results/optimizers/$k"
+  $ares evolve "experiments/obstacle-avoidance-$k.toml" --replicates 10 --seed 1 \
+    --out "results/optimizers/$k" --quiet
+done
+rm -rf results/optimizers/ga-old-defaults
+$ares evolve bench/optimizers/obstacle-avoidance-ga-old-defaults.toml --replicates 10 --seed 1 \
+  --out results/optimizers/ga-old-defaults --quiet
+$ares compare --group ga=results/optimizers/ga --group cmaes=results/optimizers/cmaes \
+  --group openai-es=results/optimizers/openai-es --baseline results/baselines/braitenberg \
+  --out results/optimizers --quiet
+$ares compare --group ga=results/optimizers/ga --group ga-old-defaults=results/optimizers/ga-old-defaults \
+  --baseline results/baselines/braitenberg --out results/optimizers/ga-defaults --quiet
+
+# The reality gap: 10 replicates per evolved level, every champion at every level.
+for v in zero half real double; do
+  rm -rf "results/reality-gap/$v"
+  $ares evolve "experiments/reality-gap/$v.toml" --replicates 10 --seed 1 \
+    --out "results/reality-gap/$v" --quiet
+done
+$ares validate --matrix results/reality-gap/zero results/reality-gap/half \
+  results/reality-gap/real results/reality-gap/double --out results/reality-gap/matrix.json --quiet

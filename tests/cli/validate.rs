@@ -1109,3 +1109,93 @@ fn replay_refuses_a_trial_the_evaluation_did_not_have() {
     assert!(printed.contains("fresh trial 99 (seed 3)"), "{printed}");
     assert_run_folder_untouched(&run, &before);
 }
+
+#[test]
+fn validate_matrix_of_replicate_groups_has_medians_intervals_and_a12() {
+    let dir = TempDir::new("validate-group-matrix");
+    let groups: Vec<PathBuf> = [("quiet", NOISE_FREE), ("noisy", "ir = 0.3\nir_gain = 0.3")]
+        .iter()
+        .map(|(name, noise)| {
+            let file = dir.write(
+                &format!("{name}.toml"),
+                &experiment(&dir.join("results"), FEEDFORWARD, "", noise),
+            );
+            let group = dir.join(name);
+            ares_ok(argv(&[
+                &"evolve",
+                &file,
+                &"--out",
+                &group,
+                &"--replicates",
+                &"3",
+                &"--quiet",
+            ]));
+            group
+        })
+        .collect();
+    let out = dir.join("m.json");
+    let printed = ares_ok(argv(&[
+        &"validate",
+        &"--matrix",
+        &groups[0],
+        &groups[1],
+        &"--trials",
+        &"6",
+        &"--quiet",
+        &"--out",
+        &out,
+    ]));
+    assert!(printed.lines().any(|l| l.starts_with("noisy")), "{printed}");
+    let m = json(&out);
+    assert_eq!(m["format"], "ares-reality-gap-groups-1");
+    assert_eq!(
+        (m["trials"].as_u64(), m["trials_seed"].as_u64()),
+        (Some(6), Some(1000))
+    );
+    assert_eq!(m["groups"][1]["evolved_noise"]["ir_gain"], 0.3);
+    assert_eq!(m["groups"][0]["champions"].as_array().unwrap().len(), 3);
+    for i in 0..2 {
+        for j in 0..2 {
+            let cell = &m["cells"][i][j];
+            let mut f: Vec<f64> = cell["fitness"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| f64_of(v, "fitness"))
+                .collect();
+            assert_eq!(f.len(), 3);
+            f.sort_by(f64::total_cmp);
+            assert_eq!(f64_of(&cell["spread"]["median"], "median"), f[1]);
+            // Three values cannot make a 95% interval: it is their range.
+            assert_eq!(f64_of(&cell["median_interval"]["low"], "low"), f[0]);
+            assert_eq!(f64_of(&cell["median_interval"]["high"], "high"), f[2]);
+            if i == j {
+                assert_eq!(cell["a12_vs_diagonal"], 0.5);
+                assert_eq!(cell["p_vs_diagonal"], 1.0);
+            }
+        }
+    }
+    // A cell's value of a champion is its validation on the same trials at the column's level.
+    let v_out = dir.join("v.json");
+    ares_ok(argv(&[
+        &"validate",
+        &groups[0].join("seed-7"),
+        &"--trials",
+        &"6",
+        &"--trials-seed",
+        &"1000",
+        &"--noise",
+        &"ir=0.3,ir_gain=0.3",
+        &"--quiet",
+        &"--out",
+        &v_out,
+    ]));
+    let v = json(&v_out);
+    assert_eq!(
+        m["cells"][0][1]["fitness"][0], v["levels"][0]["summary"]["mean"],
+        "{v}"
+    );
+    let svg = read(&out.with_extension("svg"));
+    roxmltree::Document::parse(&svg).expect("the picture is SVG");
+    assert!(svg.contains("evolved at noisy"), "a legend entry per group");
+}

@@ -77,7 +77,7 @@ fn parse_group(text: &str) -> Result<(String, String), Failure> {
 
 /// The run folders of one item of a group's spec: a replicates folder's `seed-*` runs in seed
 /// order, or the run folder itself.
-fn item_folders(name: &str, item: &str) -> Result<Vec<PathBuf>, Failure> {
+pub(crate) fn item_folders(name: &str, item: &str) -> Result<Vec<PathBuf>, Failure> {
     let dir = PathBuf::from(item);
     if !dir.is_dir() {
         return Err(Failure::bad_input(format!(

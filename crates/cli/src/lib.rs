@@ -18,6 +18,7 @@ mod compare;
 mod compare_plot;
 mod evolve;
 mod failure;
+mod matrix_plot;
 mod output;
 mod plot;
 mod progress_bar;

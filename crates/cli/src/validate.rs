@@ -173,6 +173,13 @@ fn matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(
             args.targets.len()
         )));
     }
+    if args
+        .targets
+        .iter()
+        .any(|t| t.join(crate::evolve::REPLICATES_FILE).is_file())
+    {
+        return group_matrix(args, evaluator);
+    }
     let runs = args
         .targets
         .iter()
@@ -222,5 +229,72 @@ fn matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(
         table.push('\n');
     }
     let _ = writeln!(table, "wrote {}", out.display());
+    write_stdout(&table)
+}
+
+/// `--matrix` over replicates folders: each folder's champions are one group, tested at every
+/// group's evolved level on common trials.
+fn group_matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(), Failure> {
+    let mut groups = Vec::new();
+    for target in &args.targets {
+        let label = target.file_name().map_or_else(
+            || target.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let champions = crate::compare::item_folders(&label, &target.display().to_string())?
+            .iter()
+            .map(|run| load_champion(run))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(Failure::bad_input)?;
+        groups.push(ares_validate::MatrixGroup { label, champions });
+    }
+    let out = args.out.clone().unwrap_or_else(|| {
+        args.targets[0]
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("matrix.json")
+    });
+    crate::trace::check_output_path(&out)?;
+    let champions: u64 = groups.iter().map(|g| g.champions.len() as u64).sum();
+    let n = groups.len() as u64;
+    let bar = progress(args.trials * champions * n, args.quiet);
+    let trials_seed = args
+        .trials_seed
+        .unwrap_or(ares_validate::comparison::DEFAULT_TRIALS_SEED);
+    let m =
+        ares_validate::group_matrix(&groups, args.trials, trials_seed, evaluator, &|| bar.inc(1))
+            .map_err(Failure::bad_input)?;
+    bar.finish_and_clear();
+    let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
+    write(
+        &out.with_extension("svg"),
+        &crate::matrix_plot::group_matrix_svg(&m)?,
+    )?;
+    write(&out, &(text + "\n"))?;
+    let mut table = format!(
+        "median fresh-trial fitness of each group's champions over {} trials (seed {trials_seed}) [95% interval of the median] A12 against the column's diagonal; rows: evolved at, columns: tested at\n{:<14}",
+        args.trials, ""
+    );
+    for g in &m.groups {
+        let _ = write!(table, " {:>30}", g.label);
+    }
+    table.push('\n');
+    for (g, row) in m.groups.iter().zip(&m.cells) {
+        let _ = write!(table, "{:<14}", g.label);
+        for c in row {
+            let _ = write!(
+                table,
+                " {:>7.4} [{:.3}, {:.3}] {:>5.2}",
+                c.spread.median, c.median_interval.low, c.median_interval.high, c.a12_vs_diagonal
+            );
+        }
+        table.push('\n');
+    }
+    let _ = writeln!(
+        table,
+        "wrote {} and {}",
+        out.display(),
+        out.with_extension("svg").display()
+    );
     write_stdout(&table)
 }
