@@ -129,12 +129,12 @@ pub fn group_matrix(
         .collect::<Result<Vec<_>, _>>()?;
     let fitness = |i: usize, j: usize| -> Vec<f64> { raw[i][j].iter().map(|s| s.mean).collect() };
     let mut cells = Vec::with_capacity(groups.len());
-    for i in 0..groups.len() {
+    for (i, raw_row) in raw.iter().enumerate() {
         let mut row = Vec::with_capacity(groups.len());
-        for j in 0..groups.len() {
+        for (j, summaries) in raw_row.iter().enumerate() {
             let f = fitness(i, j);
             let diagonal = fitness(j, j);
-            let collisions: Vec<f64> = raw[i][j].iter().map(|s| s.collision_rate).collect();
+            let collisions: Vec<f64> = summaries.iter().map(|s| s.collision_rate).collect();
             let a = a12(&f, &diagonal).ok_or_else(|| stat("fitness"))?;
             let p = mann_whitney_u(&f, &diagonal)
                 .ok_or_else(|| stat("fitness"))?
