@@ -27,13 +27,40 @@ pub trait Evaluator: Sync {
 
     /// The fitness of each genome with its context, in order. NaN and infinities are passed
     /// through; the executor decides what they count as.
+    ///
+    /// An evaluation that splits into parts ([`FitnessFunction::parts`], a robot task's
+    /// trials) is spread part by part, so that even one evaluation (a champion's re-test) keeps
+    /// every worker busy and uneven trials balance; the parts are combined in order, so the
+    /// result is that of evaluating whole.
     fn evaluate<F>(&self, fitness: &F, genomes: &[Vec<f64>], contexts: &[EvalContext]) -> Vec<f64>
     where
         F: FitnessFunction + ?Sized,
         Self: Sized,
     {
         debug_assert_eq!(genomes.len(), contexts.len());
-        self.map(contexts, &|i, ctx| fitness.evaluate(&genomes[i], ctx))
+        let parts: Vec<u64> = contexts.iter().map(|c| fitness.parts(c).max(1)).collect();
+        if parts.iter().all(|&p| p == 1) {
+            return self.map(contexts, &|i, ctx| fitness.evaluate(&genomes[i], ctx));
+        }
+        let units: Vec<(usize, u64)> = parts
+            .iter()
+            .enumerate()
+            .flat_map(|(i, &n)| (0..n).map(move |part| (i, part)))
+            .collect();
+        let values = self.map(&units, &|_, &(i, part)| {
+            fitness.evaluate_part(&genomes[i], &contexts[i], part)
+        });
+        let mut start = 0;
+        parts
+            .iter()
+            .zip(contexts)
+            .map(|(&n, ctx)| {
+                let end = start + n as usize;
+                let f = fitness.combine_parts(ctx, &values[start..end]);
+                start = end;
+                f
+            })
+            .collect()
     }
 }
 
@@ -115,5 +142,42 @@ mod tests {
             assert_eq!(parallel.map(&items, &square), serial);
         }
         assert_eq!(serial[256], (256, 65_536));
+    }
+
+    /// A fitness of three parts: part k of genome g is g[0] * (k + 1); combined, their sum.
+    struct ThreeParts;
+
+    impl FitnessFunction for ThreeParts {
+        fn evaluate(&self, genome: &[f64], ctx: &EvalContext) -> f64 {
+            let values: Vec<f64> = (0..3).map(|k| self.evaluate_part(genome, ctx, k)).collect();
+            self.combine_parts(ctx, &values)
+        }
+        fn parts(&self, _: &EvalContext) -> u64 {
+            3
+        }
+        fn evaluate_part(&self, genome: &[f64], _: &EvalContext, part: u64) -> f64 {
+            genome[0] * (part + 1) as f64
+        }
+        fn combine_parts(&self, _: &EvalContext, values: &[f64]) -> f64 {
+            values.iter().sum()
+        }
+    }
+
+    #[test]
+    fn evaluations_split_into_parts_combine_to_the_whole() {
+        let genomes: Vec<Vec<f64>> = (0..5).map(|i| vec![i as f64 + 0.5]).collect();
+        let contexts: Vec<EvalContext> = (0..5).map(|i| EvalContext::evaluation(1, 0, i)).collect();
+        let whole: Vec<f64> = genomes
+            .iter()
+            .zip(&contexts)
+            .map(|(g, c)| ThreeParts.evaluate(g, c))
+            .collect();
+        for evaluator in [
+            ParallelEvaluator::new(1).unwrap(),
+            ParallelEvaluator::new(3).unwrap(),
+        ] {
+            assert_eq!(evaluator.evaluate(&ThreeParts, &genomes, &contexts), whole);
+        }
+        assert_eq!(whole[2], 2.5 * 6.0);
     }
 }

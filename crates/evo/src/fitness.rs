@@ -64,6 +64,25 @@ impl EvalContext {
 pub trait FitnessFunction: Sync {
     /// The fitness of `genome` (higher is better).
     fn evaluate(&self, genome: &[f64], ctx: &EvalContext) -> f64;
+
+    /// Into how many independent parts (a robot task's trials) the evaluation `ctx` splits, so
+    /// that an evaluator can spread the parts of one evaluation over its workers. Default 1:
+    /// not split. With more, [`FitnessFunction::evaluate_part`] and
+    /// [`FitnessFunction::combine_parts`] must give exactly what `evaluate` gives.
+    fn parts(&self, _ctx: &EvalContext) -> u64 {
+        1
+    }
+
+    /// The value of part `part` (below [`FitnessFunction::parts`]) of the evaluation. Default:
+    /// the whole evaluation.
+    fn evaluate_part(&self, genome: &[f64], ctx: &EvalContext, _part: u64) -> f64 {
+        self.evaluate(genome, ctx)
+    }
+
+    /// The fitness from the values of all parts, in order. Default: the first value.
+    fn combine_parts(&self, _ctx: &EvalContext, values: &[f64]) -> f64 {
+        values.first().copied().unwrap_or(f64::NAN)
+    }
 }
 
 impl<F> FitnessFunction for F

@@ -177,7 +177,10 @@ fn negative_noise_is_refused() {
     assert!(text.contains("-1 is out of range"), "{text}");
     let src = "name = \"x\"\n[noise]\nmotor = -0.5\n";
     let text = refused_at(src, "noise.motor", "motor");
-    assert!(text.contains(">= 0"), "{text}");
+    assert!(text.contains("from 0 to 10"), "{text}");
+    let src = "name = \"x\"\n[noise]\nmotor_gain = 11.0\n";
+    let text = refused_at(src, "noise.motor_gain", "motor_gain");
+    assert!(text.contains("11 is out of range"), "{text}");
 }
 
 #[test]
