@@ -179,8 +179,7 @@ fn obstacle_avoidance_standing_still_scores_zero() {
 #[test]
 fn obstacle_avoidance_counts_ir_and_a_collision_ends_the_trial() {
     // Straight at the east wall of ARSim's arena with ARSim's two IR sensors.
-    let e = experiment(
-        r#"
+    let src = r#"
         name = "into-the-wall"
         [simulation]
         steps = 200
@@ -188,16 +187,21 @@ fn obstacle_avoidance_counts_ir_and_a_collision_ends_the_trial() {
         output_activation = "linear"
         [task]
         trials = 1
+        collision = "forfeit-rest"
         [task.start]
         x = [0.5, 0.5]
         y = [0.0, 0.0]
         heading = [0.0, 0.0]
-        "#,
-    );
+        "#;
+    let e = experiment(src);
     let v_max = max_speed(&e);
     let radius = e.world_config().robot.body.radius;
     let full = e.config().simulation.steps;
     let (outcome, record) = recorded_trial(&e, [1.0, 1.0], 0);
+    // By default a trial with a collision scores nothing at all.
+    let zero = experiment(&src.replace("collision = \"forfeit-rest\"", ""));
+    let (scored, _) = recorded_trial(&zero, [1.0, 1.0], 0);
+    assert_eq!((scored.collided, scored.fitness), (true, 0.0));
     assert!(outcome.collided);
     assert!(outcome.steps < full, "the collision ends the trial");
     assert_eq!(outcome.success, 0.0);
