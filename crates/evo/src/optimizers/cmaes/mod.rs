@@ -192,8 +192,10 @@ impl CmaEs {
         let y = if self.separable {
             dz
         } else {
-            (0..n)
-                .map(|i| (0..n).map(|j| state.basis[i * n + j] * dz[j]).sum())
+            state
+                .basis
+                .chunks_exact(n)
+                .map(|row| row.iter().zip(&dz).map(|(b, d)| b * d).sum())
                 .collect()
         };
         (z, y)
@@ -215,8 +217,10 @@ impl CmaEs {
         if self.separable {
             return x.to_vec();
         }
-        (0..n)
-            .map(|i| (0..n).map(|j| state.basis[i * n + j] * x[j]).sum())
+        state
+            .basis
+            .chunks_exact(n)
+            .map(|row| row.iter().zip(x).map(|(b, v)| b * v).sum())
             .collect()
     }
 }
