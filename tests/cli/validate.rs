@@ -1053,7 +1053,11 @@ fn validate_refuses_bad_counts_and_targets() {
     let other = evolve(&dir, "other", FEEDFORWARD, "", NOISE_FREE);
     let before_other = snapshot(&other);
     let line = assert_validate_refused(&dir, &run, &["--trials", "0"], &["--trials 0"]);
-    assert!(line.contains("at least 1 trial"), "{line}");
+    assert!(line.contains("from 1 to 1000000 trials"), "{line}");
+    // So many trials that their outcomes would not fit in memory: refused before any work.
+    let huge = u64::MAX.to_string();
+    let line = assert_validate_refused(&dir, &run, &["--trials", &huge], &["--trials 1844"]);
+    assert!(line.contains("from 1 to 1000000 trials"), "{line}");
     let line = assert_validate_refused(&dir, &run, &["--threads", "0"], &["--threads 0"]);
     assert!(line.contains("at least 1 thread"), "{line}");
     // Two champions without --matrix.

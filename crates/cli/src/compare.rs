@@ -168,8 +168,12 @@ fn load_groups(args: &CompareArgs) -> Result<Loaded, Failure> {
 
 /// Runs `ares compare`.
 pub fn run(args: &CompareArgs) -> Result<(), Failure> {
-    if args.trials == 0 {
-        return Err(Failure::bad_input("--trials 0: give at least 1 trial"));
+    if !(1..=crate::validate::MAX_TRIALS).contains(&args.trials) {
+        return Err(Failure::bad_input(format!(
+            "--trials {}: give from 1 to {} trials",
+            args.trials,
+            crate::validate::MAX_TRIALS
+        )));
     }
     let threads = match args.threads {
         Some(0) => return Err(Failure::bad_input("--threads 0: give at least 1 thread")),

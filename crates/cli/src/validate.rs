@@ -12,6 +12,9 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// The most fresh trials `--trials` may ask for (per level, champion or cell).
+pub const MAX_TRIALS: u64 = 1_000_000;
+
 /// Arguments of `ares validate`.
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
@@ -67,8 +70,12 @@ pub(crate) fn write(path: &Path, text: &str) -> Result<(), Failure> {
 
 /// Runs `ares validate`.
 pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
-    if args.trials == 0 {
-        return Err(Failure::bad_input("--trials 0: give at least 1 trial"));
+    if !(1..=crate::validate::MAX_TRIALS).contains(&args.trials) {
+        return Err(Failure::bad_input(format!(
+            "--trials {}: give from 1 to {} trials",
+            args.trials,
+            crate::validate::MAX_TRIALS
+        )));
     }
     let threads = match args.threads {
         Some(0) => return Err(Failure::bad_input("--threads 0: give at least 1 thread")),

@@ -72,15 +72,43 @@ impl OptimizerConfig {
     }
 
     /// Checks the parameters for genomes of `genome_len` genes; the error names the key
-    /// (`optimizer.population`, ...).
+    /// (`optimizer.population`, ...). Beyond each kind's own checks, a generation may hold at
+    /// most [`MAX_GENERATION_GENES`] genes (population x genome length), so that no run is
+    /// refused by the allocator half-way.
     pub fn check(&self, genome_len: usize) -> Result<(), EvoError> {
         match self {
-            Self::Ga(p) => p.check(),
-            Self::Cmaes(p) | Self::SepCmaes(p) => p.check(genome_len),
-            Self::OpenaiEs(p) => p.check(genome_len),
+            Self::Ga(p) => p.check()?,
+            Self::Cmaes(p) | Self::SepCmaes(p) => p.check(genome_len)?,
+            Self::OpenaiEs(p) => p.check(genome_len)?,
         }
+        let population = match self {
+            Self::Ga(p) => p.population,
+            // IPOP's last restart has the largest population.
+            Self::Cmaes(p) | Self::SepCmaes(p) => p.restart_population(
+                genome_len,
+                if p.restarts == crate::optimizers::cmaes::Restarts::Ipop {
+                    p.max_restarts
+                } else {
+                    0
+                },
+            ),
+            Self::OpenaiEs(p) => p.population,
+        };
+        if population.saturating_mul(genome_len.max(1)) > MAX_GENERATION_GENES {
+            return Err(EvoError::InvalidParameter {
+                key: "optimizer.population",
+                value: population.to_string(),
+                allowed: format!(
+                    "a generation may hold at most {MAX_GENERATION_GENES} genes, and {population} genomes of {genome_len} genes hold more"
+                ),
+            });
+        }
+        Ok(())
     }
 }
+
+/// The most genes one generation may hold (population x genome length): 400 MB of genomes.
+pub const MAX_GENERATION_GENES: usize = 50_000_000;
 
 /// The optimiser of an [`OptimizerConfig`].
 #[derive(Clone, Debug)]
@@ -220,6 +248,14 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("unknown field `sigma`"), "{e}");
+        let huge: OptimizerConfig =
+            serde_json::from_str(r#"{"kind": "ga", "population": 9223372036854775807}"#).unwrap();
+        let e = huge.check(30).unwrap_err().to_string();
+        assert!(e.starts_with("optimizer.population"), "{e}");
+        let big: OptimizerConfig =
+            serde_json::from_str(r#"{"kind": "openai-es", "population": 2000000}"#).unwrap();
+        assert!(big.check(30).is_err());
+        assert!(ga.check(30).is_ok());
         let e = serde_json::from_str::<OptimizerConfig>(r#"{"kind": "gaa"}"#)
             .unwrap_err()
             .to_string();

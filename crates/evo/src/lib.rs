@@ -54,7 +54,7 @@ mod optimizer;
 pub mod optimizers;
 mod stats;
 
-pub use any::{AnyOptimizer, AnyState, OptimizerConfig};
+pub use any::{AnyOptimizer, AnyState, MAX_GENERATION_GENES, OptimizerConfig};
 pub use champion::{Champion, ChampionPolicy};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint};
 pub use error::EvoError;

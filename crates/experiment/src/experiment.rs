@@ -56,7 +56,10 @@ impl Experiment {
     /// Checks a configuration (e.g. one embedded in a champion file) and fills in every default.
     pub fn from_config(config: ExperimentConfig) -> Result<Self, Problem> {
         let c = &config;
+        // Letters, digits, '-', '_' and '.', but not only dots: "." and ".." would put the run
+        // folder outside `output` or over it.
         if c.name.is_empty()
+            || c.name.chars().all(|ch| ch == '.')
             || !c
                 .name
                 .chars()
@@ -65,7 +68,7 @@ impl Experiment {
             return Err(problem(
                 "name",
                 format!(
-                    "{:?} is not allowed: give a non-empty name of letters, digits, '-', '_' and '.'",
+                    "{:?} is not allowed: give a non-empty name of letters, digits, '-', '_' and '.', not only dots",
                     c.name
                 ),
             ));

@@ -167,6 +167,12 @@ fn names_must_be_plain() {
     assert!(text.contains("\"a/b\""), "{text}");
     refused_at("seed = 3\nname = \"\"\n", "name", "name");
     refused_at("name = \"..\\\\x\"\n", "name", "name");
+    // Only dots would put the run folder over `output` or outside it.
+    for dots in ["..", "."] {
+        let text = refused_at(&format!("name = \"{dots}\"\n"), "name", "name");
+        assert!(text.contains("not only dots"), "{text}");
+    }
+    assert!(Experiment::from_toml("name = \"v1.2\"\n", Path::new("x.toml")).is_ok());
 }
 
 #[test]
