@@ -166,8 +166,8 @@ fn load_groups(args: &CompareArgs) -> Result<Loaded, Failure> {
     Ok(groups)
 }
 
-/// Runs `ares compare`.
-pub fn run(args: &CompareArgs) -> Result<(), Failure> {
+/// Runs `ares compare` (on every rank of an MPI job: rank 0 alone writes and prints).
+pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> {
     if args.trials == 0 {
         return Err(Failure::bad_input("--trials 0: give at least 1 trial"));
     }
@@ -197,11 +197,17 @@ pub fn run(args: &CompareArgs) -> Result<(), Failure> {
         }
         None => None,
     };
-    let evaluator = ares_evo::ParallelEvaluator::new(threads).context("starting the threads")?;
+    let evaluator = cluster.evaluator(threads)?;
     let (groups, curves): (Vec<GroupInput>, Vec<_>) = loaded.into_iter().unzip();
+    cluster.agree(&evaluator, "the groups' champions and the trials", || {
+        let runs: Vec<_> = groups.iter().map(|g| (&g.name, &g.runs)).collect();
+        let baseline = baseline.as_ref().map(|b| &b.champion);
+        format!("{:?}", (runs, baseline, args.trials, args.trials_seed))
+    })?;
     let champions =
         groups.iter().map(|g| g.runs.len()).sum::<usize>() + usize::from(baseline.is_some());
-    let bar = progress(args.trials * champions as u64, args.quiet);
+    let quiet = args.quiet || !cluster.is_coordinator();
+    let bar = progress(args.trials * champions as u64, quiet);
     let clock = Instant::now();
     let c = compare(
         &groups,
@@ -213,6 +219,9 @@ pub fn run(args: &CompareArgs) -> Result<(), Failure> {
     )
     .map_err(Failure::bad_input)?;
     bar.finish_and_clear();
+    if !cluster.is_coordinator() {
+        return Ok(());
+    }
     let seconds = clock.elapsed().as_secs_f64();
     let named_curves: Vec<(String, Vec<Vec<GenerationStats>>)> =
         groups.iter().map(|g| g.name.clone()).zip(curves).collect();

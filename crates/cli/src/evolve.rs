@@ -1,14 +1,14 @@
 //! `ares evolve`: run the genetic algorithm of an experiment file, or resume a stopped run.
 
-use crate::Failure;
 use crate::clock::now_utc;
 use crate::output::write_stdout;
 use crate::progress_bar::ProgressBar;
+use crate::{Cluster, Engine, Failure};
 use anyhow::Context;
 use ares_evo::Optimizer;
 use ares_evo::{
     AnyOptimizer, AnyState, Checkpoint, Executor, FitnessCurveWriter, GenerationReport, Observer,
-    ParallelEvaluator, Progress, RunState,
+    Progress, RunState,
 };
 use ares_experiment::{ChampionWriter, Experiment, ExperimentConfig};
 use ares_sim::export::write_atomic;
@@ -136,8 +136,8 @@ fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Runs `ares evolve`.
-pub fn run(args: &EvolveArgs) -> Result<(), Failure> {
+/// Runs `ares evolve` (on every rank of an MPI job: rank 0 alone writes and prints).
+pub fn run(args: &EvolveArgs, cluster: &Cluster) -> Result<(), Failure> {
     let threads = match args.threads {
         Some(0) => return Err(Failure::bad_input("--threads 0: give at least 1 thread")),
         Some(n) => n,
@@ -148,14 +148,31 @@ pub fn run(args: &EvolveArgs) -> Result<(), Failure> {
             "--generations 0: give at least 1 generation",
         ));
     }
-    let evaluator = ParallelEvaluator::new(threads).context("starting the evaluation threads")?;
+    let evaluator = cluster.evaluator(threads)?;
+    let node = Node {
+        cluster,
+        evaluator: &evaluator,
+        threads,
+    };
     match (&args.resume, args.replicates) {
-        (Some(dir), _) if dir.join(REPLICATES_FILE).exists() => {
-            resume_replicates(dir, args, threads, &evaluator)
-        }
-        (Some(dir), _) => resume(dir, args, threads, &evaluator),
-        (None, Some(n)) => start_replicates(n, args, threads, &evaluator),
-        (None, None) => start(args, threads, &evaluator),
+        (Some(dir), _) if dir.join(REPLICATES_FILE).exists() => resume_replicates(dir, args, &node),
+        (Some(dir), _) => resume(dir, args, &node),
+        (None, Some(n)) => start_replicates(n, args, &node),
+        (None, None) => start(args, &node),
+    }
+}
+
+/// Where a command runs: its cluster, its evaluator, its threads per process.
+struct Node<'a> {
+    cluster: &'a Cluster,
+    evaluator: &'a Engine,
+    threads: usize,
+}
+
+impl Node<'_> {
+    /// Whether this process writes the run's files and prints (rank 0, or alone).
+    fn writes(&self) -> bool {
+        self.cluster.is_coordinator()
     }
 }
 
@@ -219,12 +236,7 @@ fn write_replicates(dir: &Path, experiment: &str, seeds: &[u64]) -> Result<(), F
     write_json(&dir.join(REPLICATES_FILE), &summary)
 }
 
-fn start_replicates(
-    n: u64,
-    args: &EvolveArgs,
-    threads: usize,
-    evaluator: &ParallelEvaluator,
-) -> Result<(), Failure> {
+fn start_replicates(n: u64, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
     if !(1..=10_000).contains(&n) {
         return Err(Failure::bad_input(format!(
             "--replicates {n}: give a number of replicates from 1 to 10000"
@@ -244,10 +256,15 @@ fn start_replicates(
                 u64::MAX
             ))
         })?;
-    let dir = run_folder(args.out.as_deref(), &config)?;
-    std::fs::create_dir_all(&dir)
-        .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
-    write_replicates(&dir, &config.name, &seeds)?;
+    let dir = if node.writes() {
+        let dir = run_folder(args.out.as_deref(), &config)?;
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+        write_replicates(&dir, &config.name, &seeds)?;
+        dir
+    } else {
+        PathBuf::new()
+    };
     for &seed in &seeds {
         let mut one = config.clone();
         one.seed = seed;
@@ -256,11 +273,15 @@ fn start_replicates(
         run_new(
             &experiment,
             &dir.join(replicate_folder(seed)),
-            threads,
-            evaluator,
+            node,
             args.quiet,
         )?;
-        write_replicates(&dir, &config.name, &seeds)?;
+        if node.writes() {
+            write_replicates(&dir, &config.name, &seeds)?;
+        }
+    }
+    if !node.writes() {
+        return Ok(());
     }
     write_stdout(&format!(
         "replicates  {} seeds {}..{} in {}\n",
@@ -271,12 +292,7 @@ fn start_replicates(
     ))
 }
 
-fn resume_replicates(
-    dir: &Path,
-    args: &EvolveArgs,
-    threads: usize,
-    evaluator: &ParallelEvaluator,
-) -> Result<(), Failure> {
+fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
     let path = dir.join(REPLICATES_FILE);
     let summary: Replicates = std::fs::read_to_string(&path)
         .map_err(|e| e.to_string())
@@ -290,7 +306,7 @@ fn resume_replicates(
     for &seed in &summary.seeds {
         let one = dir.join(replicate_folder(seed));
         if one.join(CHECKPOINT_FILE).exists() {
-            resume(&one, args, threads, evaluator)?;
+            resume(&one, args, node)?;
         } else {
             // Killed before this replicate began: start it afresh from the first one's record.
             let first = dir.join(replicate_folder(summary.seeds[0]));
@@ -316,10 +332,14 @@ fn resume_replicates(
                     p.message
                 ))
             })?;
-            let _ = std::fs::remove_dir_all(&one);
-            run_new(&experiment, &one, threads, evaluator, args.quiet)?;
+            if node.writes() {
+                let _ = std::fs::remove_dir_all(&one);
+            }
+            run_new(&experiment, &one, node, args.quiet)?;
         }
-        write_replicates(dir, &summary.experiment, &summary.seeds)?;
+        if node.writes() {
+            write_replicates(dir, &summary.experiment, &summary.seeds)?;
+        }
     }
     Ok(())
 }
@@ -341,24 +361,30 @@ fn read_experiment(args: &EvolveArgs) -> Result<(String, PathBuf, ExperimentConf
     Ok((src, file, config))
 }
 
-fn start(args: &EvolveArgs, threads: usize, evaluator: &ParallelEvaluator) -> Result<(), Failure> {
+fn start(args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
     let (src, file, config) = read_experiment(args)?;
     let experiment = Experiment::from_config(config)
         .map_err(|p| Failure::bad_input(locate_problem(&src, &file, p)))?;
-    let dir = run_folder(args.out.as_deref(), experiment.config())?;
-    run_new(&experiment, &dir, threads, evaluator, args.quiet)
+    let dir = if node.writes() {
+        run_folder(args.out.as_deref(), experiment.config())?
+    } else {
+        PathBuf::new()
+    };
+    run_new(&experiment, &dir, node, args.quiet)
 }
 
 /// A new run of `experiment` in the folder `dir` (made here).
 fn run_new(
     experiment: &Experiment,
     dir: &Path,
-    threads: usize,
-    evaluator: &ParallelEvaluator,
+    node: &Node<'_>,
     quiet: bool,
 ) -> Result<(), Failure> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+    let threads = node.threads;
+    if node.writes() {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+    }
     let started = now_utc();
     let mut record = RunRecord {
         ares_version: env!("CARGO_PKG_VERSION").into(),
@@ -380,7 +406,9 @@ fn run_new(
         robot_steps_per_second: 0.0,
         sessions: Vec::new(),
     };
-    write_json(&dir.join(RUN_FILE), &record)?;
+    if node.writes() {
+        write_json(&dir.join(RUN_FILE), &record)?;
+    }
     let optimizer = optimizer(experiment)?;
     let state = RunState::new(optimizer.init());
     evolve(
@@ -390,18 +418,13 @@ fn run_new(
         dir,
         &mut record,
         started,
-        threads,
-        evaluator,
+        node,
         quiet,
     )
 }
 
-fn resume(
-    dir: &Path,
-    args: &EvolveArgs,
-    threads: usize,
-    evaluator: &ParallelEvaluator,
-) -> Result<(), Failure> {
+fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
+    let threads = node.threads;
     let run_path = dir.join(RUN_FILE);
     let text = std::fs::read_to_string(&run_path).map_err(|e| {
         Failure::bad_input(format!(
@@ -458,8 +481,7 @@ fn resume(
         dir,
         &mut record,
         now_utc(),
-        threads,
-        evaluator,
+        node,
         args.quiet,
     )
 }
@@ -530,10 +552,15 @@ fn evolve(
     dir: &Path,
     record: &mut RunRecord,
     session_start: String,
-    threads: usize,
-    evaluator: &ParallelEvaluator,
+    node: &Node<'_>,
     quiet: bool,
 ) -> Result<(), Failure> {
+    let (threads, evaluator) = (node.threads, node.evaluator);
+    // Every rank has read its inputs; none is written before all agree on them.
+    node.cluster
+        .agree(evaluator, "the experiment and its starting state", || {
+            format!("{:?}", (&record.fingerprint, &state))
+        })?;
     let budget = experiment.config().optimizer.budget();
     let done_before = state.progress.generation;
     let evaluations_before = state.progress.evaluations;
@@ -543,6 +570,18 @@ fn evolve(
         threads,
         until_generation: budget.generations,
     });
+    let seed = experiment.config().seed;
+    if !node.writes() {
+        // A worker rank: the same run with nothing written; it takes part in the champion's
+        // re-measurement as in every evaluation.
+        let mut champion = ChampionWriter::silent(experiment, evaluator);
+        let executor = Executor::new(optimizer, experiment, evaluator, seed)
+            .champion_policy(experiment.champion_policy());
+        executor
+            .run(state, budget, &mut [&mut champion])
+            .map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
+        return Ok(());
+    }
     write_json(&dir.join(RUN_FILE), record)?;
     let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE));
@@ -556,7 +595,6 @@ fn evolve(
         experiment,
         clock,
     };
-    let seed = experiment.config().seed;
     let executor = Executor::new(optimizer, experiment, evaluator, seed)
         .champion_policy(experiment.champion_policy())
         .checkpoint_to(

@@ -14,6 +14,7 @@
 
 mod bench;
 mod clock;
+mod cluster;
 mod compare;
 mod compare_plot;
 mod evolve;
@@ -28,6 +29,7 @@ mod trace;
 mod validate;
 mod viewer;
 
+pub use cluster::{Cluster, Engine};
 pub use failure::{BadInput, Failure};
 
 use clap::{Parser, Subcommand};
@@ -62,28 +64,39 @@ enum Command {
 }
 
 /// Runs the `ares` command with the process's arguments.
+///
+/// Under `mpirun` (with the `mpi` feature) every rank runs it: `evolve`, `validate` and
+/// `compare` spread their evaluations over the ranks, rank 0 alone writing and printing; the
+/// other commands run on rank 0 only.
 pub fn main() -> ExitCode {
+    let cluster = Cluster::join();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            let _ = e.print();
+            if cluster.is_coordinator() {
+                let _ = e.print();
+            }
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
+    let distributed = matches!(
+        cli.command,
+        Command::Evolve(_) | Command::Validate(_) | Command::Compare(_)
+    );
+    if !distributed && !cluster.is_coordinator() {
+        return ExitCode::SUCCESS;
+    }
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
-        Command::Evolve(args) => evolve::run(&args),
+        Command::Evolve(args) => evolve::run(&args, &cluster),
         Command::Plot(args) => plot::run(&args),
         Command::Replay(args) => replay::run(&args),
-        Command::Validate(args) => validate::run(&args),
-        Command::Compare(args) => compare::run(&args),
+        Command::Validate(args) => validate::run(&args, &cluster),
+        Command::Compare(args) => compare::run(&args, &cluster),
         Command::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(failure) => {
-            eprintln!("error: {failure}");
-            ExitCode::from(failure.exit_code())
-        }
+        Err(failure) => cluster.fail(&failure),
     }
 }

@@ -1,7 +1,7 @@
 //! `ares validate`: a champion on fresh trials under a noise grid, or the reality-gap matrix.
 
-use crate::Failure;
 use crate::output::write_stdout;
+use crate::{Cluster, Engine, Failure};
 use anyhow::Context;
 use ares_sim::export::write_atomic;
 use ares_validate::noise_grid::{default_grid, parse_grid};
@@ -65,8 +65,8 @@ pub(crate) fn write(path: &Path, text: &str) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Runs `ares validate`.
-pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
+/// Runs `ares validate` (on every rank of an MPI job: rank 0 alone writes and prints).
+pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
     if args.trials == 0 {
         return Err(Failure::bad_input("--trials 0: give at least 1 trial"));
     }
@@ -75,9 +75,10 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let evaluator = ares_evo::ParallelEvaluator::new(threads).context("starting the threads")?;
+    let evaluator = cluster.evaluator(threads)?;
+    let quiet = args.quiet || !cluster.is_coordinator();
     if args.matrix {
-        return matrix(args, &evaluator);
+        return matrix(args, cluster, &evaluator, quiet);
     }
     if args.targets.len() != 1 {
         return Err(Failure::bad_input(format!(
@@ -99,8 +100,16 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
             .unwrap_or(Path::new("."))
             .join("validation.json")
     });
-    crate::trace::check_output_path(&out)?;
-    let bar = progress(args.trials * grid.len() as u64, args.quiet);
+    if cluster.is_coordinator() {
+        crate::trace::check_output_path(&out)?;
+    }
+    cluster.agree(&evaluator, "the champion and the trials", || {
+        format!(
+            "{:?}",
+            (&loaded.champion, &grid, args.trials, args.trials_seed)
+        )
+    })?;
+    let bar = progress(args.trials * grid.len() as u64, quiet);
     let clock = Instant::now();
     let v = validate(
         &loaded,
@@ -112,6 +121,9 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     )
     .map_err(Failure::bad_input)?;
     bar.finish_and_clear();
+    if !cluster.is_coordinator() {
+        return Ok(());
+    }
     let seconds = clock.elapsed().as_secs_f64();
     let text = serde_json::to_string_pretty(&v).context("encoding the validation")?;
     write(&out, &(text + "\n"))?;
@@ -161,7 +173,12 @@ pub fn run(args: &ValidateArgs) -> Result<(), Failure> {
     write_stdout(&table)
 }
 
-fn matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(), Failure> {
+fn matrix(
+    args: &ValidateArgs,
+    cluster: &Cluster,
+    evaluator: &Engine,
+    quiet: bool,
+) -> Result<(), Failure> {
     if args.noise.is_some() {
         return Err(Failure::bad_input(
             "--noise does not apply to --matrix: its levels are the runs' own evolved noise",
@@ -178,7 +195,7 @@ fn matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(
         .iter()
         .any(|t| t.join(crate::evolve::REPLICATES_FILE).is_file())
     {
-        return group_matrix(args, evaluator);
+        return group_matrix(args, cluster, evaluator, quiet);
     }
     let runs = args
         .targets
@@ -198,14 +215,23 @@ fn matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(
             .unwrap_or(Path::new("."))
             .join("matrix.json")
     });
-    crate::trace::check_output_path(&out)?;
+    if cluster.is_coordinator() {
+        crate::trace::check_output_path(&out)?;
+    }
+    cluster.agree(evaluator, "the champions and the trials", || {
+        let champions: Vec<_> = runs.iter().map(|(l, c)| (l, &c.champion)).collect();
+        format!("{:?}", (champions, args.trials, args.trials_seed))
+    })?;
     let n = runs.len() as u64;
-    let bar = progress(args.trials * n * n, args.quiet);
+    let bar = progress(args.trials * n * n, quiet);
     let m = reality_gap_matrix(&runs, args.trials, args.trials_seed, evaluator, &|| {
         bar.inc(1)
     })
     .map_err(Failure::bad_input)?;
     bar.finish_and_clear();
+    if !cluster.is_coordinator() {
+        return Ok(());
+    }
     let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
     write(&out, &(text + "\n"))?;
     let mut table = format!(
@@ -234,7 +260,12 @@ fn matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(
 
 /// `--matrix` over replicates folders: each folder's champions are one group, tested at every
 /// group's evolved level on common trials.
-fn group_matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Result<(), Failure> {
+fn group_matrix(
+    args: &ValidateArgs,
+    cluster: &Cluster,
+    evaluator: &Engine,
+    quiet: bool,
+) -> Result<(), Failure> {
     let mut groups = Vec::new();
     for target in &args.targets {
         let label = target.file_name().map_or_else(
@@ -254,10 +285,24 @@ fn group_matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Re
             .unwrap_or(Path::new("."))
             .join("matrix.json")
     });
-    crate::trace::check_output_path(&out)?;
+    if cluster.is_coordinator() {
+        crate::trace::check_output_path(&out)?;
+    }
+    cluster.agree(evaluator, "the champions and the trials", || {
+        let champions: Vec<_> = groups
+            .iter()
+            .map(|g| {
+                (
+                    &g.label,
+                    g.champions.iter().map(|c| &c.champion).collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        format!("{:?}", (champions, args.trials, args.trials_seed))
+    })?;
     let champions: u64 = groups.iter().map(|g| g.champions.len() as u64).sum();
     let n = groups.len() as u64;
-    let bar = progress(args.trials * champions * n, args.quiet);
+    let bar = progress(args.trials * champions * n, quiet);
     let trials_seed = args
         .trials_seed
         .unwrap_or(ares_validate::comparison::DEFAULT_TRIALS_SEED);
@@ -265,6 +310,9 @@ fn group_matrix(args: &ValidateArgs, evaluator: &impl ares_evo::Evaluator) -> Re
         ares_validate::group_matrix(&groups, args.trials, trials_seed, evaluator, &|| bar.inc(1))
             .map_err(Failure::bad_input)?;
     bar.finish_and_clear();
+    if !cluster.is_coordinator() {
+        return Ok(());
+    }
     let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
     write(
         &out.with_extension("svg"),

@@ -15,7 +15,8 @@ use std::path::PathBuf;
 /// Writes the champion, atomically, whenever it changes, and re-measures it when a session
 /// ends (on `evaluator`'s workers).
 pub struct ChampionWriter<'a, E: Evaluator> {
-    path: PathBuf,
+    /// None: a silent writer.
+    path: Option<PathBuf>,
     experiment: &'a Experiment,
     evaluator: &'a E,
 }
@@ -24,13 +25,34 @@ impl<'a, E: Evaluator> ChampionWriter<'a, E> {
     /// A writer of `path` for a run of `experiment`.
     pub fn new(path: PathBuf, experiment: &'a Experiment, evaluator: &'a E) -> Self {
         Self {
-            path,
+            path: Some(path),
+            experiment,
+            evaluator,
+        }
+    }
+
+    /// A writer that writes nothing but takes its part in the re-measurement, as a worker rank
+    /// of a distributed run must (every rank makes the same evaluations).
+    pub fn silent(experiment: &'a Experiment, evaluator: &'a E) -> Self {
+        Self {
+            path: None,
             experiment,
             evaluator,
         }
     }
 
     fn write(&self, champion: &Champion, measure: bool) -> Result<(), EvoError> {
+        let Some(path) = &self.path else {
+            // The same network as the file's (decoded, its evaluation replayed), measured the
+            // same way.
+            if measure && let Ok(mut network) = self.experiment.spec().decode(&champion.genome) {
+                let _ = self
+                    .experiment
+                    .evaluate_network(&mut network, champion.generation);
+                let _ = self.experiment.measured_fitness(&network, self.evaluator);
+            }
+            return Ok(());
+        };
         let mut file = ChampionFile::of(self.experiment, champion).ok_or_else(|| {
             EvoError::Io("the champion's genome does not decode into its network".into())
         })?;
@@ -42,8 +64,8 @@ impl<'a, E: Evaluator> ChampionWriter<'a, E> {
         }
         let text = serde_json::to_string_pretty(&file)
             .map_err(|e| EvoError::Io(format!("encoding the champion: {e}")))?;
-        ares_sim::export::write_atomic(&self.path, format!("{text}\n").as_bytes())
-            .map_err(|e| EvoError::Io(format!("{}: {e}", self.path.display())))
+        ares_sim::export::write_atomic(path, format!("{text}\n").as_bytes())
+            .map_err(|e| EvoError::Io(format!("{}: {e}", path.display())))
     }
 }
 

@@ -1,0 +1,330 @@
+//! [`MpiEvaluator`]: an evaluator over the ranks of an MPI job.
+
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use ares_evo::{Evaluator, ParallelEvaluator};
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::{Communicator, CommunicatorCollectives, Destination, Root, Source};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::agreement::{VERSION_BYTES, version_of, version_record};
+use crate::wire::{decode, encode};
+use crate::{MpiError, Traffic, chunk};
+
+/// Tag of a worker's message to the coordinator: the results of its last chunk (none at
+/// first), which is also its request for the next one.
+const RESULTS: i32 = 1;
+/// Tag of the coordinator's answer: a chunk `[start, end)` of unit indices; empty: no more.
+const CHUNK: i32 = 2;
+/// How long the coordinator's server sleeps between polls for requests: short beside a
+/// robot trial (about a millisecond and more), long enough not to steal a core from the
+/// coordinator's own evaluation threads.
+const POLL: Duration = Duration::from_micros(50);
+
+/// Spreads units of work over the ranks of `MPI_COMM_WORLD`, each rank on its own rayon
+/// threads; results come back in order, bit for bit those of one process (see the crate
+/// documentation for the protocol).
+///
+/// Every rank must call [`Evaluator::map`] with the same items in the same order (SPMD). MPI
+/// must have been initialised by the caller (with `Threading::Serialized` or better, so that
+/// the coordinator can serve requests on a thread of its own while it computes; with less it
+/// only serves).
+#[derive(Debug)]
+pub struct MpiEvaluator {
+    local: ParallelEvaluator,
+    rank: usize,
+    threads: Vec<usize>,
+    serve_while_computing: bool,
+    traffic: Mutex<Traffic>,
+}
+
+/// The coordinator's book-keeping of one map: the next unit to hand out and the results in.
+struct Book<R> {
+    next: usize,
+    results: Vec<Option<R>>,
+}
+
+impl MpiEvaluator {
+    /// An evaluator on `threads` local threads on every rank (0: one per CPU), after checking
+    /// that every rank runs ares `version`. Collective: every rank calls it.
+    ///
+    /// # Errors
+    ///
+    /// [`MpiError::Version`] on every rank if any rank runs another version;
+    /// [`MpiError::Threads`] if the local pool cannot start.
+    pub fn new(threads: usize, version: &str) -> Result<Self, MpiError> {
+        let local =
+            ParallelEvaluator::new(threads).map_err(|e| MpiError::Threads(e.to_string()))?;
+        let world = SimpleCommunicator::world();
+        let size = world.size() as usize;
+        let mut mine = [0u8; VERSION_BYTES + 8];
+        mine[..VERSION_BYTES].copy_from_slice(&version_record(version));
+        mine[VERSION_BYTES..].copy_from_slice(&(local.workers() as u64).to_le_bytes());
+        let mut all = vec![0u8; mine.len() * size];
+        world.all_gather_into(&mine[..], &mut all[..]);
+        let records: Vec<&[u8]> = all.chunks(mine.len()).collect();
+        let coordinator = version_of(&records[0][..VERSION_BYTES]);
+        let ranks: Vec<(usize, String)> = records
+            .iter()
+            .enumerate()
+            .map(|(r, rec)| (r, version_of(&rec[..VERSION_BYTES])))
+            .filter(|(_, v)| *v != coordinator)
+            .collect();
+        if !ranks.is_empty() {
+            return Err(MpiError::Version { coordinator, ranks });
+        }
+        let threads = records
+            .iter()
+            .map(|rec| {
+                let mut n = [0u8; 8];
+                n.copy_from_slice(&rec[VERSION_BYTES..]);
+                u64::from_le_bytes(n) as usize
+            })
+            .collect();
+        Ok(Self {
+            local,
+            rank: world.rank() as usize,
+            threads,
+            serve_while_computing: mpi::environment::threading_support()
+                >= mpi::Threading::Serialized,
+            traffic: Mutex::new(Traffic::default()),
+        })
+    }
+
+    /// This process's rank (0: the coordinator).
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// The number of ranks.
+    pub fn ranks(&self) -> usize {
+        self.threads.len()
+    }
+
+    /// Whether this rank is the coordinator, the one that writes files and reports.
+    pub fn is_coordinator(&self) -> bool {
+        self.rank == 0
+    }
+
+    /// Checks that every rank holds the same inputs, by their [`digest`](crate::digest)s.
+    /// Collective: every rank calls it, and every rank gets the same verdict.
+    ///
+    /// # Errors
+    ///
+    /// [`MpiError::Inputs`] naming `what` and the ranks whose digest differs from rank 0's.
+    pub fn agree(&self, what: &str, digest: u64) -> Result<(), MpiError> {
+        let world = SimpleCommunicator::world();
+        let mut all = vec![0u64; self.ranks()];
+        world.all_gather_into(&digest, &mut all[..]);
+        let ranks: Vec<usize> = (1..all.len()).filter(|&r| all[r] != all[0]).collect();
+        if ranks.is_empty() {
+            Ok(())
+        } else {
+            Err(MpiError::Inputs {
+                what: what.into(),
+                ranks,
+            })
+        }
+    }
+
+    /// This rank's traffic so far.
+    pub fn traffic(&self) -> Traffic {
+        self.lock_traffic().clone()
+    }
+
+    fn lock_traffic(&self) -> std::sync::MutexGuard<'_, Traffic> {
+        self.traffic.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The coordinator's part of a map: serve the workers, compute, broadcast.
+    fn coordinate<T, R>(&self, items: &[T], f: &(dyn Fn(usize, &T) -> R + Sync)) -> Vec<R>
+    where
+        T: Sync,
+        R: Send + Serialize + DeserializeOwned,
+    {
+        let n = items.len();
+        let book = Mutex::new(Book {
+            next: 0,
+            results: (0..n).map(|_| None).collect(),
+        });
+        let total: usize = self.threads.iter().sum();
+        let mut computing = Duration::ZERO;
+        let (messages, bytes) = if self.serve_while_computing {
+            std::thread::scope(|s| {
+                let server = s.spawn(|| self.serve(&book, n, total));
+                computing = self.compute_own(items, f, &book, total);
+                server
+                    .join()
+                    .unwrap_or_else(|_| crate::wire::die("the coordinator's server failed"))
+            })
+        } else {
+            self.serve(&book, n, total)
+        };
+        let book = book.into_inner().unwrap_or_else(|e| e.into_inner());
+        let results: Vec<R> = book
+            .results
+            .into_iter()
+            .map(|r| r.unwrap_or_else(|| crate::wire::die("a unit's result went missing")))
+            .collect();
+        let bytes_out = self.broadcast(Some(encode(&results)));
+        let mut t = self.lock_traffic();
+        t.messages += messages;
+        t.bytes += bytes;
+        t.broadcast_bytes += bytes_out.len() as u64 * (self.ranks() as u64 - 1);
+        t.computing += computing;
+        results
+    }
+
+    /// Computes chunks on the coordinator's own threads until none are left; the time spent.
+    fn compute_own<T, R>(
+        &self,
+        items: &[T],
+        f: &(dyn Fn(usize, &T) -> R + Sync),
+        book: &Mutex<Book<R>>,
+        total: usize,
+    ) -> Duration
+    where
+        T: Sync,
+        R: Send + Serialize + DeserializeOwned,
+    {
+        let mut spent = Duration::ZERO;
+        loop {
+            let (start, end) = {
+                let mut b = book.lock().unwrap_or_else(|e| e.into_inner());
+                let c = chunk(items.len() - b.next, self.threads[0], total);
+                let start = b.next;
+                b.next += c;
+                (start, b.next)
+            };
+            if start == end {
+                return spent;
+            }
+            let clock = Instant::now();
+            let values = self.local.map(&items[start..end], &|j, t| f(start + j, t));
+            spent += clock.elapsed();
+            let mut b = book.lock().unwrap_or_else(|e| e.into_inner());
+            for (k, v) in values.into_iter().enumerate() {
+                b.results[start + k] = Some(v);
+            }
+        }
+    }
+
+    /// Answers the workers' requests until each has been told that no work is left; the
+    /// messages and bytes exchanged.
+    fn serve<R>(&self, book: &Mutex<Book<R>>, n: usize, total: usize) -> (u64, u64)
+    where
+        R: Send + Serialize + DeserializeOwned,
+    {
+        let world = SimpleCommunicator::world();
+        let (mut done, mut messages, mut bytes) = (0, 0u64, 0u64);
+        while done < self.ranks() - 1 {
+            let Some(status) = world.any_process().immediate_probe_with_tag(RESULTS) else {
+                std::thread::sleep(POLL);
+                continue;
+            };
+            let from = status.source_rank();
+            let (message, _) = world
+                .process_at_rank(from)
+                .receive_vec_with_tag::<u8>(RESULTS);
+            let (start, values): (u64, Vec<R>) = decode(&message);
+            let chunk_of = {
+                let mut b = book.lock().unwrap_or_else(|e| e.into_inner());
+                for (k, v) in values.into_iter().enumerate() {
+                    b.results[start as usize + k] = Some(v);
+                }
+                let c = chunk(n - b.next, self.threads[from as usize], total);
+                let s = b.next;
+                b.next += c;
+                [s as u64, b.next as u64]
+            };
+            if chunk_of[0] == chunk_of[1] {
+                done += 1;
+            }
+            world
+                .process_at_rank(from)
+                .send_with_tag(&chunk_of[..], CHUNK);
+            messages += 2;
+            bytes += message.len() as u64 + 16;
+        }
+        (messages, bytes)
+    }
+
+    /// A worker's part of a map: ask, compute, send back, until told to stop; then receive
+    /// every result from the coordinator.
+    fn work<T, R>(&self, items: &[T], f: &(dyn Fn(usize, &T) -> R + Sync)) -> Vec<R>
+    where
+        T: Sync,
+        R: Send + Serialize + DeserializeOwned,
+    {
+        let world = SimpleCommunicator::world();
+        let coordinator = world.process_at_rank(0);
+        let mut message = encode(&(0u64, Vec::<R>::new()));
+        let (mut messages, mut bytes) = (0u64, 0u64);
+        let mut computing = Duration::ZERO;
+        loop {
+            coordinator.send_with_tag(&message[..], RESULTS);
+            let mut range = [0u64; 2];
+            coordinator.receive_into_with_tag(&mut range[..], CHUNK);
+            messages += 2;
+            bytes += message.len() as u64 + 16;
+            let [start, end] = range.map(|x| x as usize);
+            if start == end {
+                break;
+            }
+            let clock = Instant::now();
+            let values = self.local.map(&items[start..end], &|j, t| f(start + j, t));
+            computing += clock.elapsed();
+            message = encode(&(start as u64, values));
+        }
+        let received = self.broadcast(None);
+        let results: Vec<R> = decode(&received);
+        if results.len() != items.len() {
+            crate::wire::die("the coordinator's results do not match this rank's work");
+        }
+        let mut t = self.lock_traffic();
+        t.messages += messages;
+        t.bytes += bytes;
+        t.broadcast_bytes += received.len() as u64;
+        t.computing += computing;
+        results
+    }
+
+    /// Broadcasts `bytes` from the coordinator (Some there, None elsewhere); the bytes.
+    fn broadcast(&self, bytes: Option<Vec<u8>>) -> Vec<u8> {
+        let world = SimpleCommunicator::world();
+        let root = world.process_at_rank(0);
+        let mut len = bytes.as_ref().map_or(0, |b| b.len() as u64);
+        root.broadcast_into(&mut len);
+        let mut buffer = bytes.unwrap_or_else(|| vec![0u8; len as usize]);
+        root.broadcast_into(&mut buffer[..]);
+        buffer
+    }
+}
+
+impl Evaluator for MpiEvaluator {
+    fn map<T, R>(&self, items: &[T], f: &(dyn Fn(usize, &T) -> R + Sync)) -> Vec<R>
+    where
+        T: Sync,
+        R: Send + Serialize + DeserializeOwned,
+    {
+        if self.ranks() == 1 || items.is_empty() {
+            return self.local.map(items, f);
+        }
+        let clock = Instant::now();
+        let results = if self.is_coordinator() {
+            self.coordinate(items, f)
+        } else {
+            self.work(items, f)
+        };
+        let mut t = self.lock_traffic();
+        t.maps += 1;
+        t.in_map += clock.elapsed();
+        results
+    }
+
+    fn workers(&self) -> usize {
+        self.threads.iter().sum()
+    }
+}

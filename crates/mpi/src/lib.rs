@@ -1,0 +1,34 @@
+//! # ares-mpi: evaluation spread over MPI ranks
+//!
+//! [`MpiEvaluator`] is an [`ares_evo::Evaluator`] over the processes of an MPI job (rsmpi over
+//! OpenMPI), each rank with its own rayon threads. The job runs SPMD: every rank runs the same
+//! command, reads the same files and calls [`Evaluator::map`](ares_evo::Evaluator::map) with
+//! the same items in the same order; only unit indices and results cross.
+//!
+//! - Rank 0, the coordinator, hands out chunks of unit indices on request, shrinking as the
+//!   work runs out ([`chunk`], guided self-scheduling), so that uneven units (trials that end
+//!   early at a collision) balance; between requests it computes chunks itself.
+//! - Workers send back each chunk's results (postcard bytes, so NaN and every bit of an `f64`
+//!   cross unchanged) with their next request.
+//! - Rank 0 then broadcasts the whole ordered result vector, so every rank leaves `map` with
+//!   the same results and runs on with the same state: nothing else needs to be sent.
+//!
+//! Each unit is a pure function of its index (every random draw comes from a seeded stream),
+//! so the results are bit for bit those of a single process, for any number of ranks and
+//! threads. [`MpiEvaluator::new`] refuses ranks of different ares versions, and
+//! [`MpiEvaluator::agree`] ranks whose inputs differ; every rank reaches the same verdict.
+
+mod agreement;
+mod chunk;
+mod error;
+mod evaluator;
+mod job;
+mod traffic;
+mod wire;
+
+pub use agreement::digest;
+pub use chunk::chunk;
+pub use error::MpiError;
+pub use evaluator::MpiEvaluator;
+pub use job::Job;
+pub use traffic::Traffic;

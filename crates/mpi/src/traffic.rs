@@ -1,0 +1,20 @@
+//! [`Traffic`]: what a rank sent, received and waited for.
+
+use std::time::Duration;
+
+/// Counters of a rank's part in the distributed maps so far.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Traffic {
+    /// Calls of `map` that went over the network.
+    pub maps: u64,
+    /// Point-to-point messages sent and received by this rank (requests, results, chunks).
+    pub messages: u64,
+    /// Bytes of those messages.
+    pub bytes: u64,
+    /// Bytes of the result broadcasts this rank sent (coordinator) or received (worker).
+    pub broadcast_bytes: u64,
+    /// Time inside `map` (wall clock).
+    pub in_map: Duration,
+    /// Of that, time computing units on this rank's threads.
+    pub computing: Duration,
+}
