@@ -9,9 +9,11 @@ pub fn digest(bytes: &[u8]) -> u64 {
 }
 
 /// A version string in a fixed-size record (so that ranks of any version can gather it).
+#[cfg_attr(not(feature = "mpi"), allow(dead_code))]
 pub(crate) const VERSION_BYTES: usize = 48;
 
 /// `version` padded (or cut) to [`VERSION_BYTES`].
+#[cfg_attr(not(feature = "mpi"), allow(dead_code))]
 pub(crate) fn version_record(version: &str) -> [u8; VERSION_BYTES] {
     let mut record = [0u8; VERSION_BYTES];
     let n = version.len().min(VERSION_BYTES);
@@ -20,6 +22,7 @@ pub(crate) fn version_record(version: &str) -> [u8; VERSION_BYTES] {
 }
 
 /// The version in a record.
+#[cfg_attr(not(feature = "mpi"), allow(dead_code))]
 pub(crate) fn version_of(record: &[u8]) -> String {
     let end = record.iter().position(|&b| b == 0).unwrap_or(record.len());
     String::from_utf8_lossy(&record[..end]).into_owned()

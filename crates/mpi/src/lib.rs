@@ -17,18 +17,27 @@
 //! so the results are bit for bit those of a single process, for any number of ranks and
 //! threads. [`MpiEvaluator::new`] refuses ranks of different ares versions, and
 //! [`MpiEvaluator::agree`] ranks whose inputs differ; every rank reaches the same verdict.
+//!
+//! The evaluator needs the crate's `mpi` feature (and OpenMPI to build); without it only the
+//! MPI-free parts ([`chunk`], [`digest`], [`MpiError`], [`Traffic`]) are built, so that the
+//! workspace builds and tests on machines without MPI.
 
 mod agreement;
 mod chunk;
 mod error;
+#[cfg(feature = "mpi")]
 mod evaluator;
+#[cfg(feature = "mpi")]
 mod job;
 mod traffic;
+#[cfg(feature = "mpi")]
 mod wire;
 
 pub use agreement::digest;
 pub use chunk::chunk;
 pub use error::MpiError;
+#[cfg(feature = "mpi")]
 pub use evaluator::MpiEvaluator;
+#[cfg(feature = "mpi")]
 pub use job::Job;
 pub use traffic::Traffic;
