@@ -122,6 +122,29 @@ impl Cluster {
         }
     }
 
+    /// With `ARES_MPI_TRAFFIC` set in the environment, prints this rank's part in the
+    /// distributed evaluations of a command that ran `seconds` on stderr: maps, messages, bytes,
+    /// time in maps and computing (for measuring the cost of distribution).
+    pub fn report_traffic(&self, engine: &Engine, seconds: f64) {
+        #[cfg(feature = "mpi")]
+        if let Engine::Ranks(e) = engine
+            && std::env::var_os("ARES_MPI_TRAFFIC").is_some()
+        {
+            let t = e.traffic();
+            eprintln!(
+                "traffic rank {}: {} maps, {} messages, {} bytes, {} broadcast bytes, {:.3} s in maps of {seconds:.3} s, {:.3} s computing",
+                self.rank(),
+                t.maps,
+                t.messages,
+                t.bytes,
+                t.broadcast_bytes,
+                t.in_map.as_secs_f64(),
+                t.computing.as_secs_f64()
+            );
+        }
+        let _ = (engine, seconds);
+    }
+
     /// A failure every rank reached together.
     #[cfg(feature = "mpi")]
     fn together(&self, e: ares_mpi::MpiError) -> Failure {

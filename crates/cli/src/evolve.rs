@@ -577,9 +577,12 @@ fn evolve(
         let mut champion = ChampionWriter::silent(experiment, evaluator);
         let executor = Executor::new(optimizer, experiment, evaluator, seed)
             .champion_policy(experiment.champion_policy());
+        let clock = Instant::now();
         executor
             .run(state, budget, &mut [&mut champion])
             .map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
+        node.cluster
+            .report_traffic(evaluator, clock.elapsed().as_secs_f64());
         return Ok(());
     }
     write_json(&dir.join(RUN_FILE), record)?;
@@ -609,6 +612,7 @@ fn evolve(
     };
     let state = result.map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
     let seconds = clock.elapsed().as_secs_f64();
+    node.cluster.report_traffic(evaluator, seconds);
     let generations = state.progress.generation;
     let new_evaluations = state.progress.evaluations - evaluations_before;
     let best = state.progress.champion.as_ref();
