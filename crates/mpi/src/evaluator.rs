@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use ares_evo::{Evaluator, ParallelEvaluator};
 use mpi::topology::SimpleCommunicator;
-use mpi::traits::{Communicator, CommunicatorCollectives, Destination, Root, Source};
+use mpi::traits::{Communicator, CommunicatorCollectives, Destination, Source};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
@@ -18,9 +18,12 @@ use crate::{MpiError, Traffic, chunk};
 const RESULTS: i32 = 1;
 /// Tag of the coordinator's answer: a chunk `[start, end)` of unit indices; empty: no more.
 const CHUNK: i32 = 2;
-/// How long the coordinator's server sleeps between polls for requests: short beside a
-/// robot trial (about a millisecond and more), long enough not to steal a core from the
-/// coordinator's own evaluation threads.
+/// Tag of the coordinator's last message of a map to each worker: every result, in order.
+const ALL: i32 = 3;
+/// How long a waiting rank sleeps between polls for a message: short beside a robot trial
+/// (about a millisecond and more), long enough not to steal a core from evaluation threads
+/// (MPI's blocking calls spin, which on a shared or oversubscribed node takes a core from
+/// the ranks still computing).
 const POLL: Duration = Duration::from_micros(50);
 
 /// Spreads units of work over the ranks of `MPI_COMM_WORLD`, each rank on its own rayon
@@ -168,11 +171,15 @@ impl MpiEvaluator {
             .into_iter()
             .map(|r| r.unwrap_or_else(|| crate::wire::die("a unit's result went missing")))
             .collect();
-        let bytes_out = self.broadcast(Some(encode(&results)));
+        let all = encode(&results);
+        let world = SimpleCommunicator::world();
+        for r in 1..self.ranks() {
+            world.process_at_rank(r as i32).send_with_tag(&all[..], ALL);
+        }
         let mut t = self.lock_traffic();
         t.messages += messages;
         t.bytes += bytes;
-        t.broadcast_bytes += bytes_out.len() as u64 * (self.ranks() as u64 - 1);
+        t.broadcast_bytes += all.len() as u64 * (self.ranks() as u64 - 1);
         t.computing += computing;
         results
     }
@@ -265,6 +272,7 @@ impl MpiEvaluator {
         let mut computing = Duration::ZERO;
         loop {
             coordinator.send_with_tag(&message[..], RESULTS);
+            wait_for(&coordinator, CHUNK);
             let mut range = [0u64; 2];
             coordinator.receive_into_with_tag(&mut range[..], CHUNK);
             messages += 2;
@@ -278,7 +286,8 @@ impl MpiEvaluator {
             computing += clock.elapsed();
             message = encode(&(start as u64, values));
         }
-        let received = self.broadcast(None);
+        wait_for(&coordinator, ALL);
+        let (received, _) = coordinator.receive_vec_with_tag::<u8>(ALL);
         let results: Vec<R> = decode(&received);
         if results.len() != items.len() {
             crate::wire::die("the coordinator's results do not match this rank's work");
@@ -290,16 +299,12 @@ impl MpiEvaluator {
         t.computing += computing;
         results
     }
+}
 
-    /// Broadcasts `bytes` from the coordinator (Some there, None elsewhere); the bytes.
-    fn broadcast(&self, bytes: Option<Vec<u8>>) -> Vec<u8> {
-        let world = SimpleCommunicator::world();
-        let root = world.process_at_rank(0);
-        let mut len = bytes.as_ref().map_or(0, |b| b.len() as u64);
-        root.broadcast_into(&mut len);
-        let mut buffer = bytes.unwrap_or_else(|| vec![0u8; len as usize]);
-        root.broadcast_into(&mut buffer[..]);
-        buffer
+/// Sleeps until a message tagged `tag` from `source` is there (instead of MPI's spinning wait).
+fn wait_for(source: &mpi::topology::Process<'_>, tag: i32) {
+    while source.immediate_probe_with_tag(tag).is_none() {
+        std::thread::sleep(POLL);
     }
 }
 

@@ -10,7 +10,7 @@
 //!   early at a collision) balance; between requests it computes chunks itself.
 //! - Workers send back each chunk's results (postcard bytes, so NaN and every bit of an `f64`
 //!   cross unchanged) with their next request.
-//! - Rank 0 then broadcasts the whole ordered result vector, so every rank leaves `map` with
+//! - Rank 0 then sends every worker the whole ordered result vector, so every rank leaves `map` with
 //!   the same results and runs on with the same state: nothing else needs to be sent.
 //!
 //! Each unit is a pure function of its index (every random draw comes from a seeded stream),

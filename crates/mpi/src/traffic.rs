@@ -11,7 +11,8 @@ pub struct Traffic {
     pub messages: u64,
     /// Bytes of those messages.
     pub bytes: u64,
-    /// Bytes of the result broadcasts this rank sent (coordinator) or received (worker).
+    /// Bytes of the ordered result vectors this rank sent to every worker (coordinator) or
+    /// received (worker) at the end of each map.
     pub broadcast_bytes: u64,
     /// Time inside `map` (wall clock).
     pub in_map: Duration,
