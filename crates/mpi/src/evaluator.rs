@@ -301,10 +301,21 @@ impl MpiEvaluator {
     }
 }
 
-/// Sleeps until a message tagged `tag` from `source` is there (instead of MPI's spinning wait).
+/// How long a waiting worker keeps polling without sleeping: a chunk's reply comes within
+/// microseconds, and sleeping through it (a sleep lasts 60 us or more) left the worker idle
+/// between chunks; a longer wait (the coordinator's serial part) sleeps.
+const SPIN: Duration = Duration::from_micros(500);
+
+/// Waits until a message tagged `tag` from `source` is there: polling at first, then sleeping
+/// between polls (instead of MPI's spinning wait, which would keep a core busy throughout).
 fn wait_for(source: &mpi::topology::Process<'_>, tag: i32) {
+    let start = Instant::now();
     while source.immediate_probe_with_tag(tag).is_none() {
-        std::thread::sleep(POLL);
+        if start.elapsed() < SPIN {
+            std::hint::spin_loop();
+        } else {
+            std::thread::sleep(POLL);
+        }
     }
 }
 
