@@ -608,7 +608,12 @@ impl FitnessFunction for Experiment {
 }
 
 /// The robot's top speed: its terminal speed with both signals at 1, in open space.
+///
+/// Measured without motor noise, so that experiments that differ only in their noise share
+/// one yardstick of speed (a noisy top speed would normalise their fitness differently).
 fn top_speed(world: &WorldConfig) -> f64 {
+    let mut motors = world.robot.motors;
+    motors.torque_noise = 0.0;
     let open = WorldConfig {
         arena: Arena::new(Vec::new(), Vec::new()),
         robot: ares_sim::RobotConfig {
@@ -616,6 +621,7 @@ fn top_speed(world: &WorldConfig) -> f64 {
             light_sensors: Vec::new(),
             laser: None,
             bumpers: Vec::new(),
+            motors,
             ..world.robot.clone()
         },
         ..world.clone()

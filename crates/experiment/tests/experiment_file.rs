@@ -393,3 +393,56 @@ fn the_shipped_experiments_score_a_motionless_robot_as_documented() {
         }
     }
 }
+
+#[test]
+fn the_comparison_and_reality_gap_experiments_differ_only_where_they_say() {
+    let load = |name: &str| {
+        Experiment::load(&shipped(name))
+            .unwrap_or_else(|err| panic!("{err}"))
+            .config()
+            .clone()
+    };
+    // obstacle-avoidance-{ga,cmaes,openai-es}: the same but for the optimiser (and name); the
+    // main job is the CMA-ES one.
+    let main = load("obstacle-avoidance");
+    let kinds = ["ga", "cmaes", "openai-es"];
+    for kind in kinds {
+        let mut c = load(&format!("obstacle-avoidance-{kind}"));
+        assert_eq!(c.optimizer.kind(), kind);
+        assert_eq!(
+            c.optimizer.budget().evaluations,
+            6000,
+            "{kind}: equal budgets"
+        );
+        if kind == "cmaes" {
+            assert_eq!(c.optimizer, main.optimizer);
+        }
+        c.name = main.name.clone();
+        c.optimizer = main.optimizer.clone();
+        assert_eq!(
+            c, main,
+            "{kind} differs from the main job beyond its optimiser"
+        );
+    }
+    // reality-gap/{zero,half,real,double}: the same but for the noise, which scales.
+    let real = load("reality-gap/real");
+    for (level, scale) in [("zero", 0.0), ("half", 0.5), ("double", 2.0)] {
+        let mut c = load(&format!("reality-gap/{level}"));
+        for source in ["ir", "motor", "ir_gain", "motor_gain"] {
+            let (v, r) = (
+                c.noise.get(source).unwrap(),
+                real.noise.get(source).unwrap(),
+            );
+            assert!(
+                (v - scale * r).abs() < 1e-12,
+                "{level} {source}: {v} vs {r}"
+            );
+        }
+        c.name = real.name.clone();
+        c.description = real.description.clone();
+        c.noise = real.noise;
+        c.robot = real.robot.clone(); // the robot carries the resolved sensor noise
+        assert_eq!(c, real, "{level} differs from real beyond its noise");
+    }
+    assert!(real.noise.perturbs());
+}
