@@ -168,18 +168,8 @@ fn load_groups(args: &CompareArgs) -> Result<Loaded, Failure> {
 
 /// Runs `ares compare` (on every rank of an MPI job: rank 0 alone writes and prints).
 pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> {
-    if !(1..=crate::validate::MAX_TRIALS).contains(&args.trials) {
-        return Err(Failure::bad_input(format!(
-            "--trials {}: give from 1 to {} trials",
-            args.trials,
-            crate::validate::MAX_TRIALS
-        )));
-    }
-    let threads = match args.threads {
-        Some(0) => return Err(Failure::bad_input("--threads 0: give at least 1 thread")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    crate::validate::check_trials(args.trials)?;
+    let threads = crate::threads(args.threads)?;
     let things = args.groups.len() + usize::from(args.baseline.is_some());
     if things < 2 {
         return Err(Failure::bad_input(format!(

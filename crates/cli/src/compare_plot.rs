@@ -2,7 +2,7 @@
 //! interquartile band of their runs) and a box plot of their runs' fresh-trial fitness.
 
 use crate::Failure;
-use crate::plot::{COLOURS, plot_error};
+use crate::plot::{COLOURS, category_label, plot_error};
 use ares_evo::GenerationStats;
 use ares_validate::Comparison;
 use ares_validate::quantiles::Spread;
@@ -159,14 +159,7 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
             .configure_mesh()
             .disable_x_mesh()
             .x_labels(n)
-            .x_label_formatter(&|x| {
-                let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 {
-                    labels.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .x_label_formatter(&|x| category_label(&labels, *x))
             .x_desc("group")
             .y_desc("fresh-trial mean fitness")
             .draw()

@@ -138,11 +138,7 @@ fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Failure> {
 
 /// Runs `ares evolve` (on every rank of an MPI job: rank 0 alone writes and prints).
 pub fn run(args: &EvolveArgs, cluster: &Cluster) -> Result<(), Failure> {
-    let threads = match args.threads {
-        Some(0) => return Err(Failure::bad_input("--threads 0: give at least 1 thread")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let threads = crate::threads(args.threads)?;
     if args.generations == Some(0) {
         return Err(Failure::bad_input(
             "--generations 0: give at least 1 generation",

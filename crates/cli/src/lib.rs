@@ -32,6 +32,15 @@ mod viewer;
 pub use cluster::{Cluster, Engine};
 pub use failure::{BadInput, Failure};
 
+/// The thread count of `--threads` (default: one per core), refusing 0.
+pub(crate) fn threads(requested: Option<usize>) -> Result<usize, Failure> {
+    match requested {
+        Some(0) => Err(Failure::bad_input("--threads 0: give at least 1 thread")),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 

@@ -2,7 +2,7 @@
 //! fitness of its champions at each tested level, with the interquartile range as error bars.
 
 use crate::Failure;
-use crate::plot::{COLOURS, plot_error};
+use crate::plot::{COLOURS, category_label, plot_error};
 use ares_validate::GroupMatrix;
 use plotters::prelude::*;
 
@@ -38,14 +38,7 @@ pub fn group_matrix_svg(m: &GroupMatrix) -> Result<String, Failure> {
             .configure_mesh()
             .disable_x_mesh()
             .x_labels(n)
-            .x_label_formatter(&|x| {
-                let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 {
-                    labels.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .x_label_formatter(&|x| category_label(&labels, *x))
             .x_desc("tested at (the evolved level of each group)")
             .y_desc("fitness on fresh trials")
             .draw()

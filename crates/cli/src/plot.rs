@@ -34,6 +34,17 @@ pub(crate) const COLOURS: [RGBColor; 6] = [
     RGBColor(90, 90, 90),
 ];
 
+/// The label of category `x` of an axis whose categories sit at 0, 1, 2, ...: `labels[x]` at
+/// whole numbers, nothing between them.
+pub(crate) fn category_label(labels: &[String], x: f64) -> String {
+    let i = x.round();
+    if (x - i).abs() < 1e-6 && i >= 0.0 {
+        labels.get(i as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
+}
+
 pub(crate) fn plot_error<E: std::fmt::Display>(e: E) -> Failure {
     Failure::Other(anyhow!("drawing: {e}"))
 }
@@ -311,14 +322,7 @@ pub fn validation_svg(v: &Validation) -> Result<String, Failure> {
             .configure_mesh()
             .disable_x_mesh()
             .x_labels(n)
-            .x_label_formatter(&|x| {
-                let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 {
-                    labels.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .x_label_formatter(&|x| category_label(&labels, *x))
             .x_desc("noise level (scale of the evolved noise, or per-source sigmas)")
             .y_desc("fitness: mean and 95% CI")
             .draw()

@@ -15,6 +15,17 @@ use std::time::Instant;
 /// The most fresh trials `--trials` may ask for (per level, champion or cell).
 pub const MAX_TRIALS: u64 = 1_000_000;
 
+/// Refuses a `--trials` of 0 or beyond [`MAX_TRIALS`].
+pub(crate) fn check_trials(trials: u64) -> Result<(), Failure> {
+    if (1..=MAX_TRIALS).contains(&trials) {
+        Ok(())
+    } else {
+        Err(Failure::bad_input(format!(
+            "--trials {trials}: give from 1 to {MAX_TRIALS} trials"
+        )))
+    }
+}
+
 /// Arguments of `ares validate`.
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
@@ -70,18 +81,8 @@ pub(crate) fn write(path: &Path, text: &str) -> Result<(), Failure> {
 
 /// Runs `ares validate` (on every rank of an MPI job: rank 0 alone writes and prints).
 pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
-    if !(1..=crate::validate::MAX_TRIALS).contains(&args.trials) {
-        return Err(Failure::bad_input(format!(
-            "--trials {}: give from 1 to {} trials",
-            args.trials,
-            crate::validate::MAX_TRIALS
-        )));
-    }
-    let threads = match args.threads {
-        Some(0) => return Err(Failure::bad_input("--threads 0: give at least 1 thread")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    check_trials(args.trials)?;
+    let threads = crate::threads(args.threads)?;
     let evaluator = cluster.evaluator(threads)?;
     let quiet = args.quiet || !cluster.is_coordinator();
     if args.matrix {

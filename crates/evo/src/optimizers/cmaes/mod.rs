@@ -108,19 +108,7 @@ impl CmaEs {
         seed: u64,
         separable: bool,
     ) -> Result<Self, EvoError> {
-        if bounds.is_empty() {
-            return Err(EvoError::InvalidBounds(
-                "genome bounds: a genome needs at least one gene".into(),
-            ));
-        }
-        for (i, &(lo, hi)) in bounds.iter().enumerate() {
-            if !(lo.is_finite() && hi.is_finite() && lo <= hi && (hi - lo).is_finite()) {
-                return Err(EvoError::InvalidBounds(format!(
-                    "bounds of gene {i} = ({lo}, {hi}): must be finite numbers with lo <= hi \
-                     and a finite width hi - lo"
-                )));
-            }
-        }
+        crate::bounds::check_bounds(&bounds)?;
         params.check(bounds.len())?;
         Ok(Self {
             params,
