@@ -270,9 +270,8 @@ impl Optimizer for CmaEs {
         );
         let st = Strategy::new(n, lambda, self.separable);
 
-        // Rank, best (highest fitness) first; the sort is stable so ties keep index order.
-        let mut order: Vec<usize> = (0..lambda).collect();
-        order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]));
+        // Rank, best (highest fitness) first, ties by lower index: the executor's ranking.
+        let order = crate::executor::ranking(fitness);
 
         // Recover the samples behind the mu best genomes (only they enter the update).
         let mu = st.weights.len();
