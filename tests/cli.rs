@@ -915,7 +915,7 @@ fn bench_unknown_workload_is_bad_input() {
 }
 
 #[test]
-fn bench_small_run_reports_both_workloads() {
+fn bench_small_run_reports_every_workload() {
     let out = ares_ok([
         "bench",
         "--evaluations",
@@ -925,12 +925,13 @@ fn bench_small_run_reports_both_workloads() {
         "--steps",
         "50",
     ]);
-    for workload in ["arsim-default", "epuck"] {
+    for workload in ["arsim-default ", "epuck ", "epuck-noise "] {
         let line = out
             .lines()
             .find(|l| l.starts_with(workload))
             .unwrap_or_else(|| panic!("no line for {workload}:\n{out}"));
         assert!(line.contains("robot-steps/s"), "{line}");
+        assert!(line.contains("cells of 5 cm visited"), "{line}");
         assert!(line.contains("of 2 evaluations"), "{line}");
     }
 }

@@ -1,4 +1,4 @@
-//! Robot-steps per second for the two fixed workloads (the same loops as `ares bench`): each
+//! Robot-steps per second for the fixed workloads (the same loops as `ares bench`): each
 //! iteration runs 1000-step evaluations from 20 start poses, resetting the world in between.
 
 use ares_sim::World;
@@ -12,7 +12,7 @@ fn workloads(c: &mut Criterion) {
         let poses = w.start_poses(20, 2026);
         let mut world = World::new(&w.world_config(), &Default::default());
         let mut brain = w.brain();
-        let steps = evaluate_all(&mut world, &mut brain, &poses, 1000).steps;
+        let steps = evaluate_all(&mut world, &mut brain, &poses, 1000, None).steps;
         group.throughput(Throughput::Elements(steps));
         group.bench_function(w.name(), |b| {
             b.iter(|| {
@@ -21,6 +21,7 @@ fn workloads(c: &mut Criterion) {
                     &mut brain,
                     black_box(&poses),
                     1000,
+                    None,
                 ))
             })
         });

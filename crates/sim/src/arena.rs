@@ -1,7 +1,9 @@
 //! The arena: closed polygons (chapter section 1.5.2) and optional light sources.
 
+use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Edge, Vec2, point_in_polygon};
 use serde::{Deserialize, Serialize};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// A point light (or IR beacon) seen by the light sensors, eq. 1.1.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -66,12 +68,28 @@ pub fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Vec2> {
     ]
 }
 
-/// A checked arena: its polygons, all their edges as one flat array, and its lights.
-#[derive(Clone, Debug, PartialEq)]
+/// A checked arena: its polygons, all their edges as one flat array, its lights, and the grids
+/// over its edges that worlds look them up in (built on first use, shared by clones).
+#[derive(Clone, Debug)]
 pub struct Arena {
     polygons: Vec<Vec<Vec2>>,
     edges: Vec<Edge>,
     lights: Vec<Light>,
+    grids: Arc<GridCache>,
+}
+
+impl PartialEq for Arena {
+    /// Arenas are equal when their polygons and lights are: the grids follow from the edges.
+    fn eq(&self, other: &Self) -> bool {
+        self.polygons == other.polygons && self.edges == other.edges && self.lights == other.lights
+    }
+}
+
+/// The grids built so far over one arena's edges: one per reach, and the touch grid.
+#[derive(Debug, Default)]
+struct GridCache {
+    near: Mutex<Vec<(u64, Arc<EdgeGrid>)>>,
+    touch: OnceLock<Arc<EdgeGrid>>,
 }
 
 impl Arena {
@@ -88,7 +106,32 @@ impl Arena {
             polygons,
             edges,
             lights,
+            grids: Arc::default(),
         }
+    }
+
+    /// The grid listing, around any point, the edges within `reach` of it: built once per arena
+    /// and reach, then shared by every world (and every thread) that asks for it.
+    pub fn near_grid(&self, reach: f64) -> Arc<EdgeGrid> {
+        let mut cache = self
+            .grids
+            .near
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some((_, grid)) = cache.iter().find(|(r, _)| *r == reach.to_bits()) {
+            return Arc::clone(grid);
+        }
+        let grid = Arc::new(EdgeGrid::new(&self.edges, reach));
+        cache.push((reach.to_bits(), Arc::clone(&grid)));
+        grid
+    }
+
+    /// The grid listing the edges that touch each cell, for walks along segments (light
+    /// occlusion). Built on first use.
+    pub fn touch_grid(&self) -> &EdgeGrid {
+        self.grids
+            .touch
+            .get_or_init(|| Arc::new(EdgeGrid::new(&self.edges, 0.0)))
     }
 
     /// A preset arena without lights.

@@ -1,7 +1,9 @@
-//! The two fixed benchmark workloads, shared by `ares bench` and the criterion benches.
+//! The fixed benchmark workloads, shared by `ares bench` and the criterion benches.
 //!
 //! Each is a loop of fixed-length evaluations from varied start poses, the world reset in
-//! between, as evolution does.
+//! between, as evolution does. The robots drive: they cross their arena and meet its walls, so
+//! that the sensors see changing edges and the collision test finds contacts, and the loop
+//! reports how far they went and how much of the arena they covered beside the speed.
 
 use crate::arena::ArenaPreset;
 use crate::body::Body;
@@ -11,8 +13,7 @@ use crate::motor::DcMotor;
 use crate::profile::PhysicsProfile;
 use crate::rng::{Purpose, RngKey};
 use crate::robot::RobotConfig;
-use crate::run::run;
-use crate::sensors::IrSensorConfig;
+use crate::sensors::{IrNoiseKind, IrSensorConfig};
 use crate::world::{World, WorldConfig};
 use rand::RngExt;
 
@@ -22,19 +23,28 @@ pub enum Workload {
     /// ARSim's default arena and robot (2 IR sensors of 3 rays) with a linear Braitenberg brain.
     ArsimDefault,
     /// An e-puck-like robot (radius 0.037 m, 8 IR sensors of 3 rays, range 0.12 m) in a walled
-    /// 1 m x 1 m arena with two boxes, with a linear obstacle-avoiding brain.
+    /// 1 m x 1 m arena with two boxes, with a linear obstacle-avoiding brain. At a wall it stops
+    /// and turns away (no stop on collision), as Enki's e-pucks bounce off and drive on.
     Epuck,
+    /// [`Workload::Epuck`] with the noise Enki always has: additive noise on every IR reading
+    /// and on the wheel torques.
+    EpuckNoise,
 }
 
 impl Workload {
     /// Every workload.
-    pub const ALL: [Workload; 2] = [Workload::ArsimDefault, Workload::Epuck];
+    pub const ALL: [Workload; 3] = [
+        Workload::ArsimDefault,
+        Workload::Epuck,
+        Workload::EpuckNoise,
+    ];
 
     /// Its name on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Workload::ArsimDefault => "arsim-default",
             Workload::Epuck => "epuck",
+            Workload::EpuckNoise => "epuck-noise",
         }
     }
 
@@ -53,12 +63,12 @@ impl Workload {
                 arena: crate::arena::Arena::preset(ArenaPreset::ArsimDefault),
                 robot: RobotConfig::default(),
             },
-            Workload::Epuck => WorldConfig {
+            Workload::Epuck | Workload::EpuckNoise => WorldConfig {
                 dt: 0.01,
                 physics: PhysicsProfile::Textbook,
-                stop_on_collision: true,
+                stop_on_collision: false,
                 arena: crate::arena::Arena::preset(ArenaPreset::Epuck),
-                robot: epuck_robot(),
+                robot: epuck_robot(self == Workload::EpuckNoise),
             },
         }
     }
@@ -71,7 +81,7 @@ impl Workload {
             Workload::ArsimDefault => {
                 LinearBrain::new([0.3, 0.3], &[vec![-1.0, -1.5], vec![-1.5, -1.0]], 2)
             }
-            Workload::Epuck => {
+            Workload::Epuck | Workload::EpuckNoise => {
                 // Sensors at +0.314, -0.314, +0.785, -0.785, +1.571, -1.571, +2.478, -2.478 rad:
                 // obstacles on the left (positive angles) slow the right motor, and vice versa.
                 let left = vec![2.0, -4.0, 1.5, -3.0, 0.5, -1.0, 0.0, 0.0];
@@ -108,8 +118,12 @@ impl Workload {
     }
 }
 
-/// The e-puck-like robot of the `epuck` workload.
-pub fn epuck_robot() -> RobotConfig {
+/// The e-puck-like robot of the `epuck` workloads, with or without Enki's noise.
+///
+/// Its motors are ones the 0.01 s Euler step integrates stably (0.5 V, gear ratio 1, no
+/// viscous friction): it drives at about 0.14 m/s. With 6 V, gear 2 and viscous friction 0.02
+/// the wheel torque flips between its limits every step and the robot vibrates in place.
+pub fn epuck_robot(noise: bool) -> RobotConfig {
     let angles = [0.314, -0.314, 0.785, -0.785, 1.571, -1.571, 2.478, -2.478];
     RobotConfig {
         x: 0.5,
@@ -126,8 +140,12 @@ pub fn epuck_robot() -> RobotConfig {
             beta: 0.002,
         },
         motors: DcMotor {
-            max_voltage: 6.0,
+            max_voltage: 0.5,
+            gear_ratio: 1.0,
+            viscous_friction: 0.0,
+            coulomb_friction: 0.0005,
             max_wheel_torque: 0.05,
+            torque_noise: if noise { 0.0001 } else { 0.0 },
             ..DcMotor::default()
         },
         ir_sensors: angles
@@ -139,6 +157,8 @@ pub fn epuck_robot() -> RobotConfig {
                 range: 0.12,
                 a: 0.0002,
                 b: 0.0,
+                noise: if noise { 0.003 } else { 0.0 },
+                noise_kind: IrNoiseKind::Additive,
                 ..IrSensorConfig::default()
             })
             .collect(),
@@ -151,18 +171,74 @@ pub fn epuck_robot() -> RobotConfig {
 pub struct LoopTotals {
     /// Robot-steps simulated.
     pub steps: u64,
-    /// Evaluations that ended in a collision.
+    /// Evaluations in which the robot touched a wall.
     pub collisions: u64,
+    /// Steps that ended with the robot touching a wall (contact events).
+    pub contact_steps: u64,
     /// Distance travelled, summed over evaluations (m).
     pub distance: f64,
+    /// Cells of a [`Coverage`] grid visited, summed over evaluations (when one was kept).
+    pub cells_visited: u64,
+    /// Steps after which some sensor reading was above 0: a wall in sight (when a coverage
+    /// grid was kept).
+    pub sensing_steps: u64,
 }
 
-/// Runs one evaluation of `steps` steps from each start pose, resetting the world in between.
+/// Which cells of a square grid over the arena a robot's centre has visited in one evaluation.
+#[derive(Clone, Debug)]
+pub struct Coverage {
+    origin: Vec2,
+    cell: f64,
+    cols: usize,
+    visited: Vec<bool>,
+}
+
+impl Coverage {
+    /// Cells of `cell` metres over the arena's bounding box.
+    pub fn new(config: &WorldConfig, cell: f64) -> Self {
+        let (lo, hi) = config.arena.bounds().unwrap_or_default();
+        let cols = (((hi.x - lo.x) / cell).ceil() as usize).clamp(1, 4096);
+        let rows = (((hi.y - lo.y) / cell).ceil() as usize).clamp(1, 4096);
+        Self {
+            origin: lo,
+            cell,
+            cols,
+            visited: vec![false; cols * rows],
+        }
+    }
+
+    fn clear(&mut self) {
+        self.visited.fill(false);
+    }
+
+    fn visit(&mut self, p: Vec2) {
+        let (fx, fy) = (
+            (p.x - self.origin.x) / self.cell,
+            (p.y - self.origin.y) / self.cell,
+        );
+        if fx >= 0.0
+            && fy >= 0.0
+            && (fx as usize) < self.cols
+            && let Some(v) = self.visited.get_mut(fy as usize * self.cols + fx as usize)
+        {
+            *v = true;
+        }
+    }
+
+    fn count(&self) -> u64 {
+        self.visited.iter().filter(|&&v| v).count() as u64
+    }
+}
+
+/// Runs one evaluation of `steps` steps from each start pose, resetting the world in between
+/// (each with the noise streams of its own trial number). With `coverage`, also counts the cells
+/// each evaluation visits (which costs a little per step: keep it out of timed loops).
 pub fn evaluate_all(
     world: &mut World,
     brain: &mut LinearBrain,
     poses: &[Pose],
     steps: u64,
+    mut coverage: Option<&mut Coverage>,
 ) -> LoopTotals {
     let mut totals = LoopTotals::default();
     for (i, &pose) in poses.iter().enumerate() {
@@ -173,10 +249,61 @@ pub fn evaluate_all(
                 ..RngKey::default()
             },
         );
-        let summary = run(world, brain, steps, None);
-        totals.steps += summary.steps;
-        totals.collisions += u64::from(summary.collided);
-        totals.distance += summary.distance;
+        if let Some(c) = coverage.as_deref_mut() {
+            c.clear();
+            c.visit(Vec2::new(pose.x, pose.y));
+        }
+        let mut collided = false;
+        for _ in 0..steps {
+            let before = world.state().pose;
+            let outcome = world.step(brain);
+            let after = world.state().pose;
+            totals.distance += ((after.x - before.x).powi(2) + (after.y - before.y).powi(2)).sqrt();
+            totals.steps += 1;
+            totals.contact_steps += u64::from(outcome.collided);
+            collided |= outcome.collided;
+            if let Some(c) = coverage.as_deref_mut() {
+                c.visit(Vec2::new(after.x, after.y));
+                totals.sensing_steps += u64::from(world.readings().iter().any(|&r| r > 0.0));
+            }
+            if outcome.terminated {
+                break;
+            }
+        }
+        totals.collisions += u64::from(collided);
+        if let Some(c) = coverage.as_deref() {
+            totals.cells_visited += c.count();
+        }
     }
     totals
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The benchmark robots drive across their arenas with walls in sight.
+    #[test]
+    fn every_workload_robot_travels_covers_ground_and_meets_walls() {
+        for w in Workload::ALL {
+            let config = w.world_config();
+            let poses = w.start_poses(20, 2026);
+            let mut world = World::new(&config, &RngKey::default());
+            let mut brain = w.brain();
+            let mut cells = Coverage::new(&config, 0.05);
+            let t = evaluate_all(&mut world, &mut brain, &poses, 1000, Some(&mut cells));
+            let per_eval = |x: f64| x / poses.len() as f64;
+            assert!(per_eval(t.distance) > 0.8, "{}: {t:?}", w.name());
+            assert!(
+                per_eval(t.cells_visited as f64) > 15.0,
+                "{}: {t:?}",
+                w.name()
+            );
+            assert!(
+                t.sensing_steps as f64 > 0.1 * t.steps as f64,
+                "{}: {t:?}",
+                w.name()
+            );
+        }
+    }
 }

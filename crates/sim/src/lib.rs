@@ -31,6 +31,7 @@ pub mod benchmark;
 pub mod body;
 pub mod brain;
 pub mod brains;
+pub mod edge_grid;
 pub mod error;
 pub mod export;
 pub mod geometry;

@@ -4,7 +4,8 @@ use crate::angle::wrap_once;
 use crate::arena::Arena;
 use crate::body::Body;
 use crate::brain::Brain;
-use crate::geometry::{Pose, Vec2};
+use crate::edge_grid::EdgeGrid;
+use crate::geometry::{Edge, Pose, Vec2};
 use crate::motor::DcMotor;
 use crate::profile::PhysicsProfile;
 use crate::rng::{Purpose, RngKey};
@@ -16,6 +17,7 @@ use crate::sensors::{
 };
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+use std::sync::Arc;
 
 /// Everything a world is built from (already checked, see [`crate::scenario`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -120,8 +122,11 @@ pub struct World {
     state: RobotState,
     /// Brain inputs in [`RobotConfig::input_names`] order; held between sensor updates.
     readings: Vec<f64>,
-    /// Indices of the edges within reach of the sensors at the current pose.
-    near: Vec<u32>,
+    /// The arena's edges around any point, for this robot's reach.
+    grid: Arc<EdgeGrid>,
+    /// The edges within reach of the sensors at the current pose, copied out contiguously for
+    /// the ray loops.
+    near: Vec<Edge>,
     reach_sq: f64,
     streams: NoiseStreams,
     steps: u64,
@@ -146,6 +151,26 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
 impl World {
     /// Builds the world at its start pose with noise streams from `key`.
     pub fn new(config: &WorldConfig, key: &RngKey) -> Self {
+        let grid = config.arena.near_grid(Self::reach(&config.robot));
+        Self::with_grid(config, key, grid)
+    }
+
+    /// How far from the robot's centre an edge can matter: to the body, an IR ray, the laser
+    /// or a bumper.
+    fn reach(robot: &RobotConfig) -> f64 {
+        let radius = robot.body.radius;
+        robot
+            .ir_sensors
+            .iter()
+            .map(|c| radius + c.range)
+            .chain(robot.laser.map(|l| l.range))
+            .chain(robot.bumpers.iter().map(|b| radius + b.margin))
+            .fold(radius, f64::max)
+    }
+
+    /// [`World::new`] with the edges looked up in `grid`, which must list, around any point,
+    /// every edge within the robot's reach of it (as [`Arena::near_grid`] does).
+    pub fn with_grid(config: &WorldConfig, key: &RngKey, grid: Arc<EdgeGrid>) -> Self {
         let robot = config.robot.clone();
         let dt = config.dt;
         let radius = robot.body.radius;
@@ -172,18 +197,15 @@ impl World {
             .iter()
             .map(|c| timed(*c, &c.timing, dt))
             .collect();
-        let reach = robot
-            .ir_sensors
-            .iter()
-            .map(|c| radius + c.range)
-            .chain(robot.laser.map(|l| l.range))
-            .chain(robot.bumpers.iter().map(|b| radius + b.margin))
-            .fold(radius, f64::max);
+        let reach = Self::reach(&robot);
         let start = Pose {
             x: robot.x,
             y: robot.y,
             heading: robot.heading,
         };
+        if !robot.light_sensors.is_empty() {
+            config.arena.touch_grid(); // built now, so that no step allocates
+        }
         let mut world = Self {
             dt,
             profile: config.physics,
@@ -202,7 +224,8 @@ impl World {
             odometer_schedule: schedule(&robot.odometer.timing, dt),
             odometer_reading: start,
             readings: vec![0.0; robot.input_names().len()],
-            near: Vec::with_capacity(config.arena.edges().len()),
+            near: Vec::with_capacity(grid.longest_list()),
+            grid,
             reach_sq: reach * reach,
             robot,
             state: RobotState::default(),
@@ -265,7 +288,7 @@ impl World {
         let mut slot = 0;
         for t in &self.ir {
             if t.schedule.is_due(k) {
-                let mut r = t.sensor.read(centre, c, s, edges, &self.near);
+                let mut r = t.sensor.read(centre, c, s, &self.near);
                 if t.sensor.config().noise > 0.0 {
                     r = t.sensor.add_noise(r, normal(&mut self.streams.ir));
                 }
@@ -291,7 +314,9 @@ impl World {
         let lights = self.arena.lights();
         for t in &self.light {
             if t.schedule.is_due(k) {
-                let mut r = t.sensor.read(centre, c, s, lights, edges);
+                let mut r = t
+                    .sensor
+                    .read(centre, c, s, lights, edges, self.arena.touch_grid());
                 if t.sensor.config().noise > 0.0 {
                     r = t.sensor.add_noise(r, normal(&mut self.streams.light));
                 }
@@ -303,7 +328,7 @@ impl World {
             let n = t.sensor.config().rays as usize;
             if t.schedule.is_due(k) {
                 let out = &mut self.readings[slot..slot + n];
-                t.sensor.read(centre, c, s, edges, &self.near, out);
+                t.sensor.read(centre, c, s, &self.near, out);
                 if t.sensor.config().noise > 0.0 {
                     for d in out.iter_mut() {
                         *d = t.sensor.add_noise(*d, normal(&mut self.streams.laser));
@@ -327,7 +352,7 @@ impl World {
             if t.schedule.is_due(k) {
                 self.readings[slot] =
                     t.sensor
-                        .read(centre, st.pose.heading, self.body.radius, edges, &self.near);
+                        .read(centre, st.pose.heading, self.body.radius, &self.near);
             }
             slot += 1;
         }
@@ -399,18 +424,21 @@ impl World {
         self.survey();
     }
 
-    /// Step 7: checks the body (circle) against every edge, and notes the edges close enough to
-    /// matter to the sensors at this pose. Returns whether an edge is closer than the radius.
+    /// Step 7: checks the body (circle) against the edges the grid lists around it, and keeps
+    /// those close enough to matter to the sensors at this pose (in arena order). Returns
+    /// whether an edge is closer than the radius.
     fn survey(&mut self) -> bool {
         let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
         let r_sq = self.body.radius * self.body.radius;
         let mut collided = false;
         self.near.clear();
-        for (i, edge) in self.arena.edges().iter().enumerate() {
+        let edges = self.arena.edges();
+        for &i in self.grid.near(centre) {
+            let edge = edges[i as usize];
             let d_sq = edge.distance_sq(centre);
             collided |= d_sq < r_sq;
             if d_sq <= self.reach_sq {
-                self.near.push(i as u32);
+                self.near.push(edge);
             }
         }
         collided

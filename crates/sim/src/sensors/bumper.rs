@@ -33,20 +33,10 @@ impl Default for BumperConfig {
 impl BumperConfig {
     /// 1 if an edge touches the rim (within the margin) inside the arc, else 0.
     #[inline]
-    pub fn read(
-        &self,
-        centre: Vec2,
-        heading: f64,
-        radius: f64,
-        edges: &[Edge],
-        near: &[u32],
-    ) -> f64 {
+    pub fn read(&self, centre: Vec2, heading: f64, radius: f64, near: &[Edge]) -> f64 {
         let reach = radius + self.margin;
         let full_ring = self.width >= 2.0 * std::f64::consts::PI;
-        for &i in near {
-            let Some(edge) = edges.get(i as usize) else {
-                continue;
-            };
+        for edge in near {
             let contact = edge.closest_point(centre);
             let offset = contact - centre;
             if offset.norm_sq() >= reach * reach {
@@ -77,13 +67,10 @@ mod tests {
         let wall_ahead = [Edge::new(Vec2::new(0.203, -1.0), Vec2::new(0.203, 1.0))];
         let wall_behind = [Edge::new(Vec2::new(-0.203, -1.0), Vec2::new(-0.203, 1.0))];
         let c = Vec2::new(0.0, 0.0);
-        assert_eq!(front.read(c, 0.0, 0.2, &wall_ahead, &[0]), 1.0);
-        assert_eq!(front.read(c, 0.0, 0.2, &wall_behind, &[0]), 0.0);
-        assert_eq!(
-            BumperConfig::default().read(c, 0.0, 0.2, &wall_behind, &[0]),
-            1.0
-        );
+        assert_eq!(front.read(c, 0.0, 0.2, &wall_ahead), 1.0);
+        assert_eq!(front.read(c, 0.0, 0.2, &wall_behind), 0.0);
+        assert_eq!(BumperConfig::default().read(c, 0.0, 0.2, &wall_behind), 1.0);
         let far = [Edge::new(Vec2::new(0.21, -1.0), Vec2::new(0.21, 1.0))];
-        assert_eq!(front.read(c, 0.0, 0.2, &far, &[0]), 0.0);
+        assert_eq!(front.read(c, 0.0, 0.2, &far), 0.0);
     }
 }

@@ -106,14 +106,18 @@ impl IrSensor {
         self.rays.iter().map(move |r| rotate(r.dir, cos_h, sin_h))
     }
 
-    /// The noise-free reading s of eq. 1.52 (the mean of the rays' rho_i, eq. 1.50).
+    /// The noise-free reading s of eq. 1.52 (the mean of the rays' rho_i, eq. 1.50), from the
+    /// edges within reach of the robot.
     #[inline]
-    pub fn read(&self, centre: Vec2, cos_h: f64, sin_h: f64, edges: &[Edge], near: &[u32]) -> f64 {
+    pub fn read(&self, centre: Vec2, cos_h: f64, sin_h: f64, near: &[Edge]) -> f64 {
+        if near.is_empty() {
+            return 0.0; // every ray reads 0, and so does their mean
+        }
         let origin = self.position(centre, cos_h, sin_h);
         let c = &self.config;
         let mut sum = 0.0;
         for ray in &self.rays {
-            let d = nearest_hit(origin, rotate(ray.dir, cos_h, sin_h), edges, near);
+            let d = nearest_hit(origin, rotate(ray.dir, cos_h, sin_h), near);
             sum += if d <= 0.0 {
                 1.0
             } else if d < c.range {
@@ -150,7 +154,7 @@ mod tests {
         // 0.5 m from the sensor. Rays at kappa = -0.25, 0, 0.25 travel 0.5 / cos(kappa).
         let s = IrSensor::new(IrSensorConfig::default(), 0.2);
         let edges = wall_at(0.7);
-        let reading = s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &edges, &[0]);
+        let reading = s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &edges);
         let rho = |k: f64| {
             let d = 0.5 / k.cos();
             (k.cos() * (0.03 / (d * d) + 0.1)).min(1.0)
@@ -167,14 +171,8 @@ mod tests {
     #[test]
     fn reading_saturates_close_and_vanishes_beyond_range() {
         let s = IrSensor::new(IrSensorConfig::default(), 0.2);
-        assert_eq!(
-            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(0.21), &[0]),
-            1.0
-        );
-        assert_eq!(
-            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(1.3), &[0]),
-            0.0
-        );
+        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(0.21)), 1.0);
+        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(1.3)), 0.0);
     }
 
     #[test]

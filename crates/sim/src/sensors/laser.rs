@@ -62,20 +62,12 @@ impl Laser {
         self.dirs.iter().map(move |&d| rotate(d, cos_h, sin_h))
     }
 
-    /// Writes the noise-free distance of each ray (capped at the range) into `out`.
+    /// Writes the noise-free distance of each ray (capped at the range) into `out`, from the
+    /// edges within the range of the centre.
     #[inline]
-    pub fn read(
-        &self,
-        centre: Vec2,
-        cos_h: f64,
-        sin_h: f64,
-        edges: &[Edge],
-        near: &[u32],
-        out: &mut [f64],
-    ) {
+    pub fn read(&self, centre: Vec2, cos_h: f64, sin_h: f64, near: &[Edge], out: &mut [f64]) {
         for (slot, &d) in out.iter_mut().zip(&self.dirs) {
-            *slot =
-                nearest_hit(centre, rotate(d, cos_h, sin_h), edges, near).min(self.config.range);
+            *slot = nearest_hit(centre, rotate(d, cos_h, sin_h), near).min(self.config.range);
         }
     }
 
@@ -104,7 +96,7 @@ mod tests {
             Edge::new(Vec2::new(2.0, -10.0), Vec2::new(2.0, 0.5)),
         ];
         let mut out = [0.0; 3];
-        laser.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &edges, &[0, 1], &mut out);
+        laser.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &edges, &mut out);
         assert!((out[0] - 1.0).abs() < 1e-12, "{out:?}");
         assert!((out[1] - 2.0).abs() < 1e-12, "{out:?}");
         assert_eq!(out[2], 5.0);

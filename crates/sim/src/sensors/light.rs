@@ -3,6 +3,7 @@
 use super::ray::rotate;
 use super::schedule::SensorTiming;
 use crate::arena::Light;
+use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Edge, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -60,7 +61,8 @@ impl LightSensor {
     }
 
     /// The noise-free reading: the sum over visible lights in front of the photocell of
-    /// V0 cos(theta) / d^2, saturated at `max_reading`.
+    /// V0 cos(theta) / d^2, saturated at `max_reading`. Walls are looked up in `grid`, the
+    /// touch grid over `edges` (see [`crate::arena::Arena::touch_grid`]).
     pub fn read(
         &self,
         centre: Vec2,
@@ -68,6 +70,7 @@ impl LightSensor {
         sin_h: f64,
         lights: &[Light],
         edges: &[Edge],
+        grid: &EdgeGrid,
     ) -> f64 {
         let origin = centre + rotate(self.mount, cos_h, sin_h);
         let facing = rotate(self.facing, cos_h, sin_h);
@@ -83,7 +86,11 @@ impl LightSensor {
             if cos_theta <= 0.0 {
                 continue;
             }
-            if self.config.occlusion && edges.iter().any(|e| e.blocks_segment(origin, target)) {
+            if self.config.occlusion
+                && grid.any_along(origin, target, |i| {
+                    edges[i as usize].blocks_segment(origin, target)
+                })
+            {
                 continue;
             }
             sum += light.intensity * cos_theta / d_sq;
@@ -117,7 +124,8 @@ mod tests {
             y: 2.0,
             intensity: 3.0,
         }];
-        let r = s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &light, &[]);
+        let open = EdgeGrid::new(&[], 0.0);
+        let r = s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &light, &[], &open);
         let expected = 3.0 * (std::f64::consts::FRAC_PI_4).cos() / 8.0;
         assert!((r - expected).abs() < 1e-12, "{r}");
         // A light behind the photocell is not seen, nor one behind a wall.
@@ -126,8 +134,15 @@ mod tests {
             y: 0.0,
             intensity: 3.0,
         }];
-        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &behind, &[]), 0.0);
+        assert_eq!(
+            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &behind, &[], &open),
+            0.0
+        );
         let wall = [Edge::new(Vec2::new(1.0, -5.0), Vec2::new(1.0, 5.0))];
-        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &light, &wall), 0.0);
+        let walled = EdgeGrid::new(&wall, 0.0);
+        assert_eq!(
+            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &light, &wall, &walled),
+            0.0
+        );
     }
 }

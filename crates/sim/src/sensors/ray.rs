@@ -3,13 +3,12 @@
 use crate::geometry::{Edge, Vec2};
 
 /// The distance along the ray from `origin` in unit direction `dir` to the nearest of the
-/// `near` edges, or infinity if it meets none.
+/// `near` edges (those the world found within the sensors' reach), or infinity if it meets none.
 #[inline]
-pub fn nearest_hit(origin: Vec2, dir: Vec2, edges: &[Edge], near: &[u32]) -> f64 {
+pub fn nearest_hit(origin: Vec2, dir: Vec2, near: &[Edge]) -> f64 {
     let mut best = f64::INFINITY;
-    for &i in near {
-        if let Some(edge) = edges.get(i as usize)
-            && let Some(t) = edge.cast_ray(origin, dir)
+    for edge in near {
+        if let Some(t) = edge.cast_ray(origin, dir)
             && t < best
         {
             best = t;

@@ -41,7 +41,8 @@ impl UpdateSchedule {
     /// Whether the sensor takes a new reading in step `step` (0 for the first step).
     #[inline]
     pub fn is_due(&self, step: u64) -> bool {
-        step % self.period_steps == self.phase_steps
+        // Most sensors update every step: no division for them.
+        self.period_steps == 1 || step % self.period_steps == self.phase_steps
     }
 }
 
