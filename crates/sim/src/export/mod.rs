@@ -1,6 +1,7 @@
 //! Writing runs out: CSV and JSON tables, SVG drawings, and atomic file writes.
 
 pub mod csv;
+pub mod json;
 pub mod svg;
 
 use std::io::Write;
