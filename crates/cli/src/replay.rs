@@ -1,13 +1,21 @@
 //! `ares replay`: one trial of a champion, with its full trace.
 
 use crate::Failure;
+use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
-use crate::trace::{TraceOutputs, check_output_path, write_outputs};
+use crate::staging::Staging;
+use crate::trace::{TraceOutputs, TraceSink, check_output_path};
 use anyhow::Context;
-use ares_validate::{load_champion, replay};
+use ares_experiment::TrialOutcome;
+use ares_sim::export::json::RECORD_SLOT;
+use ares_sim::record::RowSink;
+use ares_sim::{MotionRecord, World};
+use ares_validate::keys::replay_key;
+use ares_validate::{LoadedChampion, load_champion, replay};
 use clap::Args;
 use serde_json::json;
-use std::path::PathBuf;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `ares replay`.
 #[derive(Debug, Args)]
@@ -28,32 +36,143 @@ pub struct ReplayArgs {
     outputs: TraceOutputs,
 }
 
+/// What a replayed trial gave; its record went to the outputs as it was made.
+struct Played {
+    trial: u64,
+    fresh_seed: Option<u64>,
+    outcome: TrialOutcome,
+    recorded: Option<TrialOutcome>,
+    /// The world at the trial's end.
+    world: World,
+}
+
+/// Replays the trial as [`ares_validate::replay`] does (the same key, world and network), but
+/// with its record streaming to `outputs` (if any is asked for) instead of held in memory.
+fn replay_streaming(
+    loaded: &LoadedChampion,
+    args: &ReplayArgs,
+    staging: &mut Staging,
+) -> Result<(Played, Option<TraceSink>), Failure> {
+    let experiment = &loaded.experiment;
+    let champion = &loaded.champion;
+    let trials = experiment.config().task.trials;
+    let key = match args.seed {
+        Some(seed) => replay_key(seed, args.trial),
+        None if args.trial < trials => experiment.trial_key(champion.generation, args.trial),
+        None => {
+            return Err(Failure::bad_input(format!(
+                "--trial {}: the champion's evaluation had {trials} trials, numbered 0 to {}; give one of them, or --seed for a fresh trial",
+                args.trial,
+                trials - 1
+            )));
+        }
+    };
+    let mut network = champion.network.clone();
+    let mut world = experiment.world(&key);
+    let mut record = None;
+    if args.outputs.any() {
+        let r = MotionRecord::with_brain(&world, 1, network.neuron_names());
+        let sink = TraceSink::open(&args.outputs, staging, &world, r.columns())?;
+        record = Some(r.streaming_to(Box::new(sink)));
+    }
+    let outcome = experiment.run_trial_in(&mut world, &mut network, &key, record.as_mut());
+    let sink = match record {
+        Some(r) => Some(
+            *r.into_sink::<TraceSink>()
+                .context("the motion record lost its outputs")?,
+        ),
+        None => None,
+    };
+    let played = Played {
+        trial: args.trial,
+        fresh_seed: args.seed,
+        outcome,
+        recorded: args
+            .seed
+            .is_none()
+            .then(|| champion.trials.get(args.trial as usize).copied())
+            .flatten(),
+        world,
+    };
+    Ok((played, sink))
+}
+
+/// Replays the trial with its record in memory, for the viewer page, and sends the record's
+/// rows to `outputs` afterwards. Returns the page too.
+fn replay_for_viewer(
+    loaded: &LoadedChampion,
+    args: &ReplayArgs,
+    staging: &mut Staging,
+) -> Result<(Played, Option<TraceSink>, String), Failure> {
+    let r = replay(loaded, args.trial, args.seed).map_err(Failure::bad_input)?;
+    let html = crate::viewer::replay_html(&r, &loaded.experiment.config().name)?;
+    let mut sink = None;
+    if args.outputs.any() {
+        let mut s = TraceSink::open(&args.outputs, staging, &r.world, r.record.columns())?;
+        r.record.rows().for_each(|row| s.row(row));
+        sink = Some(s);
+    }
+    let played = Played {
+        trial: r.trial,
+        fresh_seed: r.fresh_seed,
+        outcome: r.outcome,
+        recorded: r.recorded,
+        world: r.world,
+    };
+    Ok((played, sink, html))
+}
+
 /// Runs `ares replay`.
 pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     let loaded = load_champion(&args.target).map_err(Failure::bad_input)?;
     args.outputs.check()?;
+    let mut paths = IoPaths::new();
+    paths.input("the champion file", &loaded.path);
+    args.outputs.declare(&mut paths);
     if let Some(html) = &args.html {
         check_output_path(html)?;
+        paths.output("--html", html);
     }
-    let r = replay(&loaded, args.trial, args.seed).map_err(Failure::bad_input)?;
-    let mut outputs = args.outputs.render(&r.world, &r.record, || {
-        let doc = json!({
-            "ares_version": env!("CARGO_PKG_VERSION"),
-            "champion": loaded.path.display().to_string(),
-            "trial": r.trial,
-            "fresh_seed": r.fresh_seed,
-            "outcome": r.outcome,
-            "recorded": r.recorded,
-            "record": r.record,
-        });
-        let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
-        Ok(text + "\n")
-    })?;
-    if let Some(path) = &args.html {
-        let title = &loaded.experiment.config().name;
-        outputs.push((path.clone(), crate::viewer::replay_html(&r, title)?));
+    paths.check()?;
+    let mut staging = Staging::new();
+    let (r, sink, html) = match &args.html {
+        Some(path) => {
+            let (played, sink, html) = replay_for_viewer(&loaded, args, &mut staging)?;
+            (played, sink, Some((path, html)))
+        }
+        None => {
+            let (played, sink) = replay_streaming(&loaded, args, &mut staging)?;
+            (played, sink, None)
+        }
+    };
+    let mut to_stdout = false;
+    if let Some(sink) = sink {
+        to_stdout = sink.finish(&r.world, &mut staging, || {
+            let doc = json!({
+                "ares_version": env!("CARGO_PKG_VERSION"),
+                "champion": loaded.path.display().to_string(),
+                "trial": r.trial,
+                "fresh_seed": r.fresh_seed,
+                "outcome": r.outcome,
+                "recorded": r.recorded,
+                "record": RECORD_SLOT,
+            });
+            let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
+            Ok(text + "\n")
+        })?;
     }
-    let to_stdout = write_outputs(&outputs)?;
+    if let Some((path, html)) = html {
+        if path == Path::new("-") {
+            write_stdout(&html)?;
+            to_stdout = true;
+        } else {
+            staging
+                .create(path)?
+                .write_all(html.as_bytes())
+                .with_context(|| format!("{}: cannot write the file", path.display()))?;
+        }
+    }
+    staging.commit()?;
     if !to_stdout {
         let o = &r.outcome;
         let which = match r.fresh_seed {

@@ -1,9 +1,12 @@
 //! `ares simulate`: run one scenario file.
 
 use crate::Failure;
+use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
-use crate::trace::{TraceOutputs, write_outputs};
+use crate::staging::Staging;
+use crate::trace::{TraceOutputs, TraceSink};
 use anyhow::Context;
+use ares_sim::export::json::RECORD_SLOT;
 use ares_sim::{MotionRecord, RunSummary, Scenario, World};
 use clap::Args;
 use serde::Serialize;
@@ -22,15 +25,15 @@ pub struct SimulateArgs {
 }
 
 #[derive(Serialize)]
-struct SummaryJson<'a> {
+struct SummaryJson {
     steps: u64,
     collided: bool,
     terminated_by_collision: bool,
     distance: f64,
     final_pose: ares_sim::Pose,
     final_odometer: ares_sim::Pose,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    record: Option<&'a MotionRecord>,
+    /// Where the record goes ([`RECORD_SLOT`], replaced as the document is written).
+    record: &'static str,
 }
 
 #[derive(Serialize)]
@@ -38,60 +41,54 @@ struct RunJson<'a> {
     ares_version: &'static str,
     scenario_file: String,
     scenario: &'a ares_sim::ScenarioConfig,
-    summary: SummaryJson<'a>,
+    summary: SummaryJson,
 }
 
 /// Runs `ares simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let scenario = Scenario::load(&args.scenario).map_err(Failure::bad_input)?;
     args.outputs.check()?;
+    let mut paths = IoPaths::new();
+    paths.input("the scenario file", &args.scenario);
+    args.outputs.declare(&mut paths);
+    paths.check()?;
     let steps = scenario.config.steps;
     let mut world = scenario.world();
     let mut brain = scenario.brain();
-    let mut record = MotionRecord::new(
-        &world,
-        if args.outputs.any() {
-            steps as usize + 1
-        } else {
-            0
-        },
-    );
-    let started = Instant::now();
-    let summary = ares_sim::run(
-        &mut world,
-        &mut brain,
-        steps,
-        args.outputs.any().then_some(&mut record),
-    );
-    let elapsed = started.elapsed().as_secs_f64();
-    let outputs = args.outputs.render(&world, &record, || {
-        let doc = RunJson {
-            ares_version: env!("CARGO_PKG_VERSION"),
-            scenario_file: args.scenario.display().to_string(),
-            scenario: &scenario.config,
-            summary: summary_json(&world, &summary, Some(&record)),
-        };
-        let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
-        Ok(text + "\n")
-    })?;
-    write_outputs(&outputs)?;
-    if outputs.is_empty() {
-        write_stdout(&summary_text(
+    if !args.outputs.any() {
+        let started = Instant::now();
+        let summary = ares_sim::run(&mut world, &mut brain, steps, None);
+        let elapsed = started.elapsed().as_secs_f64();
+        return write_stdout(&summary_text(
             &args.scenario,
             &scenario,
             &world,
             &summary,
             elapsed,
-        ))?;
+        ));
     }
-    Ok(())
+    let mut staging = Staging::new();
+    let record = MotionRecord::new(&world, 1);
+    let sink = TraceSink::open(&args.outputs, &mut staging, &world, record.columns())?;
+    let mut record = record.streaming_to(Box::new(sink));
+    let summary = ares_sim::run(&mut world, &mut brain, steps, Some(&mut record));
+    let sink = record
+        .into_sink::<TraceSink>()
+        .context("the motion record lost its outputs")?;
+    sink.finish(&world, &mut staging, || {
+        let doc = RunJson {
+            ares_version: env!("CARGO_PKG_VERSION"),
+            scenario_file: args.scenario.display().to_string(),
+            scenario: &scenario.config,
+            summary: summary_json(&world, &summary),
+        };
+        let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
+        Ok(text + "\n")
+    })?;
+    staging.commit()
 }
 
-fn summary_json<'a>(
-    world: &World,
-    s: &RunSummary,
-    record: Option<&'a MotionRecord>,
-) -> SummaryJson<'a> {
+fn summary_json(world: &World, s: &RunSummary) -> SummaryJson {
     SummaryJson {
         steps: s.steps,
         collided: s.collided,
@@ -99,7 +96,7 @@ fn summary_json<'a>(
         distance: s.distance,
         final_pose: world.state().pose,
         final_odometer: world.odometer_reading(),
-        record,
+        record: RECORD_SLOT,
     }
 }
 

@@ -1,13 +1,27 @@
 //! The trace outputs shared by `ares simulate` and `ares replay`: a run's record as CSV, JSON
-//! or an SVG drawing, each written atomically (or to standard output for "-").
+//! or an SVG drawing (or to standard output for "-"), written as the run goes by a
+//! [`TraceSink`], so that a run of any length takes the same memory.
+//!
+//! The CSV rows go to the output as they come. The JSON document holds the record after the
+//! run's outcome, so its values go to a scratch file and the document is assembled at the end.
+//! The SVG's size depends on the whole path, so the path's points (every step's, as before: the
+//! drawing is the one a record held in memory gives) go to scratch files and the drawing is
+//! assembled at the end. Every file output is written to a temporary file beside it and moved
+//! into place with the command's other outputs only when all are complete ([`Staging`]).
 
 use crate::Failure;
-use crate::output::write_stdout;
+use crate::io_paths::IoPaths;
+use crate::output::Stdout;
+use crate::staging::Staging;
 use anyhow::Context;
-use ares_sim::export::svg::{SvgOptions, to_svg};
-use ares_sim::export::{csv::to_csv, write_atomic};
-use ares_sim::{MotionRecord, World};
+use ares_sim::World;
+use ares_sim::export::csv::CsvWriter;
+use ares_sim::export::json::{JsonValues, splice_record};
+use ares_sim::export::svg::{SvgOptions, SvgTrace, write_svg};
+use ares_sim::record::RowSink;
 use clap::Args;
+use std::fs::File;
+use std::io::{BufReader, BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// Where to write a trace, and what to draw.
@@ -44,46 +58,180 @@ impl TraceOutputs {
             .try_for_each(|p| check_output_path(p))
     }
 
-    /// The asked-for outputs of a finished run, in memory: CSV and SVG from the record and the
-    /// world at its end, JSON from `json` (called only if asked for).
-    pub fn render(
-        &self,
-        world: &World,
-        record: &MotionRecord,
-        json: impl FnOnce() -> Result<String, Failure>,
-    ) -> Result<Vec<(PathBuf, String)>, Failure> {
-        let mut outputs = Vec::new();
-        if let Some(path) = &self.csv {
-            outputs.push((path.clone(), to_csv(record)));
+    /// Adds the outputs to the files the command writes.
+    pub fn declare(&self, paths: &mut IoPaths) {
+        for (flag, path) in [
+            ("--csv", &self.csv),
+            ("--json", &self.json),
+            ("--svg", &self.svg),
+        ] {
+            if let Some(path) = path {
+                paths.output(flag, path);
+            }
         }
-        if let Some(path) = &self.json {
-            outputs.push((path.clone(), json()?));
-        }
-        if let Some(path) = &self.svg {
-            let options = SvgOptions {
-                sensor_rays: self.rays,
-                odometric_ghost: self.ghost,
-            };
-            outputs.push((path.clone(), to_svg(world, record, options)));
-        }
-        Ok(outputs)
     }
 }
 
-/// Writes each output (atomically, or to standard output for "-"); returns whether any went
-/// to standard output.
-pub fn write_outputs(outputs: &[(PathBuf, String)]) -> Result<bool, Failure> {
-    let mut to_stdout = false;
-    for (path, text) in outputs {
-        if path == Path::new("-") {
-            write_stdout(text)?;
-            to_stdout = true;
-        } else {
-            write_atomic(path, text.as_bytes())
-                .with_context(|| format!("{}: cannot write the file", path.display()))?;
+/// Where a stream of text goes: standard output, or a file's temporary file.
+type Out = Box<dyn Write + Send>;
+
+/// A writer of 64 KiB chunks to `path`'s temporary file in `staging`, or to standard output.
+fn open(staging: &mut Staging, path: &Path) -> Result<Out, Failure> {
+    Ok(if path == Path::new("-") {
+        Box::new(BufWriter::with_capacity(1 << 16, Stdout::default()))
+    } else {
+        Box::new(BufWriter::with_capacity(1 << 16, staging.create(path)?))
+    })
+}
+
+/// A scratch file of `path` in `staging`, written in 64 KiB chunks.
+fn scratch(staging: &mut Staging, path: &Path, label: &str) -> Result<BufWriter<File>, Failure> {
+    Ok(BufWriter::with_capacity(
+        1 << 16,
+        staging.scratch(path, label)?,
+    ))
+}
+
+/// A finished scratch file, to be read from its start.
+fn reread(w: BufWriter<File>) -> std::io::Result<BufReader<File>> {
+    let mut file = w.into_inner().map_err(|e| e.into_error())?;
+    file.rewind()?;
+    Ok(BufReader::with_capacity(1 << 16, file))
+}
+
+fn cannot_write(path: &Path) -> String {
+    format!("{}: cannot write the file", path.display())
+}
+
+/// The asked-for outputs of one run, taking its record's rows as they come (a
+/// [`RowSink`]); [`TraceSink::finish`] completes them.
+pub struct TraceSink {
+    columns: Vec<String>,
+    csv: Option<(PathBuf, CsvWriter<Out>)>,
+    /// The JSON output, its record's values in a scratch file.
+    json: Option<(PathBuf, JsonValues<BufWriter<File>>)>,
+    /// The SVG output, its paths' points in scratch files.
+    svg: Option<(PathBuf, SvgOptions, SvgTrace<BufWriter<File>>)>,
+    /// The first failure to write a row, reported by [`TraceSink::finish`].
+    error: Option<anyhow::Error>,
+}
+
+impl TraceSink {
+    /// Opens the outputs of a run in `world` recorded with `columns`: temporary and scratch
+    /// files in `staging`, the CSV's header written.
+    pub fn open(
+        outputs: &TraceOutputs,
+        staging: &mut Staging,
+        world: &World,
+        columns: &[String],
+    ) -> Result<Self, Failure> {
+        let csv = match &outputs.csv {
+            Some(path) => Some((
+                path.clone(),
+                CsvWriter::new(open(staging, path)?, columns)
+                    .with_context(|| cannot_write(path))?,
+            )),
+            None => None,
+        };
+        let json = match &outputs.json {
+            Some(path) => Some((
+                path.clone(),
+                JsonValues::new(scratch(staging, path, "values")?),
+            )),
+            None => None,
+        };
+        let svg = match &outputs.svg {
+            Some(path) => {
+                let options = SvgOptions {
+                    sensor_rays: outputs.rays,
+                    odometric_ghost: outputs.ghost,
+                };
+                let ghost = match options.odometric_ghost {
+                    true => Some(scratch(staging, path, "odometer")?),
+                    false => None,
+                };
+                let path_points = scratch(staging, path, "path")?;
+                let trace = SvgTrace::new(world, columns, path_points, ghost);
+                Some((path.clone(), options, trace))
+            }
+            None => None,
+        };
+        Ok(Self {
+            columns: columns.to_vec(),
+            csv,
+            json,
+            svg,
+            error: None,
+        })
+    }
+
+    fn write_row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        if let Some((path, w)) = &mut self.csv {
+            w.row(row).with_context(|| cannot_write(path))?;
+        }
+        if let Some((path, w)) = &mut self.json {
+            w.row(row).with_context(|| cannot_write(path))?;
+        }
+        if let Some((path, _, w)) = &mut self.svg {
+            w.row(row).with_context(|| cannot_write(path))?;
+        }
+        Ok(())
+    }
+
+    /// Completes every output of the run that ended in `world`: the JSON document is `json`'s
+    /// text (called only if asked for; serde_json's pretty text with
+    /// [`ares_sim::export::json::RECORD_SLOT`] where the record goes) with the record spliced
+    /// in, the drawing shows the world at its end. File outputs stay in `staging` until it is
+    /// committed. Returns whether any output went to standard output.
+    pub fn finish(
+        self,
+        world: &World,
+        staging: &mut Staging,
+        json: impl FnOnce() -> Result<String, Failure>,
+    ) -> Result<bool, Failure> {
+        if let Some(e) = self.error {
+            return Err(e.into());
+        }
+        let mut to_stdout = false;
+        if let Some((path, w)) = self.csv {
+            w.finish().with_context(|| cannot_write(&path))?;
+            to_stdout |= path == Path::new("-");
+        }
+        if let Some((path, values)) = self.json {
+            let doc = json()?;
+            let mut out = open(staging, &path)?;
+            values
+                .finish()
+                .and_then(reread)
+                .and_then(|values| splice_record(&doc, &self.columns, values, &mut out))
+                .and_then(|()| out.flush())
+                .with_context(|| cannot_write(&path))?;
+            to_stdout |= path == Path::new("-");
+        }
+        if let Some((path, options, trace)) = self.svg {
+            let mut out = open(staging, &path)?;
+            (|| {
+                let paths = trace.finish()?;
+                let ghost = paths.ghost.map(reread).transpose()?;
+                let points = reread(paths.path)?;
+                write_svg(&mut out, world, options, paths.lo, paths.hi, points, ghost)?;
+                out.flush()
+            })()
+            .with_context(|| cannot_write(&path))?;
+            to_stdout |= path == Path::new("-");
+        }
+        Ok(to_stdout)
+    }
+}
+
+impl RowSink for TraceSink {
+    fn row(&mut self, row: &[f64]) {
+        if self.error.is_none()
+            && let Err(e) = self.write_row(row)
+        {
+            self.error = Some(e);
         }
     }
-    Ok(to_stdout)
 }
 
 /// Refuses an output path whose folder does not exist, or that is a folder.

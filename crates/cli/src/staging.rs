@@ -1,0 +1,172 @@
+//! All-or-nothing outputs: every output of a command is written to a temporary file beside its
+//! destination, and only when all are complete are they renamed into place. A command that
+//! fails before that (or panics) drops its [`Staging`], which removes the temporary files and
+//! leaves every existing file as it was.
+
+use crate::Failure;
+use anyhow::Context;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The temporary files of one command's outputs, and the scratch files it writes on the way.
+#[derive(Debug, Default)]
+pub struct Staging {
+    /// Temporary files and the destinations they are renamed to.
+    staged: Vec<(PathBuf, PathBuf)>,
+    /// Files removed at the end whatever happens.
+    scratch: Vec<PathBuf>,
+}
+
+/// A temporary name beside `dest` (in the system's temporary folder for standard output),
+/// hidden, and unique to this process and call.
+fn temporary(dest: &Path, label: &str) -> PathBuf {
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let (dir, name) = if dest == Path::new("-") {
+        (std::env::temp_dir(), "ares-stdout".to_string())
+    } else {
+        let dir = match dest.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name = dest
+            .file_name()
+            .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+        (dir, name)
+    };
+    dir.join(format!(".{name}.{}.{n}.{label}tmp", std::process::id()))
+}
+
+fn open(path: &Path, dest: &Path) -> Result<File, Failure> {
+    let file = File::options()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .open(path)
+        .with_context(|| format!("{}: cannot write the file", dest.display()))?;
+    Ok(file)
+}
+
+impl Staging {
+    /// No outputs yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A new temporary file for the contents of `dest`, renamed to `dest` by [`Staging::commit`].
+    pub fn create(&mut self, dest: &Path) -> Result<File, Failure> {
+        let tmp = temporary(dest, "");
+        let file = open(&tmp, dest)?;
+        self.staged.push((tmp, dest.to_path_buf()));
+        Ok(file)
+    }
+
+    /// A new scratch file, opened for writing and reading, for a part of `dest` assembled at
+    /// the end (beside `dest`, so that it is on the same disk); it is removed at the end.
+    pub fn scratch(&mut self, dest: &Path, label: &str) -> Result<File, Failure> {
+        let tmp = temporary(dest, &format!("{label}."));
+        let file = open(&tmp, dest)?;
+        self.scratch.push(tmp);
+        Ok(file)
+    }
+
+    /// Moves every output into place: each temporary file is synced to disk, then all are
+    /// renamed to their destinations.
+    pub fn commit(mut self) -> Result<(), Failure> {
+        for (tmp, dest) in &self.staged {
+            File::open(tmp)
+                .and_then(|f| f.sync_all())
+                .with_context(|| format!("{}: cannot write the file", dest.display()))?;
+        }
+        for (tmp, dest) in std::mem::take(&mut self.staged) {
+            if let Err(e) = std::fs::rename(&tmp, &dest) {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(anyhow::Error::new(e)
+                    .context(format!("{}: cannot write the file", dest.display()))
+                    .into());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        for path in self.staged.iter().map(|(tmp, _)| tmp).chain(&self.scratch) {
+            let _ = std::fs::remove_file(path);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    fn folder(label: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!(
+            "ares-staging-{label}-{}-{:?}",
+            std::process::id(),
+            std::thread::current().id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn committed_outputs_replace_their_destinations_and_leave_no_temporary() {
+        let dir = folder("commit");
+        std::fs::write(dir.join("a.csv"), "old").unwrap();
+        let mut s = Staging::new();
+        s.create(&dir.join("a.csv"))
+            .unwrap()
+            .write_all(b"new a")
+            .unwrap();
+        s.create(&dir.join("b.json"))
+            .unwrap()
+            .write_all(b"new b")
+            .unwrap();
+        s.scratch(&dir.join("b.json"), "values")
+            .unwrap()
+            .write_all(b"part")
+            .unwrap();
+        s.commit().unwrap();
+        assert_eq!(names(&dir), ["a.csv", "b.json"]);
+        assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "new a");
+        assert_eq!(
+            std::fs::read_to_string(dir.join("b.json")).unwrap(),
+            "new b"
+        );
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn outputs_dropped_before_commit_leave_every_file_as_it_was() {
+        let dir = folder("drop");
+        std::fs::write(dir.join("a.csv"), "old").unwrap();
+        {
+            let mut s = Staging::new();
+            s.create(&dir.join("a.csv"))
+                .unwrap()
+                .write_all(b"new")
+                .unwrap();
+            s.scratch(&dir.join("a.csv"), "points").unwrap();
+            assert_eq!(names(&dir).len(), 3, "the temporaries exist until the drop");
+        }
+        assert_eq!(names(&dir), ["a.csv"]);
+        assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "old");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
