@@ -2,10 +2,14 @@
 //! medians and quartiles, Mann-Whitney U tests, Vargha-Delaney A12 effect sizes and pictures.
 
 use crate::Failure;
-use crate::evolve::{CHAMPION_FILE, REPLICATES_FILE, RUN_FILE, Replicates, RunRecord};
+use crate::evolve::{
+    CHAMPION_FILE, FITNESS_FILE, REPLICATES_FILE, RUN_FILE, Replicates, RunRecord,
+};
+use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
 use crate::plot::read_curve;
-use crate::validate::{progress, write};
+use crate::staging::write_all;
+use crate::validate::progress;
 use anyhow::Context;
 use ares_evo::GenerationStats;
 use ares_validate::comparison::{DEFAULT_TRIALS_SEED, GroupInput, RunInput};
@@ -166,6 +170,34 @@ fn load_groups(args: &CompareArgs) -> Result<Loaded, Failure> {
     Ok(groups)
 }
 
+/// Refuses outputs (`paths`, in the `--out` folder) that are a file the groups' runs or the
+/// baseline are read from.
+fn check_outputs(
+    groups: &[GroupInput],
+    baseline: Option<&LoadedChampion>,
+    paths: &[PathBuf],
+) -> Result<(), Failure> {
+    let mut io = IoPaths::new();
+    for g in groups {
+        for item in g.spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            io.input("a replicates file", &Path::new(item).join(REPLICATES_FILE));
+        }
+        for run in &g.runs {
+            let folder = Path::new(&run.folder);
+            io.input("a champion file", &run.champion.path)
+                .input("a run record", &folder.join(RUN_FILE))
+                .input("a fitness curve", &folder.join(FITNESS_FILE));
+        }
+    }
+    if let Some(b) = baseline {
+        io.input("the baseline's champion file", &b.path);
+    }
+    for path in paths {
+        io.output("--out", path);
+    }
+    io.check()
+}
+
 /// Runs `ares compare` (on every rank of an MPI job: rank 0 alone writes and prints).
 pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> {
     crate::validate::check_trials(args.trials)?;
@@ -193,6 +225,10 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
     };
     let evaluator = cluster.evaluator(threads)?;
     let (groups, curves): (Vec<GroupInput>, Vec<_>) = loaded.into_iter().unzip();
+    let paths = [COMPARE_FILE, CURVES_FILE, BOX_FILE].map(|f| args.out.join(f));
+    if cluster.is_coordinator() {
+        check_outputs(&groups, baseline.as_ref(), &paths)?;
+    }
     cluster.agree(&evaluator, "the groups' champions and the trials", || {
         let runs: Vec<_> = groups.iter().map(|g| (&g.name, &g.runs)).collect();
         let baseline = baseline.as_ref().map(|b| &b.champion);
@@ -224,10 +260,11 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
     let text = serde_json::to_string_pretty(&c).context("encoding the comparison")?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
-    let paths = [COMPARE_FILE, CURVES_FILE, BOX_FILE].map(|f| args.out.join(f));
-    write(&paths[1], &curves_svg)?;
-    write(&paths[2], &box_svg)?;
-    write(&paths[0], &(text + "\n"))?;
+    write_all(&[
+        (paths[1].clone(), curves_svg),
+        (paths[2].clone(), box_svg),
+        (paths[0].clone(), text + "\n"),
+    ])?;
     let mut table = table(&c, threads, seconds);
     let _ = writeln!(
         table,

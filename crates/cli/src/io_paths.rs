@@ -103,12 +103,15 @@ impl IoPaths {
     pub fn check(&self) -> Result<(), Failure> {
         for (k, out) in self.outputs.iter().enumerate() {
             if let Some(input) = self.inputs.iter().find(|i| i.id.same(&out.id)) {
+                let spelled = match input.path == out.path {
+                    true => String::new(),
+                    false => format!(" ({})", input.path.display()),
+                };
                 return Err(Failure::bad_input(format!(
-                    "{} {}: is {} ({}), which this command reads; writing it would destroy it: give the output another path",
+                    "{} {}: is {}{spelled}, which this command reads; writing it would destroy it: give the output another path",
                     out.name,
                     out.path.display(),
                     input.name,
-                    input.path.display()
                 )));
             }
             if let Some(other) = self.outputs[..k].iter().find(|o| o.id.same(&out.id)) {

@@ -3,10 +3,10 @@
 //! validation plot (fitness against noise level, with confidence intervals).
 
 use crate::Failure;
+use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
 use anyhow::anyhow;
 use ares_evo::GenerationStats;
-use ares_sim::export::write_atomic;
 use ares_validate::{Validation, load_champion, replay};
 use clap::Args;
 use plotters::prelude::*;
@@ -352,11 +352,20 @@ pub fn validation_svg(v: &Validation) -> Result<String, Failure> {
     Ok(svg)
 }
 
+/// The file names of a run's trajectory and validation pictures.
+fn picture_names(prefix: &str) -> [String; 2] {
+    [
+        format!("{prefix}trajectory.svg"),
+        format!("{prefix}validation.svg"),
+    ]
+}
+
 /// The pictures of one run folder: file name and SVG text, in memory.
 pub fn run_pictures(run: &Path, prefix: &str) -> Result<Vec<(String, String)>, Failure> {
     let mut pictures = Vec::new();
+    let [trajectory, validation_picture] = picture_names(prefix);
     if let Some(svg) = trajectory_svg(run)? {
-        pictures.push((format!("{prefix}trajectory.svg"), svg));
+        pictures.push((trajectory, svg));
     }
     let validation = run.join("validation.json");
     if let Ok(text) = std::fs::read_to_string(&validation) {
@@ -366,7 +375,7 @@ pub fn run_pictures(run: &Path, prefix: &str) -> Result<Vec<(String, String)>, F
                 validation.display()
             ))
         })?;
-        pictures.push((format!("{prefix}validation.svg"), validation_svg(&v)?));
+        pictures.push((validation_picture, validation_svg(&v)?));
     }
     Ok(pictures)
 }
@@ -384,17 +393,47 @@ pub fn write_run_pictures(run: &Path) -> Result<Vec<PathBuf>, Failure> {
     write_all(run, &pictures)
 }
 
+/// Writes the pictures into `dir`, all or nothing.
 fn write_all(dir: &Path, pictures: &[(String, String)]) -> Result<Vec<PathBuf>, Failure> {
-    pictures
+    let outputs: Vec<(PathBuf, String)> = pictures
         .iter()
-        .map(|(name, svg)| {
-            let path = dir.join(name);
-            write_atomic(&path, svg.as_bytes()).map_err(|e| {
-                Failure::Other(anyhow!("{}: cannot write the file: {e}", path.display()))
-            })?;
-            Ok(path)
-        })
-        .collect()
+        .map(|(name, svg)| (dir.join(name), svg.clone()))
+        .collect();
+    crate::staging::write_all(&outputs)?;
+    Ok(outputs.into_iter().map(|(path, _)| path).collect())
+}
+
+/// Refuses, before any picture is drawn, two runs whose pictures would have one name (runs in
+/// folders of the same name), and pictures that would overwrite a file read.
+fn check_outputs(args: &PlotArgs, out: &Path, labels: &[String]) -> Result<(), Failure> {
+    let single = labels.len() == 1;
+    for (k, label) in labels.iter().enumerate() {
+        if let Some(first) = labels[..k].iter().position(|l| l == label) {
+            return Err(Failure::bad_input(format!(
+                "{} and {}: both runs' pictures would be {}; give the runs folders of different names, or plot them one at a time",
+                args.runs[first].display(),
+                args.runs[k].display(),
+                out.join(&picture_names(&format!("{label}-"))[0]).display()
+            )));
+        }
+    }
+    let mut paths = IoPaths::new();
+    paths.output("--out", &out.join("fitness.svg"));
+    for (run, label) in args.runs.iter().zip(labels) {
+        paths
+            .input("a fitness curve", &run.join(crate::evolve::FITNESS_FILE))
+            .input("a champion file", &run.join(crate::evolve::CHAMPION_FILE))
+            .input("a validation file", &run.join("validation.json"));
+        let prefix = if single {
+            String::new()
+        } else {
+            format!("{label}-")
+        };
+        for name in picture_names(&prefix) {
+            paths.output("--out", &out.join(name));
+        }
+    }
+    paths.check()
 }
 
 /// Runs `ares plot`.
@@ -411,12 +450,19 @@ pub fn run(args: &PlotArgs) -> Result<(), Failure> {
             out.display()
         )));
     }
+    let labels: Vec<String> = args
+        .runs
+        .iter()
+        .map(|run| {
+            run.file_name().map_or_else(
+                || run.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            )
+        })
+        .collect();
+    check_outputs(args, &out, &labels)?;
     let mut curves = Vec::new();
-    for run in &args.runs {
-        let label = run.file_name().map_or_else(
-            || run.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        );
+    for (run, label) in args.runs.iter().zip(labels) {
         curves.push((label, read_curve(run)?));
     }
     let mut pictures = vec![("fitness.svg".to_string(), fitness_svg(&curves)?)];

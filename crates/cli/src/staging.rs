@@ -18,24 +18,23 @@ pub struct Staging {
     scratch: Vec<PathBuf>,
 }
 
-/// A temporary name beside `dest` (in the system's temporary folder for standard output),
-/// hidden, and unique to this process and call.
-fn temporary(dest: &Path, label: &str) -> PathBuf {
+/// A hidden name in `dir` for a temporary of the file `name`, unique to this process and call.
+fn temporary(dir: &Path, name: &str, label: &str) -> PathBuf {
     static COUNTER: AtomicUsize = AtomicUsize::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let (dir, name) = if dest == Path::new("-") {
-        (std::env::temp_dir(), "ares-stdout".to_string())
-    } else {
-        let dir = match dest.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let name = dest
-            .file_name()
-            .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
-        (dir, name)
-    };
     dir.join(format!(".{name}.{}.{n}.{label}tmp", std::process::id()))
+}
+
+/// A temporary name beside `dest`, so that renaming it to `dest` stays on one disk.
+fn beside(dest: &Path, label: &str) -> PathBuf {
+    let dir = match dest.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = dest
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    temporary(dir, &name, label)
 }
 
 fn open(path: &Path, dest: &Path) -> Result<File, Failure> {
@@ -57,16 +56,22 @@ impl Staging {
 
     /// A new temporary file for the contents of `dest`, renamed to `dest` by [`Staging::commit`].
     pub fn create(&mut self, dest: &Path) -> Result<File, Failure> {
-        let tmp = temporary(dest, "");
+        let tmp = beside(dest, "");
         let file = open(&tmp, dest)?;
         self.staged.push((tmp, dest.to_path_buf()));
         Ok(file)
     }
 
     /// A new scratch file, opened for writing and reading, for a part of `dest` assembled at
-    /// the end (beside `dest`, so that it is on the same disk); it is removed at the end.
+    /// the end (beside `dest`, so that it is on the same disk; in the system's temporary
+    /// folder for "-", standard output); it is removed at the end.
     pub fn scratch(&mut self, dest: &Path, label: &str) -> Result<File, Failure> {
-        let tmp = temporary(dest, &format!("{label}."));
+        let label = format!("{label}.");
+        let tmp = if dest == Path::new("-") {
+            temporary(&std::env::temp_dir(), "ares-stdout", &label)
+        } else {
+            beside(dest, &label)
+        };
         let file = open(&tmp, dest)?;
         self.scratch.push(tmp);
         Ok(file)
@@ -98,6 +103,20 @@ impl Drop for Staging {
             let _ = std::fs::remove_file(path);
         }
     }
+}
+
+/// Writes each `(path, text)` all or nothing: every text to its temporary file first, then all
+/// renamed into place.
+pub fn write_all(outputs: &[(PathBuf, String)]) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut staging = Staging::new();
+    for (path, text) in outputs {
+        staging
+            .create(path)?
+            .write_all(text.as_bytes())
+            .with_context(|| format!("{}: cannot write the file", path.display()))?;
+    }
+    staging.commit()
 }
 
 #[cfg(test)]
@@ -167,6 +186,20 @@ mod tests {
         }
         assert_eq!(names(&dir), ["a.csv"]);
         assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "old");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn a_failed_output_writes_none_of_the_others() {
+        let dir = folder("all-or-nothing");
+        std::fs::write(dir.join("a.svg"), "old").unwrap();
+        let outputs = [
+            (dir.join("a.svg"), "new".to_string()),
+            (dir.join("missing/b.svg"), "new".to_string()),
+        ];
+        assert!(write_all(&outputs).is_err());
+        assert_eq!(names(&dir), ["a.svg"]);
+        assert_eq!(std::fs::read_to_string(dir.join("a.svg")).unwrap(), "old");
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

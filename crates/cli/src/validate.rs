@@ -1,6 +1,8 @@
 //! `ares validate`: a champion on fresh trials under a noise grid, or the reality-gap matrix.
 
+use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
+use crate::staging::write_all;
 use crate::{Cluster, Engine, Failure};
 use anyhow::Context;
 use ares_sim::export::write_atomic;
@@ -79,6 +81,34 @@ pub(crate) fn write(path: &Path, text: &str) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Refuses outputs (`out`, and `plot` beside it if drawn) that are a champion file read or
+/// each other: `flag` is how the command names `out`.
+fn check_outputs<'a>(
+    flag: &str,
+    out: &Path,
+    plot: Option<&Path>,
+    champions: impl IntoIterator<Item = &'a Path>,
+) -> Result<(), Failure> {
+    crate::trace::check_output_path(out)?;
+    let mut paths = IoPaths::new();
+    for champion in champions {
+        paths.input("a champion file", champion);
+    }
+    paths.output(flag, out);
+    if let Some(plot) = plot {
+        paths.output(&format!("the plot of {flag}"), plot);
+    }
+    paths.check()
+}
+
+/// How the command names its output: `--out`, or its default.
+fn out_flag(args: &ValidateArgs) -> &'static str {
+    match args.out {
+        Some(_) => "--out",
+        None => "the default --out",
+    }
+}
+
 /// Runs `ares validate` (on every rank of an MPI job: rank 0 alone writes and prints).
 pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
     check_trials(args.trials)?;
@@ -108,8 +138,9 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
             .unwrap_or(Path::new("."))
             .join("validation.json")
     });
+    let plot = out.with_extension("svg");
     if cluster.is_coordinator() {
-        crate::trace::check_output_path(&out)?;
+        check_outputs(out_flag(args), &out, Some(&plot), [loaded.path.as_path()])?;
     }
     cluster.agree(&evaluator, "the champion and the trials", || {
         format!(
@@ -134,11 +165,10 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
     }
     let seconds = clock.elapsed().as_secs_f64();
     let text = serde_json::to_string_pretty(&v).context("encoding the validation")?;
-    write(&out, &(text + "\n"))?;
-    write(
-        &out.with_extension("svg"),
-        &crate::plot::validation_svg(&v)?,
-    )?;
+    write_all(&[
+        (out.clone(), text + "\n"),
+        (plot.clone(), crate::plot::validation_svg(&v)?),
+    ])?;
     let mut table = format!(
         "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8}\n",
         loaded.path.display(),
@@ -172,12 +202,7 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
             m.success
         );
     }
-    let _ = writeln!(
-        table,
-        "wrote {} and {}",
-        out.display(),
-        out.with_extension("svg").display()
-    );
+    let _ = writeln!(table, "wrote {} and {}", out.display(), plot.display());
     write_stdout(&table)
 }
 
@@ -224,7 +249,8 @@ fn matrix(
             .join("matrix.json")
     });
     if cluster.is_coordinator() {
-        crate::trace::check_output_path(&out)?;
+        let champions = runs.iter().map(|(_, l)| l.path.as_path());
+        check_outputs(out_flag(args), &out, None, champions)?;
     }
     cluster.agree(evaluator, "the champions and the trials", || {
         let champions: Vec<_> = runs.iter().map(|(l, c)| (l, &c.champion)).collect();
@@ -293,8 +319,12 @@ fn group_matrix(
             .unwrap_or(Path::new("."))
             .join("matrix.json")
     });
+    let plot = out.with_extension("svg");
     if cluster.is_coordinator() {
-        crate::trace::check_output_path(&out)?;
+        let champions = groups
+            .iter()
+            .flat_map(|g| g.champions.iter().map(|c| c.path.as_path()));
+        check_outputs(out_flag(args), &out, Some(&plot), champions)?;
     }
     cluster.agree(evaluator, "the champions and the trials", || {
         let champions: Vec<_> = groups
@@ -322,11 +352,10 @@ fn group_matrix(
         return Ok(());
     }
     let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
-    write(
-        &out.with_extension("svg"),
-        &crate::matrix_plot::group_matrix_svg(&m)?,
-    )?;
-    write(&out, &(text + "\n"))?;
+    write_all(&[
+        (plot.clone(), crate::matrix_plot::group_matrix_svg(&m)?),
+        (out.clone(), text + "\n"),
+    ])?;
     let mut table = format!(
         "median fresh-trial fitness of each group's champions over {} trials (seed {trials_seed}) [95% interval of the median] A12 against the column's diagonal; rows: evolved at, columns: tested at\n{:<14}",
         args.trials, ""
@@ -346,11 +375,6 @@ fn group_matrix(
         }
         table.push('\n');
     }
-    let _ = writeln!(
-        table,
-        "wrote {} and {}",
-        out.display(),
-        out.with_extension("svg").display()
-    );
+    let _ = writeln!(table, "wrote {} and {}", out.display(), plot.display());
     write_stdout(&table)
 }
