@@ -10,12 +10,16 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[path = "cli/browser.rs"]
 mod browser;
+#[path = "cli/clobber.rs"]
+mod clobber;
 #[path = "cli/compare.rs"]
 mod compare;
 #[path = "cli/evolve.rs"]
 mod evolve;
 #[path = "cli/plot.rs"]
 mod plot;
+#[path = "cli/streaming.rs"]
+mod streaming;
 #[path = "cli/validate.rs"]
 mod validate;
 

@@ -85,7 +85,7 @@ pub(super) fn argv(parts: &[&dyn AsRef<OsStr>]) -> Vec<OsString> {
 }
 
 /// Evolves the tiny experiment into the new run folder `dir/name` and returns the folder.
-fn evolve(dir: &TempDir, name: &str, brain: &str, task: &str, noise: &str) -> PathBuf {
+pub(super) fn evolve(dir: &TempDir, name: &str, brain: &str, task: &str, noise: &str) -> PathBuf {
     let file = dir.write(
         &format!("{name}.toml"),
         &experiment(&dir.join("results"), brain, task, noise),
