@@ -10,6 +10,8 @@ pub struct CsvWriter<W: Write> {
     out: W,
     /// Which columns are printed as integers.
     integral: Vec<bool>,
+    /// The row being printed, handed to `out` whole (one call per row, not one per value).
+    line: String,
 }
 
 impl<W: Write> CsvWriter<W> {
@@ -21,22 +23,30 @@ impl<W: Write> CsvWriter<W> {
             .iter()
             .map(|c| c == "step" || c == "collided")
             .collect();
-        Ok(Self { out, integral })
+        Ok(Self {
+            out,
+            integral,
+            line: String::new(),
+        })
     }
 
     /// Writes one row (the values of the columns, in order).
     pub fn row(&mut self, row: &[f64]) -> io::Result<()> {
+        use std::fmt::Write as _;
+        self.line.clear();
         for (j, v) in row.iter().enumerate() {
             if j > 0 {
-                self.out.write_all(b",")?;
+                self.line.push(',');
             }
-            if self.integral.get(j).copied().unwrap_or(false) {
-                write!(self.out, "{}", *v as u64)?;
+            // Writing to a String cannot fail.
+            let _ = if self.integral.get(j).copied().unwrap_or(false) {
+                write!(self.line, "{}", *v as u64)
             } else {
-                write!(self.out, "{v}")?;
-            }
+                write!(self.line, "{v}")
+            };
         }
-        self.out.write_all(b"\n")
+        self.line.push('\n');
+        self.out.write_all(self.line.as_bytes())
     }
 
     /// Flushes the writer and gives it back.
