@@ -73,7 +73,7 @@ impl TraceOutputs {
 }
 
 /// Where a stream of text goes: standard output, or a file's temporary file.
-type Out = Box<dyn Write + Send>;
+type Out = Box<dyn Write + Send + Sync>;
 
 /// A writer of 64 KiB chunks to `path`'s temporary file in `staging`, or to standard output.
 fn open(staging: &mut Staging, path: &Path) -> Result<Out, Failure> {

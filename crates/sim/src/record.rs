@@ -7,7 +7,7 @@ use std::fmt;
 
 /// Where a streaming record sends each row the moment it is made (see
 /// [`MotionRecord::streaming_to`]), so that a run of any length is recorded in constant memory.
-pub trait RowSink: Any + Send {
+pub trait RowSink: Any + Send + Sync {
     /// Takes one row: the values of the record's columns, in order. A sink that cannot keep a
     /// row (a full disk) remembers its failure and reports it when it is finished.
     fn row(&mut self, row: &[f64]);
@@ -267,6 +267,12 @@ mod tests {
         assert!(held.len() > 100, "a run of some length: {}", held.len());
         assert_eq!(kept.0.len(), held.len());
         assert!(kept.0.iter().map(Vec::as_slice).eq(held.rows()));
+    }
+
+    #[test]
+    fn a_record_can_be_shared_between_threads_as_before_it_could_stream() {
+        fn shared<T: Send + Sync>() {}
+        shared::<MotionRecord>();
     }
 
     #[test]
