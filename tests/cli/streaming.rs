@@ -158,3 +158,35 @@ fn streamed_outputs_to_standard_output_are_the_files() {
     );
     dir.assert_entries(&["a.csv", "a.json", "a.svg"]);
 }
+
+/// `ares replay` streams its trace by running the trial itself; with `--html` it replays
+/// through the library's `replay` (the page needs the whole trace): both give the same files.
+#[test]
+fn a_streamed_replay_is_the_replay_the_viewer_shows() {
+    use super::validate::{FEEDFORWARD, NOISY, argv, evolve};
+    let dir = TempDir::new("stream-replay");
+    let run = evolve(&dir, "run", FEEDFORWARD, "", NOISY);
+    for extra in [&[][..], &["--seed", "5"], &["--trial", "2"]] {
+        let outputs = |name: &str| ["csv", "json", "svg"].map(|e| dir.join(&format!("{name}.{e}")));
+        let (streamed, viewed) = (outputs("streamed"), outputs("viewed"));
+        let args = |o: &[std::path::PathBuf; 3]| {
+            let mut a = argv(&[
+                &"replay", &run, &"--csv", &o[0], &"--json", &o[1], &"--svg", &o[2], &"--ghost",
+            ]);
+            a.extend(extra.iter().map(Into::into));
+            a
+        };
+        let printed = ares_ok(args(&streamed));
+        let mut with_page = args(&viewed);
+        with_page.extend(argv(&[&"--html", &dir.join("page.html")]));
+        assert_eq!(ares_ok(with_page), printed, "{extra:?}: the same summary");
+        for (a, b) in streamed.iter().zip(&viewed) {
+            assert!(
+                read(a) == read(b),
+                "{extra:?}: {} and {}",
+                a.display(),
+                b.display()
+            );
+        }
+    }
+}
