@@ -103,12 +103,59 @@ impl OptimizerConfig {
                 ),
             });
         }
+        let bytes = self.memory_bytes(genome_len);
+        if bytes > MAX_OPTIMIZER_BYTES {
+            let n = genome_len as u64;
+            return Err(EvoError::InvalidParameter {
+                key: "optimizer.kind",
+                value: format!("{:?}", self.kind()),
+                allowed: format!(
+                    "full CMA-ES on {n} genes keeps 4 matrices of {n} x {n} numbers (covariance, \
+                     eigenbasis and the decomposition's copies): {:.1} GB with the population, \
+                     at most {:.1} GB are allowed; use kind = \"sep-cmaes\" or a smaller brain",
+                    bytes as f64 / 1e9,
+                    MAX_OPTIMIZER_BYTES as f64 / 1e9
+                ),
+            });
+        }
         Ok(())
+    }
+
+    /// The memory a run of it holds at its peak, in bytes, estimated: the genomes of a
+    /// generation and the optimiser's copy of them (8 bytes a gene each), and for full CMA-ES
+    /// four `n x n` matrices. [`OptimizerConfig::check`] refuses more than
+    /// [`MAX_OPTIMIZER_BYTES`].
+    pub fn memory_bytes(&self, genome_len: usize) -> u64 {
+        let n = genome_len.max(1) as u64;
+        let population = match self {
+            Self::Ga(p) => p.population as u64,
+            Self::Cmaes(p) | Self::SepCmaes(p) => p.restart_population(
+                genome_len,
+                if p.restarts == crate::optimizers::cmaes::Restarts::Ipop {
+                    p.max_restarts
+                } else {
+                    0
+                },
+            ) as u64,
+            Self::OpenaiEs(p) => p.population as u64,
+        };
+        let matrices = match self {
+            Self::Cmaes(_) => 4u64.saturating_mul(n.saturating_mul(n)),
+            _ => 0,
+        };
+        2u64.saturating_mul(population)
+            .saturating_mul(n)
+            .saturating_add(matrices)
+            .saturating_mul(8)
     }
 }
 
 /// The most genes one generation may hold (population x genome length): 400 MB of genomes.
 pub const MAX_GENERATION_GENES: usize = 50_000_000;
+
+/// The most memory a run's optimiser may hold, estimated by [`OptimizerConfig::memory_bytes`]:
+/// 2 GB (a full CMA-ES of up to about 7 900 genes).
+pub const MAX_OPTIMIZER_BYTES: u64 = 2_000_000_000;
 
 /// The optimiser of an [`OptimizerConfig`].
 #[derive(Clone, Debug)]
@@ -254,6 +301,18 @@ mod tests {
         assert!(e.starts_with("optimizer.population"), "{e}");
         let big: OptimizerConfig =
             serde_json::from_str(r#"{"kind": "openai-es", "population": 2000000}"#).unwrap();
+        // Full CMA-ES on 20 000 genes: four 20 000 x 20 000 matrices, 12.8 GB.
+        let cmaes: OptimizerConfig =
+            serde_json::from_str(r#"{"kind": "cmaes", "restarts": "none"}"#).unwrap();
+        let e = cmaes.check(20_000).unwrap_err().to_string();
+        assert!(
+            e.starts_with("optimizer.kind") && e.contains("sep-cmaes"),
+            "{e}"
+        );
+        assert!(cmaes.check(7_000).is_ok());
+        let sep: OptimizerConfig =
+            serde_json::from_str(r#"{"kind": "sep-cmaes", "restarts": "none"}"#).unwrap();
+        assert!(sep.check(20_000).is_ok());
         assert!(big.check(30).is_err());
         assert!(ga.check(30).is_ok());
         let e = serde_json::from_str::<OptimizerConfig>(r#"{"kind": "gaa"}"#)
