@@ -222,10 +222,12 @@ fn compare_two_groups_and_a_baseline_on_common_trials() {
     );
 }
 
-/// Copies the champion file `from` to `to` with its own seed replaced by `seed`.
+/// Copies the champion file `from` to `to` with its own seed (and its experiment's, which must
+/// agree) replaced by `seed`.
 fn with_seed(from: &Path, to: &Path, seed: u64) {
     let mut champion = json(from);
     champion["seed"] = seed.into();
+    champion["experiment"]["seed"] = seed.into();
     std::fs::write(to, serde_json::to_string(&champion).unwrap()).expect("write the champion");
 }
 

@@ -52,7 +52,8 @@ pub struct ChampionFile {
 }
 
 impl ChampionFile {
-    /// Reads a champion file and checks its experiment; returns both.
+    /// Reads a champion file and checks its experiment, and that the champion fits it
+    /// ([`ChampionFile::check`]); returns both.
     pub fn load(path: &Path) -> Result<(Self, Experiment), ExperimentError> {
         let bad = |message: String| ExperimentError::Champion {
             file: path.to_path_buf(),
@@ -90,6 +91,7 @@ impl ChampionFile {
                 experiment.spec().genome_len()
             )));
         }
+        champion.check(&experiment).map_err(bad)?;
         Ok((champion, experiment))
     }
 }

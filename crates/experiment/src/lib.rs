@@ -26,6 +26,7 @@
 //! ```
 
 pub mod champion;
+mod champion_check;
 pub mod champion_writer;
 pub mod config;
 pub mod error;
