@@ -131,14 +131,24 @@ fn without_seconds(history: &Value) -> Value {
     h
 }
 
-/// What must be bit-identical between runs: champion.json as bytes, checkpoint.json and
-/// fitness.json with timing aside.
+/// What must be bit-identical between runs: champion.json as bytes, checkpoint.json (state
+/// only, no timing) and fitness.json with timing aside (which the fitness log must equal).
 fn results(dir: &Path) -> (Vec<u8>, Value, Value) {
     let champion = std::fs::read(dir.join("champion.json")).expect("champion.json");
-    let mut checkpoint = json(&dir.join("checkpoint.json"));
-    let history = &mut checkpoint["state"]["progress"]["history"];
-    *history = without_seconds(history);
+    let checkpoint = json(&dir.join("checkpoint.json"));
     let curve = without_seconds(&json(&dir.join("fitness.json")));
+    let log = std::fs::read_to_string(dir.join("fitness.jsonl")).expect("fitness.jsonl");
+    let log = Value::Array(
+        log.lines()
+            .map(|l| serde_json::from_str(l).expect("a JSON line"))
+            .collect(),
+    );
+    assert_eq!(
+        without_seconds(&log),
+        curve,
+        "{}: log and curve",
+        dir.display()
+    );
     (champion, checkpoint, curve)
 }
 

@@ -154,12 +154,25 @@ fn curve(dir: &Path) -> Value {
     without_seconds(&json(&dir.join("fitness.json")))
 }
 
-/// The state of a run folder's checkpoint (the optimiser's and the executor's), without the
-/// timings of its history.
+/// The fitness log of a run folder (one JSON line per generation), as an array.
+fn fitness_log(dir: &Path) -> Value {
+    let text = read(&dir.join("fitness.jsonl"));
+    Value::Array(
+        text.lines()
+            .map(|l| serde_json::from_str(l).expect("a JSON line per generation"))
+            .collect(),
+    )
+}
+
+/// The state of a run folder's checkpoint (the optimiser's and the executor's), with the
+/// history of its fitness log, timings aside.
 fn checkpoint_population(dir: &Path) -> Value {
     let mut state = json(&dir.join("checkpoint.json"))["state"].clone();
-    let history = without_seconds(&state["progress"]["history"]);
-    state["progress"]["history"] = history;
+    assert!(
+        state["progress"]["history"].is_null(),
+        "the checkpoint holds no history"
+    );
+    state["progress"]["history"] = without_seconds(&fitness_log(dir));
     state
 }
 
@@ -415,11 +428,8 @@ fn evolve_killed_run_resumes_to_the_uninterrupted_result() {
         if let Some(status) = child.try_wait().expect("poll the run") {
             panic!("the run ended ({status}) before it could be killed: make it longer");
         }
-        let entries = std::fs::read_to_string(killed.join("fitness.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-            .and_then(|v| v.as_array().map(Vec::len))
-            .unwrap_or(0);
+        let entries =
+            std::fs::read_to_string(killed.join("fitness.jsonl")).map_or(0, |t| t.lines().count());
         if killed.join("checkpoint.json").exists() && entries >= 2 {
             break;
         }
@@ -497,9 +507,11 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
     assert_eq!(
         names,
         [
+            ".ares-lock",
             "champion.json",
             "checkpoint.json",
             "fitness.json",
+            "fitness.jsonl",
             "fitness.svg",
             "run.json",
             "trajectory.svg"
@@ -699,7 +711,7 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
 
     // checkpoint.json
     let checkpoint = json(&run.join("checkpoint.json"));
-    assert_eq!(checkpoint["format"], "ares-checkpoint-2");
+    assert_eq!(checkpoint["format"], "ares-checkpoint-3");
     assert_eq!(checkpoint["fingerprint"], record["fingerprint"]);
     assert_eq!(
         (&checkpoint["seed"], &checkpoint["kind"]),
@@ -707,7 +719,9 @@ fn evolve_run_folder_holds_record_curve_champion_and_checkpoint() {
     );
     let progress = &checkpoint["state"]["progress"];
     assert_eq!(progress["generation"], GENERATIONS);
-    assert_eq!(progress["history"], curve);
+    // The history is the fitness log's, one line per generation, as fitness.json has it.
+    assert!(progress["history"].is_null(), "a state-only checkpoint");
+    assert_eq!(fitness_log(&run), curve);
     assert_eq!(progress["best"]["fitness"], best_ever);
     assert_eq!(progress["champion"]["genome"], champion["genome"]);
     if champion["selection_fitness"].is_null() {
@@ -998,7 +1012,7 @@ fn evolve_resume_refuses_corrupt_checkpoints() {
     }
     // A missing checkpoint is refused too, naming the file.
     std::fs::remove_file(&checkpoint).unwrap();
-    assert_bad_resume(&run, &["--generations", "4"], &[&named, "cannot read"]);
+    assert_bad_resume(&run, &["--generations", "4"], &[&named, "missing"]);
     assert!(!checkpoint.exists());
 }
 

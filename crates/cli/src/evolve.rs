@@ -3,12 +3,13 @@
 use crate::clock::now_utc;
 use crate::output::write_stdout;
 use crate::progress_bar::ProgressBar;
+use crate::run_lock::{RunLock, is_housekeeping, sweep_temp_files};
 use crate::{Cluster, Engine, Failure};
 use anyhow::Context;
 use ares_evo::Optimizer;
 use ares_evo::{
-    AnyOptimizer, AnyState, Checkpoint, Executor, FitnessCurveWriter, GenerationReport, Observer,
-    Progress, RunState,
+    AnyOptimizer, AnyState, Executor, FitnessCurveWriter, GenerationReport, Observer, Progress,
+    RunState,
 };
 use ares_experiment::{ChampionWriter, Experiment, ExperimentConfig};
 use ares_sim::export::write_atomic;
@@ -20,8 +21,10 @@ use std::time::Instant;
 
 /// The files of a run folder.
 pub const RUN_FILE: &str = "run.json";
-/// The fitness curve.
+/// The fitness curve (written when a session ends).
 pub const FITNESS_FILE: &str = "fitness.json";
+/// The fitness log: one JSON line per generation, appended as the run goes.
+pub const FITNESS_LOG_FILE: &str = "fitness.jsonl";
 /// The champion.
 pub const CHAMPION_FILE: &str = "champion.json";
 /// The latest checkpoint.
@@ -252,26 +255,25 @@ fn start_replicates(n: u64, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Fa
                 u64::MAX
             ))
         })?;
-    let dir = if node.writes() {
-        let dir = run_folder(args.out.as_deref(), &config)?;
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+    let (dir, _lock) = if node.writes() {
+        let (dir, lock) = claim_run_folder(args.out.as_deref(), &config)?;
         write_replicates(&dir, &config.name, &seeds)?;
-        dir
+        (dir, Some(lock))
     } else {
-        PathBuf::new()
+        (PathBuf::new(), None)
     };
     for &seed in &seeds {
         let mut one = config.clone();
         one.seed = seed;
         let experiment = Experiment::from_config(one)
             .map_err(|p| Failure::bad_input(locate_problem(&src, &file, p)))?;
-        run_new(
-            &experiment,
-            &dir.join(replicate_folder(seed)),
-            node,
-            args.quiet,
-        )?;
+        let one = dir.join(replicate_folder(seed));
+        let _lock = if node.writes() {
+            Some(claim(&one)?)
+        } else {
+            None
+        };
+        run_new(&experiment, &one, node, args.quiet)?;
         if node.writes() {
             write_replicates(&dir, &config.name, &seeds)?;
         }
@@ -290,6 +292,11 @@ fn start_replicates(n: u64, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Fa
 
 fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
     let path = dir.join(REPLICATES_FILE);
+    let _lock = if node.writes() {
+        Some(RunLock::acquire(dir)?)
+    } else {
+        None
+    };
     let summary: Replicates = std::fs::read_to_string(&path)
         .map_err(|e| e.to_string())
         .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
@@ -301,7 +308,7 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
         })?;
     for &seed in &summary.seeds {
         let one = dir.join(replicate_folder(seed));
-        if one.join(CHECKPOINT_FILE).exists() {
+        if one.join(RUN_FILE).exists() {
             resume(&one, args, node)?;
         } else {
             // Killed before this replicate began: start it afresh from the first one's record.
@@ -328,9 +335,12 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
                     p.message
                 ))
             })?;
-            if node.writes() {
+            let _lock = if node.writes() {
                 let _ = std::fs::remove_dir_all(&one);
-            }
+                Some(claim(&one)?)
+            } else {
+                None
+            };
             run_new(&experiment, &one, node, args.quiet)?;
         }
         if node.writes() {
@@ -361,15 +371,16 @@ fn start(args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
     let (src, file, config) = read_experiment(args)?;
     let experiment = Experiment::from_config(config)
         .map_err(|p| Failure::bad_input(locate_problem(&src, &file, p)))?;
-    let dir = if node.writes() {
-        run_folder(args.out.as_deref(), experiment.config())?
+    let (dir, _lock) = if node.writes() {
+        let (dir, lock) = claim_run_folder(args.out.as_deref(), experiment.config())?;
+        (dir, Some(lock))
     } else {
-        PathBuf::new()
+        (PathBuf::new(), None)
     };
     run_new(&experiment, &dir, node, args.quiet)
 }
 
-/// A new run of `experiment` in the folder `dir` (made here).
+/// A new run of `experiment` in the folder `dir` (claimed by the caller: made, locked, empty).
 fn run_new(
     experiment: &Experiment,
     dir: &Path,
@@ -377,10 +388,6 @@ fn run_new(
     quiet: bool,
 ) -> Result<(), Failure> {
     let threads = node.threads;
-    if node.writes() {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
-    }
     let started = now_utc();
     let mut record = RunRecord {
         ares_version: env!("CARGO_PKG_VERSION").into(),
@@ -422,6 +429,21 @@ fn run_new(
 fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
     let threads = node.threads;
     let run_path = dir.join(RUN_FILE);
+    if !run_path.is_file() {
+        return Err(Failure::bad_input(format!(
+            "{}: cannot read the run record: no such file; --resume takes a run folder written \
+             by ares evolve",
+            run_path.display()
+        )));
+    }
+    // Locked before anything is read: what is read is not being written.
+    let _lock = if node.writes() {
+        let lock = RunLock::acquire(dir)?;
+        sweep_temp_files(dir)?;
+        Some(lock)
+    } else {
+        None
+    };
     let text = std::fs::read_to_string(&run_path).map_err(|e| {
         Failure::bad_input(format!(
             "{}: cannot read the run record: {e}",
@@ -453,15 +475,8 @@ fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure>
         )));
     }
     let optimizer = optimizer(&experiment)?;
-    let checkpoint_path = dir.join(CHECKPOINT_FILE);
-    let checkpoint: Checkpoint<AnyState> = Checkpoint::load(
-        &checkpoint_path,
-        &record.fingerprint,
-        &optimizer,
-        experiment.config().seed,
-    )
-    .map_err(Failure::bad_input)?;
-    let done = checkpoint.state.progress.generation;
+    let state = crate::resume_state::resume_state(dir, &record, &experiment, &optimizer)?;
+    let done = state.progress.generation;
     let total = experiment.config().optimizer.budget().generations;
     if total < done {
         return Err(Failure::bad_input(format!(
@@ -473,7 +488,7 @@ fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure>
     evolve(
         &experiment,
         &optimizer,
-        checkpoint.state,
+        state,
         dir,
         &mut record,
         now_utc(),
@@ -583,7 +598,7 @@ fn evolve(
     }
     write_json(&dir.join(RUN_FILE), record)?;
     let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
-    let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE));
+    let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE), dir.join(FITNESS_LOG_FILE));
     let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment, evaluator);
     let clock = Instant::now();
     let mut run_record = RunRecordWriter {
@@ -637,32 +652,70 @@ fn evolve(
     ))
 }
 
-/// The run folder: `--out` if given (refused if it holds anything), else the first free one of
-/// `<output>/<name>`, `<output>/<name>-2`, ...
-fn run_folder(out: Option<&Path>, config: &ExperimentConfig) -> Result<PathBuf, Failure> {
-    let taken =
-        |p: &Path| p.exists() && std::fs::read_dir(p).map_or(true, |mut d| d.next().is_some());
+/// Whether `dir` holds a run, or anything else that is not ares's housekeeping (the lock, the
+/// temporary files of a killed writer).
+fn holds_files(dir: &Path) -> bool {
+    dir.exists()
+        && std::fs::read_dir(dir).map_or(true, |entries| {
+            entries
+                .flatten()
+                .any(|e| !is_housekeeping(&e.file_name().to_string_lossy()))
+        })
+}
+
+fn not_empty(dir: &Path) -> Failure {
+    Failure::bad_input(format!(
+        "{}: the folder exists and is not empty; a run never overwrites another: choose another --out, or continue it with --resume {}",
+        dir.display(),
+        dir.display()
+    ))
+}
+
+/// Makes the new run folder `dir`, locks it and checks, under the lock, that it holds no
+/// files, then sweeps a killed writer's temporary files. Refused (exit code 2) if another
+/// command holds the folder or it holds files.
+fn claim(dir: &Path) -> Result<RunLock, Failure> {
+    if holds_files(dir) {
+        return Err(not_empty(dir));
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+    let lock = RunLock::acquire(dir)?;
+    if holds_files(dir) {
+        return Err(not_empty(dir));
+    }
+    sweep_temp_files(dir)?;
+    Ok(lock)
+}
+
+/// The run folder, claimed ([`claim`]): `--out` if given (refused if it holds anything), else
+/// the first free one of `<output>/<name>`, `<output>/<name>-2`, ...
+fn claim_run_folder(
+    out: Option<&Path>,
+    config: &ExperimentConfig,
+) -> Result<(PathBuf, RunLock), Failure> {
     if let Some(dir) = out {
-        if taken(dir) {
-            return Err(Failure::bad_input(format!(
-                "{}: the folder exists and is not empty; a run never overwrites another: choose another --out, or continue it with --resume {}",
-                dir.display(),
-                dir.display()
-            )));
-        }
-        return Ok(dir.to_path_buf());
+        return Ok((dir.to_path_buf(), claim(dir)?));
     }
     let base = Path::new(&config.output);
-    (1..10_000)
-        .map(|i| {
-            if i == 1 {
-                base.join(&config.name)
-            } else {
-                base.join(format!("{}-{i}", config.name))
-            }
-        })
-        .find(|p| !taken(p))
-        .ok_or_else(|| {
-            Failure::bad_input(format!("{}: no free run folder name left", base.display()))
-        })
+    for i in 1..10_000 {
+        let dir = if i == 1 {
+            base.join(&config.name)
+        } else {
+            base.join(format!("{}-{i}", config.name))
+        };
+        if holds_files(&dir) {
+            continue;
+        }
+        // Taken by a command that started at the same moment: try the next name.
+        match claim(&dir) {
+            Ok(lock) => return Ok((dir, lock)),
+            Err(Failure::BadInput(_)) => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Err(Failure::bad_input(format!(
+        "{}: no free run folder name left",
+        base.display()
+    )))
 }

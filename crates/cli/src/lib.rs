@@ -24,6 +24,8 @@ mod output;
 mod plot;
 mod progress_bar;
 mod replay;
+mod resume_state;
+mod run_lock;
 mod simulate;
 mod trace;
 mod validate;

@@ -49,17 +49,26 @@ pub(crate) fn plot_error<E: std::fmt::Display>(e: E) -> Failure {
     Failure::Other(anyhow!("drawing: {e}"))
 }
 
-/// A run's fitness curve, refused with a clear message if missing or empty.
+/// A run's fitness curve, refused with a clear message if missing or empty: the fitness log
+/// when there is one (current while the run goes, and after a kill), else `fitness.json`.
 pub fn read_curve(run: &Path) -> Result<Vec<GenerationStats>, Failure> {
+    let log = run.join(crate::evolve::FITNESS_LOG_FILE);
     let path = run.join(crate::evolve::FITNESS_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        Failure::bad_input(format!(
-            "{}: no fitness curve ({e}); plot a run folder written by ares evolve",
-            path.display()
-        ))
-    })?;
-    let curve: Vec<GenerationStats> = serde_json::from_str(&text)
-        .map_err(|e| Failure::bad_input(format!("{}: not a fitness curve: {e}", path.display())))?;
+    let (path, curve) = if log.exists() {
+        let curve = ares_evo::read_fitness_log(&log).map_err(Failure::bad_input)?;
+        (log, curve)
+    } else {
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Failure::bad_input(format!(
+                "{}: no fitness curve ({e}); plot a run folder written by ares evolve",
+                path.display()
+            ))
+        })?;
+        let curve: Vec<GenerationStats> = serde_json::from_str(&text).map_err(|e| {
+            Failure::bad_input(format!("{}: not a fitness curve: {e}", path.display()))
+        })?;
+        (path, curve)
+    };
     if curve.is_empty() {
         return Err(Failure::bad_input(format!(
             "{}: the fitness curve is empty: the run has no evaluated generation yet",

@@ -1,4 +1,8 @@
 //! [`Checkpoint`]: a run's state on disk, to resume it exactly, for any optimiser.
+//!
+//! State only: the fitness history, which grows with the run, is kept in an append-only log
+//! (see [`FitnessCurveWriter`](crate::FitnessCurveWriter)), so that a checkpoint costs the
+//! same to write in generation 10 000 as in generation 1.
 
 use std::path::Path;
 
@@ -9,7 +13,8 @@ use crate::atomic::write_json_atomic;
 use crate::{EvoError, Optimizer, Progress, RunState};
 
 /// The `format` string of the checkpoints this version writes and reads.
-pub const CHECKPOINT_FORMAT: &str = "ares-checkpoint-2";
+/// (`ares-checkpoint-2` held the fitness history too; it is refused with a message saying so.)
+pub const CHECKPOINT_FORMAT: &str = "ares-checkpoint-3";
 
 /// A run's state on disk: enough, together with the experiment it belongs to, to resume the
 /// run bit for bit with the [`Executor`](crate::Executor).
@@ -29,6 +34,17 @@ pub struct Checkpoint<S> {
     pub seed: u64,
     /// The state.
     pub state: RunState<S>,
+}
+
+/// A checkpoint borrowing its state, to write one without copying the state.
+#[derive(Serialize)]
+struct CheckpointRef<'a, S> {
+    format: &'a str,
+    ares_version: &'a str,
+    fingerprint: &'a str,
+    kind: &'a str,
+    seed: u64,
+    state: &'a RunState<S>,
 }
 
 /// Just enough of a checkpoint to tell what it is before reading all of it.
@@ -64,11 +80,34 @@ impl<S: Serialize + DeserializeOwned> Checkpoint<S> {
     /// checkpoint that would not load back (holding a non-finite number) is refused rather
     /// than written.
     pub fn save(&self, path: &Path) -> Result<(), EvoError> {
-        check_progress(&self.state.progress).map_err(|reason| EvoError::Serialise {
+        check_progress(&self.state.progress, None).map_err(|reason| EvoError::Serialise {
             path: path.to_path_buf(),
             reason,
         })?;
         write_json_atomic(path, self, false)
+    }
+
+    /// [`Checkpoint::new`] then [`Checkpoint::save`], without copying `state`.
+    pub fn save_state<O: Optimizer<State = S>>(
+        path: &Path,
+        fingerprint: &str,
+        optimizer: &O,
+        seed: u64,
+        state: &RunState<S>,
+    ) -> Result<(), EvoError> {
+        check_progress(&state.progress, None).map_err(|reason| EvoError::Serialise {
+            path: path.to_path_buf(),
+            reason,
+        })?;
+        let checkpoint = CheckpointRef {
+            format: CHECKPOINT_FORMAT,
+            ares_version: env!("CARGO_PKG_VERSION"),
+            fingerprint,
+            kind: optimizer.kind(),
+            seed,
+            state,
+        };
+        write_json_atomic(path, &checkpoint, false)
     }
 
     /// Reads the checkpoint at `path` for a run of `optimizer` with seed `seed`, refusing one
@@ -93,6 +132,13 @@ impl<S: Serialize + DeserializeOwned> Checkpoint<S> {
         })?;
         let header: Header = serde_json::from_str(&text)
             .map_err(|e| corrupt(format!("not an ares checkpoint ({e})")))?;
+        if header.format == "ares-checkpoint-2" {
+            return Err(corrupt(format!(
+                "format \"ares-checkpoint-2\" (the fitness history inside), this version of ares \
+                 reads {CHECKPOINT_FORMAT:?} (the history in a log beside it): resume it with \
+                 the ares that wrote it"
+            )));
+        }
         if header.format != CHECKPOINT_FORMAT {
             return Err(corrupt(format!(
                 "format {:?}, this version of ares reads {CHECKPOINT_FORMAT:?}",
@@ -122,7 +168,8 @@ impl<S: Serialize + DeserializeOwned> Checkpoint<S> {
             )));
         }
         let checkpoint: Self = serde_json::from_str(&text).map_err(|e| corrupt(e.to_string()))?;
-        check_progress(&checkpoint.state.progress).map_err(corrupt)?;
+        check_progress(&checkpoint.state.progress, Some(optimizer.bounds().len()))
+            .map_err(corrupt)?;
         optimizer
             .check_state(&checkpoint.state.optimizer)
             .map_err(corrupt)?;
@@ -130,31 +177,21 @@ impl<S: Serialize + DeserializeOwned> Checkpoint<S> {
     }
 }
 
-/// Why the executor's progress is inconsistent, if it is.
-fn check_progress(p: &Progress) -> Result<(), String> {
-    if p.history.len() as u64 != p.generation {
+/// Why the executor's progress is inconsistent, if it is (`genes`: the genome length the
+/// champions must have, when known). The history is the fitness log's to check.
+fn check_progress(p: &Progress, genes: Option<usize>) -> Result<(), String> {
+    if (p.generation == 0) != (p.evaluations == 0) || p.evaluations < p.generation {
         return Err(format!(
-            "{} generations completed but {} in the history",
-            p.generation,
-            p.history.len()
+            "{} generations completed with {} evaluations: every generation evaluates at least \
+             one genome",
+            p.generation, p.evaluations
         ));
     }
-    for s in &p.history {
-        if ![s.best, s.mean, s.median, s.min, s.std, s.seconds]
-            .iter()
-            .all(|v| v.is_finite())
-        {
-            return Err(format!(
-                "the statistics of generation {} hold a non-finite number",
-                s.generation
-            ));
-        }
-    }
-    if p.history
-        .last()
-        .is_some_and(|s| s.evaluations != p.evaluations)
-    {
-        return Err("the evaluation count disagrees with the history".into());
+    if p.non_finite > p.evaluations {
+        return Err(format!(
+            "{} non-finite fitnesses among {} evaluations",
+            p.non_finite, p.evaluations
+        ));
     }
     for (name, c) in [("best", &p.best), ("champion", &p.champion)] {
         if let Some(c) = c {
@@ -168,6 +205,14 @@ fn check_progress(p: &Progress) -> Result<(), String> {
                 return Err(format!(
                     "the {name} comes from generation {}, but only {} were completed",
                     c.generation, p.generation
+                ));
+            }
+            if let Some(n) = genes
+                && c.genome.len() != n
+            {
+                return Err(format!(
+                    "the {name}'s genome has {} genes, the optimiser's {n}",
+                    c.genome.len()
                 ));
             }
         }

@@ -22,7 +22,13 @@ pub struct Progress {
     /// Re-tests of champion candidates on the selection trials so far.
     #[serde(default)]
     pub retests: u64,
-    /// Statistics of every completed generation, in order.
+    /// Statistics of every completed generation, in order. Not part of a [`Checkpoint`]: it
+    /// grows with the run, so it lives in the fitness log (see [`FitnessCurveWriter`]), which
+    /// [`restore_history`] reads back on a resume.
+    ///
+    /// [`FitnessCurveWriter`]: crate::FitnessCurveWriter
+    /// [`restore_history`]: crate::restore_history
+    #[serde(skip)]
     pub history: Vec<GenerationStats>,
     /// The best single evaluation so far (often a lucky one).
     pub best: Option<Champion>,
@@ -302,8 +308,13 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
         let Some(plan) = &self.checkpoint else {
             return Ok(());
         };
-        Checkpoint::new(&plan.fingerprint, self.optimizer, self.seed, state.clone())
-            .save(&plan.path)
+        Checkpoint::save_state(
+            &plan.path,
+            &plan.fingerprint,
+            self.optimizer,
+            self.seed,
+            state,
+        )
     }
 }
 

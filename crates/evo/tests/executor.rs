@@ -9,7 +9,7 @@ use std::path::Path;
 use ares_evo::{
     AnyOptimizer, Budget, ChampionPolicy, Checkpoint, EvalContext, EvalPurpose, EvoError, Executor,
     FitnessCurveWriter, GaParams, GenerationReport, Observer, OptimizerConfig, ParallelEvaluator,
-    Progress, RunState, Selection, SerialEvaluator,
+    Progress, RunState, Selection, SerialEvaluator, read_fitness_log, restore_history,
 };
 use common::{every_optimizer, noisy, sphere, temp_dir, timeless_progress};
 
@@ -92,24 +92,51 @@ fn every_optimizer_resumes_from_its_checkpoint_to_the_same_bits() {
         let run = Executor::new(&o, &noisy, &evaluator, 8)
             .champion_policy(policy)
             .checkpoint_to(&path, "fp", 4);
+        let log = dir.join("fitness.jsonl");
+        let mut curve = FitnessCurveWriter::new(dir.join("fitness.json"), &log);
         let e = run
-            .run(run.initial_state(), budget(12), &mut [&mut Crash(6)])
+            .run(
+                run.initial_state(),
+                budget(12),
+                &mut [&mut curve, &mut Crash(6)],
+            )
             .unwrap_err();
         assert_eq!(e.to_string(), "observer: interrupted");
         // Checkpoints: before generation 0, then after generations 4, 8, ...: the last is 4.
-        let loaded = Checkpoint::load(&path, "fp", &o, 8).unwrap();
+        let mut loaded = Checkpoint::load(&path, "fp", &o, 8).unwrap();
         assert_eq!(loaded.state.progress.generation, 4);
         assert_eq!(loaded.kind, config.kind());
-        let resumed = run.run(loaded.state, budget(12), &mut []).unwrap();
+        // The checkpoint holds the state only; the history comes back from the log, which
+        // ran two generations ahead of the checkpoint (every 4th only): refused.
+        assert!(loaded.state.progress.history.is_empty());
+        let e = restore_history(&log, &mut loaded.state.progress).unwrap_err();
+        assert!(e.to_string().contains("6 generations"), "{e}");
+        let lines: Vec<String> = std::fs::read_to_string(&log)
+            .unwrap()
+            .lines()
+            .take(5)
+            .map(|l| format!("{l}\n"))
+            .collect();
+        std::fs::write(&log, lines.concat()).unwrap();
+        restore_history(&log, &mut loaded.state.progress).unwrap();
+        assert_eq!(loaded.state.progress.history.len(), 4);
+        let mut curve = FitnessCurveWriter::new(dir.join("fitness.json"), &log);
+        let resumed = run
+            .run(loaded.state, budget(12), &mut [&mut curve])
+            .unwrap();
         assert_eq!(resumed.optimizer, whole.optimizer, "{}", config.kind());
         assert_eq!(
             timeless_progress(&resumed.progress),
             timeless_progress(&whole.progress)
         );
         // The final checkpoint is the final state, exactly.
-        let last = Checkpoint::load(&path, "fp", &o, 8).unwrap();
+        let mut last = Checkpoint::load(&path, "fp", &o, 8).unwrap();
+        restore_history(&log, &mut last.state.progress).unwrap();
         assert_eq!(last.state, resumed);
-        assert_eq!(entries(&dir), vec!["checkpoint.json"]);
+        assert_eq!(
+            entries(&dir),
+            vec!["checkpoint.json", "fitness.json", "fitness.jsonl"]
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
 }
@@ -136,13 +163,12 @@ fn a_checkpoint_of_another_experiment_seed_version_or_kind_is_refused() {
     };
     let e = edit(env!("CARGO_PKG_VERSION"), "9.9.9");
     assert!(e.contains("written by ares 9.9.9"), "{e}");
-    let e = edit("ares-checkpoint-2", "ares-checkpoint-1");
+    let e = edit("ares-checkpoint-3", "ares-checkpoint-1");
     assert!(e.contains("format"), "{e}");
-    let e = edit("\"generation\":2", "\"generation\":3");
-    assert!(
-        e.contains("3 generations completed but 2 in the history"),
-        "{e}"
-    );
+    let e = edit("ares-checkpoint-3", "ares-checkpoint-2");
+    assert!(e.contains("the history in a log"), "{e}");
+    let e = edit("\"generation\":2", "\"generation\":0");
+    assert!(e.contains("0 generations completed with"), "{e}");
     let e = Checkpoint::load(&dir.join("missing.json"), "fp", &o, 3).unwrap_err();
     assert!(matches!(e, EvoError::Io(_)) && e.to_string().contains("missing.json"));
     std::fs::write(dir.join("junk.json"), "{ not json").unwrap();
@@ -152,10 +178,10 @@ fn a_checkpoint_of_another_experiment_seed_version_or_kind_is_refused() {
 }
 
 #[test]
-fn the_curve_writer_writes_the_history_atomically() {
+fn the_curve_writer_appends_a_log_and_writes_the_history_atomically() {
     let o = optimizer(&every_optimizer()[0], 4);
     let dir = temp_dir("curve");
-    let mut curve = FitnessCurveWriter::new(dir.join("curve.json"));
+    let mut curve = FitnessCurveWriter::new(dir.join("curve.json"), dir.join("curve.jsonl"));
     let run = Executor::new(&o, &noisy, &SerialEvaluator, 4);
     let done = run
         .run(run.initial_state(), budget(5), &mut [&mut curve])
@@ -163,8 +189,17 @@ fn the_curve_writer_writes_the_history_atomically() {
     let written: Vec<ares_evo::GenerationStats> =
         serde_json::from_str(&std::fs::read_to_string(dir.join("curve.json")).unwrap()).unwrap();
     assert_eq!(written, done.progress.history);
-    assert_eq!(entries(&dir), vec!["curve.json"]);
-    let mut failing = FitnessCurveWriter::new(dir.join("no/such/folder/curve.json"));
+    assert_eq!(read_fitness_log(&dir.join("curve.jsonl")).unwrap(), written);
+    assert_eq!(entries(&dir), vec!["curve.json", "curve.jsonl"]);
+    // A partial last line (a kill in the middle of an append) is left out.
+    let mut text = std::fs::read_to_string(dir.join("curve.jsonl")).unwrap();
+    text.push_str("{\"generation\":5,\"be");
+    std::fs::write(dir.join("curve.jsonl"), &text).unwrap();
+    assert_eq!(read_fitness_log(&dir.join("curve.jsonl")).unwrap().len(), 5);
+    let mut failing = FitnessCurveWriter::new(
+        dir.join("no/such/folder/curve.json"),
+        dir.join("no/such/folder/curve.jsonl"),
+    );
     let e = run
         .run(run.initial_state(), budget(5), &mut [&mut failing])
         .unwrap_err();
@@ -222,7 +257,11 @@ fn non_finite_fitness_is_scored_worst_and_counted() {
         }
         let best = p.best.as_ref().unwrap();
         assert!(!best.individual.is_multiple_of(5) && !best.individual.is_multiple_of(7));
-        assert_eq!(Checkpoint::load(&path, "x", &o, 3).unwrap().state, done);
+        // The checkpoint is the state, the history aside (the fitness log's).
+        let loaded = Checkpoint::load(&path, "x", &o, 3).unwrap().state;
+        let mut state_only = done.clone();
+        state_only.progress.history.clear();
+        assert_eq!(loaded, state_only);
         std::fs::remove_dir_all(dir).unwrap();
     }
     let o = optimizer(&every_optimizer()[0], 1);
