@@ -16,6 +16,8 @@ mod compare;
 mod evolve;
 #[path = "cli/plot.rs"]
 mod plot;
+#[path = "cli/run_folder.rs"]
+mod run_folder;
 #[path = "cli/validate.rs"]
 mod validate;
 

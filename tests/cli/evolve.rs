@@ -16,15 +16,15 @@ use std::path::Path;
 // ---------------------------------------------------------------------------------------------
 
 /// Steps per trial, trials per evaluation, population and generations of the tiny experiment.
-const STEPS: u64 = 100;
-const TRIALS: u64 = 2;
-const POPULATION: u64 = 8;
-const GENERATIONS: u64 = 4;
+pub(super) const STEPS: u64 = 100;
+pub(super) const TRIALS: u64 = 2;
+pub(super) const POPULATION: u64 = 8;
+pub(super) const GENERATIONS: u64 = 4;
 
 /// A tiny experiment file (default arena and robot: two IR sensors, so two inputs) whose
 /// default run folders go under `output`. Each edit `(section, key, value)` replaces that key
 /// of the section, or adds it (and the section) if absent; the section `""` is the top level.
-fn experiment(output: &Path, edits: &[(&str, &str, &str)]) -> String {
+pub(super) fn experiment(output: &Path, edits: &[(&str, &str, &str)]) -> String {
     let mut sections: Vec<(String, Vec<(String, String)>)> = vec![
         (
             String::new(),
@@ -76,7 +76,7 @@ fn experiment(output: &Path, edits: &[(&str, &str, &str)]) -> String {
 }
 
 /// The 1-based number of the first line of `text` that is exactly `line`.
-fn line_of(text: &str, line: &str) -> usize {
+pub(super) fn line_of(text: &str, line: &str) -> usize {
     text.lines()
         .position(|l| l == line)
         .unwrap_or_else(|| panic!("no line {line:?} in:\n{text}"))
@@ -84,7 +84,7 @@ fn line_of(text: &str, line: &str) -> usize {
 }
 
 /// Runs `ares evolve ARGS` and asserts it succeeded without a word on stderr; returns stdout.
-fn evolve_ok(args: &[&OsStr]) -> String {
+pub(super) fn evolve_ok(args: &[&OsStr]) -> String {
     let mut all: Vec<&OsStr> = vec!["evolve".as_ref()];
     all.extend_from_slice(args);
     let out = ares(&all);
@@ -99,7 +99,7 @@ fn evolve_ok(args: &[&OsStr]) -> String {
 }
 
 /// Evolves `file` into the new run folder `out` with `--quiet` and `extra` arguments.
-fn evolve_new(file: &Path, out: &Path, extra: &[&str]) -> String {
+pub(super) fn evolve_new(file: &Path, out: &Path, extra: &[&str]) -> String {
     let mut args: Vec<&OsStr> = vec![
         file.as_os_str(),
         "--out".as_ref(),
@@ -116,19 +116,19 @@ fn evolve_new(file: &Path, out: &Path, extra: &[&str]) -> String {
 }
 
 /// Resumes the run in `dir` with `--quiet` and `extra` arguments.
-fn evolve_resume(dir: &Path, extra: &[&str]) -> String {
+pub(super) fn evolve_resume(dir: &Path, extra: &[&str]) -> String {
     let mut args: Vec<&OsStr> = vec!["--resume".as_ref(), dir.as_os_str(), "--quiet".as_ref()];
     args.extend(extra.iter().map(OsStr::new));
     evolve_ok(&args)
 }
 
-fn json(path: &Path) -> Value {
+pub(super) fn json(path: &Path) -> Value {
     serde_json::from_str(&read(path)).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// A list of generation statistics with the `seconds` of every entry removed (each entry must
 /// have one).
-fn without_seconds(curve: &Value) -> Value {
+pub(super) fn without_seconds(curve: &Value) -> Value {
     let entries = curve.as_array().expect("a JSON array of generations");
     Value::Array(
         entries
@@ -150,12 +150,12 @@ fn without_seconds(curve: &Value) -> Value {
 }
 
 /// The fitness curve of a run folder, without timings.
-fn curve(dir: &Path) -> Value {
+pub(super) fn curve(dir: &Path) -> Value {
     without_seconds(&json(&dir.join("fitness.json")))
 }
 
 /// The fitness log of a run folder (one JSON line per generation), as an array.
-fn fitness_log(dir: &Path) -> Value {
+pub(super) fn fitness_log(dir: &Path) -> Value {
     let text = read(&dir.join("fitness.jsonl"));
     Value::Array(
         text.lines()
@@ -166,7 +166,7 @@ fn fitness_log(dir: &Path) -> Value {
 
 /// The state of a run folder's checkpoint (the optimiser's and the executor's), with the
 /// history of its fitness log, timings aside.
-fn checkpoint_population(dir: &Path) -> Value {
+pub(super) fn checkpoint_population(dir: &Path) -> Value {
     let mut state = json(&dir.join("checkpoint.json"))["state"].clone();
     assert!(
         state["progress"]["history"].is_null(),
@@ -176,7 +176,7 @@ fn checkpoint_population(dir: &Path) -> Value {
     state
 }
 
-fn champion_bytes(dir: &Path) -> Vec<u8> {
+pub(super) fn champion_bytes(dir: &Path) -> Vec<u8> {
     std::fs::read(dir.join("champion.json")).expect("read champion.json")
 }
 
@@ -970,7 +970,7 @@ fn evolve_bad_thread_and_generation_counts() {
 
 /// Resumes the run in `dir` with `extra` arguments, checks it is refused as bad input naming
 /// every string of `expected`, and that no file of the folder changed.
-fn assert_bad_resume(dir: &Path, extra: &[&str], expected: &[&str]) -> String {
+pub(super) fn assert_bad_resume(dir: &Path, extra: &[&str], expected: &[&str]) -> String {
     let before = snapshot(dir);
     let mut args: Vec<&OsStr> = vec![
         "evolve".as_ref(),

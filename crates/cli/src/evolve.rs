@@ -3,7 +3,7 @@
 use crate::clock::now_utc;
 use crate::output::write_stdout;
 use crate::progress_bar::ProgressBar;
-use crate::run_lock::{RunLock, is_housekeeping, sweep_temp_files};
+use crate::run_lock::{RunLock, in_use, is_housekeeping, sweep_temp_files};
 use crate::{Cluster, Engine, Failure};
 use anyhow::Context;
 use ares_evo::Optimizer;
@@ -676,7 +676,11 @@ fn not_empty(dir: &Path) -> Failure {
 /// command holds the folder or it holds files.
 fn claim(dir: &Path) -> Result<RunLock, Failure> {
     if holds_files(dir) {
-        return Err(not_empty(dir));
+        return Err(if RunLock::is_held(dir) {
+            in_use(dir)
+        } else {
+            not_empty(dir)
+        });
     }
     std::fs::create_dir_all(dir)
         .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;

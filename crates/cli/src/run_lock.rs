@@ -20,11 +20,23 @@ impl RunLock {
     /// Locks the folder `dir` (which must exist), or fails at once, with exit code 2, if another
     /// command holds it.
     pub fn acquire(dir: &Path) -> Result<Self, Failure> {
+        Self::try_acquire(dir, true)?.ok_or_else(|| in_use(dir))
+    }
+
+    /// Whether another command holds the lock of `dir` now (false if the folder has no lock
+    /// file: none of this version ever wrote it). Creates nothing.
+    pub fn is_held(dir: &Path) -> bool {
+        dir.join(LOCK_FILE).is_file() && matches!(Self::try_acquire(dir, false), Ok(None))
+    }
+
+    /// The lock of `dir`, or None if another command holds it; `create`: make the lock file
+    /// if it is missing.
+    fn try_acquire(dir: &Path, create: bool) -> Result<Option<Self>, Failure> {
         let path = dir.join(LOCK_FILE);
         let file = OpenOptions::new()
             .read(true)
             .write(true)
-            .create(true)
+            .create(create)
             .truncate(false)
             .open(&path)
             .map_err(|e| {
@@ -34,18 +46,23 @@ impl RunLock {
                 ))
             })?;
         match file.try_lock() {
-            Ok(()) => Ok(Self { _file: file }),
-            Err(TryLockError::WouldBlock) => Err(Failure::bad_input(format!(
-                "{}: the run folder is in use by another ares command (evolve or --resume); \
-                 wait for it to end, or choose another folder",
-                dir.display()
-            ))),
+            Ok(()) => Ok(Some(Self { _file: file })),
+            Err(TryLockError::WouldBlock) => Ok(None),
             Err(TryLockError::Error(e)) => Err(Failure::Other(anyhow::anyhow!(
                 "{}: cannot lock the run folder: {e}",
                 path.display()
             ))),
         }
     }
+}
+
+/// The error of a folder another command holds (exit code 2).
+pub fn in_use(dir: &Path) -> Failure {
+    Failure::bad_input(format!(
+        "{}: the run folder is in use by another ares command (evolve or --resume); wait for \
+         it to end, or choose another folder",
+        dir.display()
+    ))
 }
 
 /// Whether `name` is a file ares may leave in a run folder without it being a run's: the lock,
