@@ -225,7 +225,11 @@ fn a_run_killed_at_random_moments_from_the_first_millisecond_resumes_to_the_same
             }
             child.kill().expect("kill -9");
             let status = child.wait().expect("reap the run");
-            assert_eq!(status.signal(), Some(9), "killed by SIGKILL");
+            if status.signal() != Some(9) {
+                // It ended by itself between the poll and the kill.
+                assert!(status.success(), "{status} without a kill");
+                break;
+            }
             kills += 1;
             println!("killed-{k} at {at:?}: {}", state(&run));
         }
