@@ -86,17 +86,8 @@ impl ChampionFile {
                 ));
             }
         }
-        let selection = if self.selection_fitness.is_some() {
-            config.task.selection_trials
-        } else {
-            0
-        };
-        if self.selection_trials != selection {
-            return Err(format!(
-                "selection_trials = {} disagrees with the experiment's {selection}",
-                self.selection_trials
-            ));
-        }
+        // selection_trials is not checked against task.selection_trials: a champion chosen
+        // outside evolution (the tuned Braitenberg baseline) has a selection set of its own.
         Ok(())
     }
 }
