@@ -18,6 +18,8 @@ mod compare;
 mod evolve;
 #[path = "cli/plot.rs"]
 mod plot;
+#[path = "cli/run_folder.rs"]
+mod run_folder;
 #[path = "cli/streaming.rs"]
 mod streaming;
 #[path = "cli/validate.rs"]

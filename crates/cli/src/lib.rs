@@ -25,6 +25,8 @@ mod output;
 mod plot;
 mod progress_bar;
 mod replay;
+mod resume_state;
+mod run_lock;
 mod simulate;
 mod staging;
 mod trace;
