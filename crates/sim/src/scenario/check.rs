@@ -1,5 +1,7 @@
 //! Validation of a scenario: every number in range, every part consistent with the others.
 
+use super::polygon::{check_coordinate, check_polygons};
+use super::quote::number;
 use super::{MAX_STEPS, Scenario, ScenarioConfig};
 use crate::brains::BrainConfig;
 use crate::geometry::Vec2;
@@ -36,7 +38,7 @@ fn finite(key: &str, v: f64) -> Check {
     } else {
         Err(problem(
             key,
-            format!("{v} is not allowed: give a finite number"),
+            format!("{} is not allowed: give a finite number", number(v)),
         ))
     }
 }
@@ -47,7 +49,10 @@ fn positive(key: &str, v: f64) -> Check {
     } else {
         Err(problem(
             key,
-            format!("{v} is out of range: allowed are finite numbers > 0"),
+            format!(
+                "{} is out of range: allowed are finite numbers > 0",
+                number(v)
+            ),
         ))
     }
 }
@@ -58,7 +63,10 @@ fn non_negative(key: &str, v: f64) -> Check {
     } else {
         Err(problem(
             key,
-            format!("{v} is out of range: allowed are finite numbers >= 0"),
+            format!(
+                "{} is out of range: allowed are finite numbers >= 0",
+                number(v)
+            ),
         ))
     }
 }
@@ -69,7 +77,7 @@ fn within(key: &str, v: f64, lo: f64, hi: f64, allowed: &str) -> Check {
     } else {
         Err(problem(
             key,
-            format!("{v} is out of range: allowed are {allowed}"),
+            format!("{} is out of range: allowed are {allowed}", number(v)),
         ))
     }
 }
@@ -160,13 +168,15 @@ impl ScenarioConfig {
         self.check_arena()?;
         let events = self.check_robot()?;
         self.check_timing(events)?;
-        Ok(WorldConfig {
+        let world = WorldConfig {
             dt: self.dt,
             physics: self.physics,
             stop_on_collision: self.stop_on_collision,
             arena: self.arena.build(),
             robot: self.robot.clone(),
-        })
+        };
+        super::dynamics::check_dynamics(&world, self.steps)?;
+        Ok(world)
     }
 
     /// This configuration with every implicit default written out: the arena preset and each
@@ -194,25 +204,10 @@ impl ScenarioConfig {
     }
 
     fn check_arena(&self) -> Check {
-        for (i, poly) in self.arena.polygons.iter().enumerate() {
-            let key = format!("arena.polygons[{i}]");
-            if poly.len() < 3 {
-                return Err(problem(
-                    key,
-                    format!(
-                        "a polygon of {} point(s) is not allowed: give at least 3 [x, y] vertices",
-                        poly.len()
-                    ),
-                ));
-            }
-            for (j, p) in poly.iter().enumerate() {
-                finite(&format!("{key}[{j}]"), p[0])?;
-                finite(&format!("{key}[{j}]"), p[1])?;
-            }
-        }
+        check_polygons(&self.arena.polygons)?;
         for (i, l) in self.arena.lights.iter().enumerate() {
-            finite(&format!("arena.lights[{i}].x"), l.x)?;
-            finite(&format!("arena.lights[{i}].y"), l.y)?;
+            check_coordinate(&format!("arena.lights[{i}].x"), l.x)?;
+            check_coordinate(&format!("arena.lights[{i}].y"), l.y)?;
             non_negative(&format!("arena.lights[{i}].intensity"), l.intensity)?;
         }
         Ok(())
@@ -222,8 +217,8 @@ impl ScenarioConfig {
     fn check_robot(&self) -> Result<Vec<TimedEvent>, Problem> {
         let r = &self.robot;
         let dt = self.dt;
-        finite("robot.x", r.x)?;
-        finite("robot.y", r.y)?;
+        check_coordinate("robot.x", r.x)?;
+        check_coordinate("robot.y", r.y)?;
         finite("robot.heading", r.heading)?;
         let b = &r.body;
         positive("robot.body.mass", b.mass)?;

@@ -4,10 +4,17 @@
 //! raw file is read into [`ScenarioConfig`] (serde), then [`ScenarioConfig::check`] validates it
 //! into a [`Scenario`], so that every later stage works with valid values only.
 
+mod arity;
 mod check;
+mod dynamics;
 pub mod locate;
+pub mod polygon;
+pub mod quote;
+mod read;
 
+pub use arity::check_lengths;
 pub use check::Problem;
+pub use read::read_text;
 
 use crate::arena::{Arena, ArenaPreset, Light};
 use crate::brain::Brain;
@@ -72,7 +79,8 @@ pub struct ArenaConfig {
     /// given; with polygons, the preset's polygons come first.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub preset: Option<ArenaPreset>,
-    /// Closed polygons, each at least 3 [x, y] vertices (m); the last joins the first.
+    /// Closed simple polygons, each of 3 to 10 000 distinct [x, y] vertices (m, |x|, |y| <= 1e6)
+    /// enclosing an area; the last joins the first. See [`polygon`].
     pub polygons: Vec<Vec<[f64; 2]>>,
     /// Light sources, for light sensors.
     pub lights: Vec<Light>,
@@ -153,8 +161,8 @@ fn invalid(
         file: file.to_path_buf(),
         line,
         column,
-        key,
-        message,
+        key: quote::text(&key),
+        message: quote::message(&message),
     }
 }
 
@@ -198,17 +206,15 @@ pub struct Scenario {
 impl Scenario {
     /// Reads and checks a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let src = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml(&src, path)
+        Self::from_toml(&read_text(path)?, path)
     }
 
     /// Parses and checks scenario text; `file` names it in errors.
     pub fn from_toml(src: &str, file: &Path) -> Result<Self, ScenarioError> {
         let config: ScenarioConfig = parse_toml(src, file)?;
-        config.check().map_err(|p| locate_problem(src, file, p))
+        check_lengths(src, &config)
+            .and_then(|()| config.check())
+            .map_err(|p| locate_problem(src, file, p))
     }
 
     /// A new world at the start pose, with noise streams from the scenario's seed.
