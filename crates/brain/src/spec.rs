@@ -45,13 +45,13 @@ pub struct NetworkSpec {
     pub activation: Activation,
     /// The two output neurons' activation function. Default [`Activation::Tanh`].
     pub output_activation: Activation,
-    /// Every weight and bias lies in [-weight_bound, weight_bound]. Finite and > 0; default 5.
+    /// Every weight and bias lies in [-weight_bound, weight_bound]. Above 0, at most 1e6; default 5.
     pub weight_bound: f64,
-    /// CTRNN: the bounds [min, max] of the neurons' time constants τ, in seconds. Finite,
-    /// 0 < min <= max; default [0.02, 1.0]. See the crate documentation for Euler's stability
+    /// CTRNN: the bounds [min, max] of the neurons' time constants τ, in seconds,
+    /// 0 < min <= max <= 1e6; default [0.02, 1.0]. See the crate documentation for Euler's stability
     /// condition, dt < 2 τ.
     pub time_constant: [f64; 2],
-    /// CTRNN: the bounds [min, max] of the neurons' gains g. Finite, min <= max; default
+    /// CTRNN: the bounds [min, max] of the neurons' gains g, -1e6 <= min <= max <= 1e6; default
     /// [0.5, 5.0].
     pub gain: [f64; 2],
 }
@@ -68,6 +68,19 @@ impl Default for NetworkSpec {
             time_constant: [0.02, 1.0],
             gain: [0.5, 5.0],
         }
+    }
+}
+
+/// The largest |value| of a gene bound (`weight_bound`, `time_constant`, `gain`): beyond it
+/// the width of a gene's interval, which the optimisers scale their steps by, may overflow.
+pub const MAX_BOUND: f64 = 1e6;
+
+/// A number as an error shows it: scientific when huge or tiny, so 1e308 is not 309 digits.
+fn shown(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-4..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -109,26 +122,38 @@ impl NetworkSpec {
             _ => {}
         }
         let b = self.weight_bound;
-        if !(b.is_finite() && b > 0.0) {
+        if !(b.is_finite() && b > 0.0 && b <= MAX_BOUND) {
             return Err(BrainError::invalid(
                 "brain.weight_bound",
-                format!("must be a finite number > 0 (found {b})"),
+                format!(
+                    "must be a number > 0 and <= {} (found {})",
+                    shown(MAX_BOUND),
+                    shown(b)
+                ),
             ));
         }
         let [lo, hi] = self.time_constant;
-        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi && hi <= MAX_BOUND) {
             return Err(BrainError::invalid(
                 "brain.time_constant",
                 format!(
-                    "must be [min, max] in seconds, finite, with 0 < min <= max (found [{lo}, {hi}])"
+                    "must be [min, max] in seconds, with 0 < min <= max <= {} (found [{}, {}])",
+                    shown(MAX_BOUND),
+                    shown(lo),
+                    shown(hi)
                 ),
             ));
         }
         let [lo, hi] = self.gain;
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi && lo.abs().max(hi.abs()) <= MAX_BOUND) {
             return Err(BrainError::invalid(
                 "brain.gain",
-                format!("must be [min, max], finite, with min <= max (found [{lo}, {hi}])"),
+                format!(
+                    "must be [min, max], with -{m} <= min <= max <= {m} (found [{}, {}])",
+                    shown(lo),
+                    shown(hi),
+                    m = shown(MAX_BOUND)
+                ),
             ));
         }
         let len = self.genome_len();
@@ -302,16 +327,22 @@ mod tests {
     }
 
     #[test]
-    fn weight_bound_must_be_finite_and_positive() {
-        for b in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+    fn weight_bound_must_be_positive_and_at_most_a_million() {
+        for (b, shown) in [
+            (0.0, "0"),
+            (-1.0, "-1"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+            (1e308, "1e308"),
+        ] {
             let spec = NetworkSpec {
                 weight_bound: b,
                 ..NetworkSpec::default()
             };
             let (key, message) = refused(&spec);
             assert_eq!(key, "brain.weight_bound");
-            assert!(message.contains("finite number > 0"), "{message}");
-            assert!(message.contains(&format!("found {b}")), "{message}");
+            assert!(message.contains("number > 0 and <= 1000000"), "{message}");
+            assert!(message.contains(&format!("found {shown})")), "{message}");
         }
         let small = NetworkSpec {
             weight_bound: 1e-9,
