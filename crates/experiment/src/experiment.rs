@@ -3,11 +3,16 @@
 use crate::config::{ExperimentConfig, NoiseConfig};
 use crate::error::ExperimentError;
 use crate::task::{Combine, TaskKind};
+use crate::tasks::exploration_grid::{Grid, MAX_GRID_TESTS, exploration_grid};
 use crate::tasks::{Exploration, Homing, ObstacleAvoidance, Scorer, TrialOutcome, WallFollowing};
 use ares_brain::{Network, NetworkSpec};
 use ares_evo::{ChampionPolicy, EvalContext, EvalPurpose, Evaluator, FitnessFunction};
 use ares_rng::{Purpose, RngKey};
-use ares_sim::scenario::{Problem, ScenarioConfig, locate_problem, parse_toml};
+use ares_sim::scenario::polygon::check_coordinate;
+use ares_sim::scenario::quote::{number, text};
+use ares_sim::scenario::{
+    Problem, ScenarioConfig, check_lengths, locate_problem, parse_toml, read_text,
+};
 use ares_sim::{Arena, Brain, MotionRecord, Pose, Vec2, World, WorldConfig};
 use rand::RngExt;
 use std::path::Path;
@@ -24,8 +29,8 @@ pub struct Experiment {
     spec: NetworkSpec,
     /// Start region after defaults: x range, y range, heading range.
     region: [[f64; 2]; 3],
-    /// Exploration grid: origin, columns, rows, reachable cells.
-    grid: ((f64, f64), usize, usize, usize),
+    /// Exploration grid (a single cell for the other tasks).
+    grid: Grid,
     robot_steps: AtomicU64,
 }
 
@@ -40,9 +45,11 @@ fn problem(key: &str, message: String) -> Problem {
 impl Experiment {
     /// Reads and checks an experiment file.
     pub fn load(path: &Path) -> Result<Self, ExperimentError> {
-        let src = std::fs::read_to_string(path).map_err(|source| ExperimentError::Read {
-            file: path.to_path_buf(),
-            source,
+        let src = read_text(path).map_err(|e| match e {
+            ares_sim::ScenarioError::Read { file, source } => {
+                ExperimentError::Read { file, source }
+            }
+            other => other.into(),
         })?;
         Self::from_toml(&src, path)
     }
@@ -50,7 +57,10 @@ impl Experiment {
     /// Parses and checks experiment text; `file` names it in errors.
     pub fn from_toml(src: &str, file: &Path) -> Result<Self, ExperimentError> {
         let config: ExperimentConfig = parse_toml(src, file)?;
-        Self::from_config(config).map_err(|p| locate_problem(src, file, p).into())
+        check_lengths(src, &config)
+            .and_then(|()| crate::own_keys::check_own_keys(src, &config))
+            .and_then(|()| Self::from_config(config))
+            .map_err(|p| locate_problem(src, file, p).into())
     }
 
     /// Checks a configuration (e.g. one embedded in a champion file) and fills in every default.
@@ -69,7 +79,7 @@ impl Experiment {
                 "name",
                 format!(
                     "{:?} is not allowed: give a non-empty name of letters, digits, '-', '_' and '.', not only dots",
-                    c.name
+                    text(&c.name)
                 ),
             ));
         }
@@ -79,7 +89,10 @@ impl Experiment {
             {
                 return Err(problem(
                     &format!("noise.{name}"),
-                    format!("{v} is out of range: allowed are numbers from 0 to 10"),
+                    format!(
+                        "{} is out of range: allowed are numbers from 0 to 10",
+                        number(v)
+                    ),
                 ));
             }
         }
@@ -99,6 +112,9 @@ impl Experiment {
         let world = scenario.check_world().map_err(|mut p| {
             if p.key == "steps" || p.key == "dt" {
                 p.key = format!("simulation.{}", p.key);
+            }
+            if let Some(f) = p.fallback.as_mut().filter(|f| *f == "steps" || *f == "dt") {
+                *f = format!("simulation.{f}");
             }
             p
         })?;
@@ -128,7 +144,7 @@ impl Experiment {
                 key,
                 value,
                 allowed,
-            } => problem(key, format!("{value} is not allowed: {allowed}")),
+            } => problem(key, format!("{} is not allowed: {allowed}", text(&value))),
             other => problem("optimizer", other.to_string()),
         })?;
 
@@ -180,7 +196,19 @@ impl Experiment {
             if !(range[0].is_finite() && range[1].is_finite() && range[0] <= range[1]) {
                 return Err(problem(
                     key,
-                    format!("{range:?} is not allowed: give [low, high] with finite low <= high"),
+                    format!(
+                        "[{}, {}] is not allowed: give [low, high] with finite low <= high",
+                        number(range[0]),
+                        number(range[1])
+                    ),
+                ));
+            }
+            if key != "task.start.heading" {
+                range.iter().try_for_each(|&v| check_coordinate(key, v))?;
+            } else if range.iter().any(|v| v.abs() > 1e6) {
+                return Err(problem(
+                    key,
+                    "is out of range: allowed are headings from -1e6 to 1e6 (rad)".into(),
                 ));
             }
         }
@@ -264,7 +292,27 @@ impl Experiment {
             }
         }
 
-        let grid = exploration_grid(&world.arena, t.cell_size, world.robot.body.radius);
+        let grid = if t.kind == TaskKind::Exploration {
+            exploration_grid(&world.arena, t.cell_size, world.robot.body.radius).ok_or_else(|| {
+                problem(
+                    "task.cell_size",
+                    format!(
+                        "{} m is too fine for this arena: finding the reachable cells among its {} edges \
+                         would take more than {MAX_GRID_TESTS} cell-edge tests; give a larger cell_size \
+                         or an arena of fewer vertices",
+                        number(t.cell_size),
+                        world.arena.edges().len()
+                    ),
+                )
+            })?
+        } else {
+            Grid {
+                origin: (0.0, 0.0),
+                columns: 1,
+                rows: 1,
+                reachable: 1,
+            }
+        };
         let mut resolved = config.clone();
         resolved.robot = resolved_scenario.robot;
         resolved.arena = resolved_scenario.arena;
@@ -379,13 +427,13 @@ impl Experiment {
                 ))
             }
             TaskKind::Exploration => {
-                let (origin, columns, rows, reachable) = self.grid;
+                let g = self.grid;
                 Scorer::Exploration(Exploration::new(
-                    origin,
+                    g.origin,
                     t.cell_size,
-                    columns,
-                    rows,
-                    reachable,
+                    g.columns,
+                    g.rows,
+                    g.reachable,
                 ))
             }
             TaskKind::WallFollowing => {
@@ -634,30 +682,4 @@ fn top_speed(world: &WorldConfig) -> f64 {
     }
     let v = w.state().v;
     if v.is_finite() && v > 0.0 { v } else { 1.0 }
-}
-
-/// A grid of `cell` squares over the arena's bounding box: origin, columns, rows and how many
-/// cells have their centre in free space at least `radius` from every edge.
-fn exploration_grid(arena: &Arena, cell: f64, radius: f64) -> ((f64, f64), usize, usize, usize) {
-    let Some((lo, hi)) = arena.bounds() else {
-        return ((0.0, 0.0), 1, 1, 1);
-    };
-    if !(cell.is_finite() && cell > 0.0) {
-        return ((lo.x, lo.y), 1, 1, 1);
-    }
-    let columns = (((hi.x - lo.x) / cell).ceil() as usize).clamp(1, 10_000_000);
-    let rows = (((hi.y - lo.y) / cell).ceil() as usize).clamp(1, 10_000_000 / columns.max(1));
-    let mut reachable = 0;
-    for r in 0..rows {
-        for c in 0..columns {
-            let p = Vec2::new(
-                lo.x + (c as f64 + 0.5) * cell,
-                lo.y + (r as f64 + 0.5) * cell,
-            );
-            if arena.polygon_containing(p).is_none() && arena.clearance(p) >= radius {
-                reachable += 1;
-            }
-        }
-    }
-    ((lo.x, lo.y), columns, rows, reachable.max(1))
 }

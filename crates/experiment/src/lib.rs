@@ -30,6 +30,7 @@ pub mod champion_writer;
 pub mod config;
 pub mod error;
 pub mod experiment;
+pub mod own_keys;
 pub mod task;
 pub mod tasks;
 

@@ -81,7 +81,8 @@ impl Default for StartRegion {
     }
 }
 
-/// The `[task]` table. Keys that belong to another task are ignored.
+/// The `[task]` table. Keys that belong to another task are refused (see
+/// [`crate::own_keys`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TaskConfig {

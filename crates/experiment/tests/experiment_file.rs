@@ -128,9 +128,10 @@ fn wall_following_needs_an_existing_sensor_and_a_target_reading() {
     refused_at(src, "task.sensor", "sensor = 0");
     let src = "name = \"x\"\n[task]\nkind = \"wall-following\"\ntarget = 1.5\n";
     refused_at(src, "task.target", "target");
-    // Keys of another task are ignored.
+    // Keys of another task are refused: written there, they would do nothing.
     let src = "name = \"x\"\n[task]\nkind = \"obstacle-avoidance\"\nsensor = 9\ntarget = 7.0\n";
-    assert!(Experiment::from_toml(src, Path::new(FILE)).is_ok());
+    let text = refused_at(src, "task.sensor", "sensor = 9");
+    assert!(text.contains("wall-following"), "{text}");
 }
 
 #[test]

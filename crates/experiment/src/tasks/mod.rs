@@ -11,6 +11,7 @@
 //! collision cost ([`CollisionCost::ZeroTrial`]) a trial with a collision scores 0 in all.
 
 mod exploration;
+pub mod exploration_grid;
 mod homing;
 mod obstacle_avoidance;
 mod wall_following;
