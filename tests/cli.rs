@@ -14,6 +14,8 @@ mod browser;
 mod compare;
 #[path = "cli/evolve.rs"]
 mod evolve;
+#[path = "cli/inputs.rs"]
+mod inputs;
 #[path = "cli/plot.rs"]
 mod plot;
 #[path = "cli/validate.rs"]

@@ -3,6 +3,7 @@
 
 use crate::Failure;
 use crate::plot::{COLOURS, category_label, plot_error};
+use crate::plot_range::bounded;
 use ares_evo::GenerationStats;
 use ares_validate::Comparison;
 use ares_validate::quantiles::Spread;
@@ -62,7 +63,7 @@ pub fn curves_svg(groups: &[(String, Vec<Vec<GenerationStats>>)]) -> Result<Stri
             (lo.min(s.q1), hi.max(s.q3))
         });
     let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 1.0) };
-    let pad = ((hi - lo) * 0.05).max(1e-3);
+    let y_range = crate::plot_range::axis(lo, hi, 0.05, 1e-3);
     let end = grid.last().copied().unwrap_or(0.0).max(1.0);
     let mut svg = String::new();
     {
@@ -76,7 +77,7 @@ pub fn curves_svg(groups: &[(String, Vec<Vec<GenerationStats>>)]) -> Result<Stri
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(0f64..end, (lo - pad)..(hi + pad))
+            .build_cartesian_2d(0f64..crate::plot_range::bounded(end), y_range)
             .map_err(plot_error)?;
         chart
             .configure_mesh()
@@ -90,8 +91,8 @@ pub fn curves_svg(groups: &[(String, Vec<Vec<GenerationStats>>)]) -> Result<Stri
             if band.is_empty() {
                 continue;
             }
-            let mut area: Vec<(f64, f64)> = band.iter().map(|(e, s)| (*e, s.q3)).collect();
-            area.extend(band.iter().rev().map(|(e, s)| (*e, s.q1)));
+            let mut area: Vec<(f64, f64)> = band.iter().map(|(e, s)| (*e, bounded(s.q3))).collect();
+            area.extend(band.iter().rev().map(|(e, s)| (*e, bounded(s.q1))));
             chart
                 .draw_series(std::iter::once(Polygon::new(
                     area,
@@ -100,7 +101,7 @@ pub fn curves_svg(groups: &[(String, Vec<Vec<GenerationStats>>)]) -> Result<Stri
                 .map_err(plot_error)?;
             chart
                 .draw_series(LineSeries::new(
-                    band.iter().map(|(e, s)| (*e, s.median)),
+                    band.iter().map(|(e, s)| (*e, bounded(s.median))),
                     colour.stroke_width(2),
                 ))
                 .map_err(plot_error)?
@@ -132,7 +133,7 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
         (lo.min(v), hi.max(v))
     });
     let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 1.0) };
-    let pad = ((hi - lo) * 0.1).max(1e-3);
+    let y_range = crate::plot_range::axis(lo, hi, 0.1, 1e-3);
     let labels: Vec<String> = c
         .groups
         .iter()
@@ -153,7 +154,7 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), (lo - pad)..(hi + pad))
+            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y_range)
             .map_err(plot_error)?;
         chart
             .configure_mesh()
@@ -176,7 +177,7 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
             let s = &g.fitness;
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(x - 0.25, s.q1), (x + 0.25, s.q3)],
+                    [(x - 0.25, bounded(s.q1)), (x + 0.25, bounded(s.q3))],
                     colour.mix(0.25).filled(),
                 )))
                 .map_err(plot_error)?
@@ -186,15 +187,15 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
                 });
             let stroke = colour.stroke_width(2);
             let lines = [
-                vec![(x - 0.25, s.median), (x + 0.25, s.median)],
-                vec![(x, s.q3), (x, max)],
-                vec![(x, s.q1), (x, min)],
-                vec![(x - 0.1, max), (x + 0.1, max)],
-                vec![(x - 0.1, min), (x + 0.1, min)],
+                vec![(x - 0.25, bounded(s.median)), (x + 0.25, bounded(s.median))],
+                vec![(x, bounded(s.q3)), (x, bounded(max))],
+                vec![(x, bounded(s.q1)), (x, bounded(min))],
+                vec![(x - 0.1, bounded(max)), (x + 0.1, bounded(max))],
+                vec![(x - 0.1, bounded(min)), (x + 0.1, bounded(min))],
             ];
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(x - 0.25, s.q1), (x + 0.25, s.q3)],
+                    [(x - 0.25, bounded(s.q1)), (x + 0.25, bounded(s.q3))],
                     stroke,
                 )))
                 .map_err(plot_error)?;
@@ -209,7 +210,7 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
                     } else {
                         0.0
                     };
-                    Circle::new((x + dx, v), 4, colour.filled())
+                    Circle::new((x + dx, bounded(v)), 4, colour.filled())
                 }))
                 .map_err(plot_error)?;
         }
@@ -217,7 +218,7 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
             let grey = RGBColor(60, 60, 60);
             chart
                 .draw_series(DashedLineSeries::new(
-                    [(-0.5, b), (n as f64 - 0.5, b)],
+                    [(-0.5, bounded(b)), (n as f64 - 0.5, bounded(b))],
                     8,
                     5,
                     grey.stroke_width(2),
@@ -230,7 +231,7 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
             chart
                 .draw_series(std::iter::once(Text::new(
                     "baseline",
-                    (-0.45, b),
+                    (-0.45, bounded(b)),
                     ("sans-serif", 14).into_font().color(&grey),
                 )))
                 .map_err(plot_error)?;

@@ -22,6 +22,7 @@ mod failure;
 mod matrix_plot;
 mod output;
 mod plot;
+mod plot_range;
 mod progress_bar;
 mod replay;
 mod simulate;

@@ -15,7 +15,7 @@ pub fn group_matrix_svg(m: &GroupMatrix) -> Result<String, Failure> {
         .map(|c| c.spread.q1)
         .fold(f64::INFINITY, f64::min);
     let hi = cells.map(|c| c.spread.q3).fold(f64::NEG_INFINITY, f64::max);
-    let pad = ((hi - lo) * 0.15).max(0.01);
+    let y_range = crate::plot_range::axis(lo, hi, 0.15, 0.01);
     let labels: Vec<String> = m.groups.iter().map(|g| g.label.clone()).collect();
     let mut svg = String::new();
     {
@@ -32,7 +32,7 @@ pub fn group_matrix_svg(m: &GroupMatrix) -> Result<String, Failure> {
             .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(60)
-            .build_cartesian_2d(-0.3f64..(n as f64 - 0.7), (lo - pad)..(hi + pad))
+            .build_cartesian_2d(-0.3f64..(n as f64 - 0.7), y_range)
             .map_err(plot_error)?;
         chart
             .configure_mesh()

@@ -4,6 +4,7 @@
 
 use crate::Failure;
 use crate::output::write_stdout;
+use crate::plot_range::{axis, bounded};
 use anyhow::anyhow;
 use ares_evo::GenerationStats;
 use ares_sim::export::write_atomic;
@@ -96,7 +97,7 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), g| {
                 (lo.min(g.min), hi.max(g.best))
             });
-        let pad = ((hi - lo) * 0.05).max(1e-3);
+        let y_range = axis(lo, hi, 0.05, 1e-3);
         let title = if runs.len() == 1 {
             format!("{}: fitness per generation", runs[0].0)
         } else {
@@ -107,7 +108,7 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(0f64..(last.max(1)) as f64, (lo - pad)..(hi + pad))
+            .build_cartesian_2d(0f64..(last.max(1)) as f64, y_range)
             .map_err(plot_error)?;
         chart
             .configure_mesh()
@@ -121,9 +122,14 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
             if runs.len() == 1 {
                 let mut band: Vec<(f64, f64)> = curve
                     .iter()
-                    .map(|g| (g.generation as f64, g.best))
+                    .map(|g| (g.generation as f64, bounded(g.best)))
                     .collect();
-                band.extend(curve.iter().rev().map(|g| (g.generation as f64, g.min)));
+                band.extend(
+                    curve
+                        .iter()
+                        .rev()
+                        .map(|g| (g.generation as f64, bounded(g.min))),
+                );
                 chart
                     .draw_series(std::iter::once(Polygon::new(
                         band,
@@ -135,7 +141,7 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
                         Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.mix(0.15).filled())
                     });
             }
-            let best = curve.iter().map(|g| (g.generation as f64, g.best));
+            let best = curve.iter().map(|g| (g.generation as f64, bounded(g.best)));
             chart
                 .draw_series(LineSeries::new(best, colour.stroke_width(2)))
                 .map_err(plot_error)?
@@ -143,7 +149,7 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
-            let mean = curve.iter().map(|g| (g.generation as f64, g.mean));
+            let mean = curve.iter().map(|g| (g.generation as f64, bounded(g.mean)));
             let faint = colour.mix(0.6);
             chart
                 .draw_series(LineSeries::new(mean, faint.stroke_width(1)))
@@ -188,7 +194,12 @@ pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
         lo = ares_sim::Vec2::new(lo.x.min(x - radius), lo.y.min(y - radius));
         hi = ares_sim::Vec2::new(hi.x.max(x + radius), hi.y.max(y + radius));
     }
-    let side = (hi.x - lo.x).max(hi.y - lo.y).max(1e-3) * 1.04;
+    let (lo, hi) = (
+        ares_sim::Vec2::new(bounded(lo.x), bounded(lo.y)),
+        ares_sim::Vec2::new(bounded(hi.x), bounded(hi.y)),
+    );
+    let side =
+        ((hi.x - lo.x).max(hi.y - lo.y).max(1e-3) * 1.04).min(4.0 * crate::plot_range::MAX_AXIS);
     let (cx, cy) = ((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0);
     let px = 600.0;
     let mut svg = String::new();
@@ -239,7 +250,9 @@ pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
             .map_err(plot_error)?;
         chart
             .draw_series(LineSeries::new(
-                xs.iter().copied().zip(ys.iter().copied()),
+                xs.iter()
+                    .map(|&x| bounded(x))
+                    .zip(ys.iter().map(|&y| bounded(y))),
                 COLOURS[0].stroke_width(2),
             ))
             .map_err(plot_error)?;
@@ -289,7 +302,7 @@ pub fn validation_svg(v: &Validation) -> Result<String, Failure> {
         .iter()
         .map(|l| l.summary.ci95[1])
         .fold(f64::NEG_INFINITY, f64::max);
-    let pad = ((hi - lo) * 0.2).max(0.01);
+    let y_range = axis(lo, hi, 0.2, 0.01);
     let labels: Vec<String> = v
         .levels
         .iter()
@@ -316,7 +329,7 @@ pub fn validation_svg(v: &Validation) -> Result<String, Failure> {
             .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(60)
-            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), (lo - pad)..(hi + pad))
+            .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y_range)
             .map_err(plot_error)?;
         chart
             .configure_mesh()
@@ -333,9 +346,9 @@ pub fn validation_svg(v: &Validation) -> Result<String, Failure> {
                 let c = if l.matched { red } else { COLOURS[0] };
                 ErrorBar::new_vertical(
                     i as f64,
-                    l.summary.ci95[0],
-                    l.summary.mean,
-                    l.summary.ci95[1],
+                    bounded(l.summary.ci95[0]),
+                    bounded(l.summary.mean),
+                    bounded(l.summary.ci95[1]),
                     c.stroke_width(2),
                     12,
                 )
@@ -344,7 +357,7 @@ pub fn validation_svg(v: &Validation) -> Result<String, Failure> {
         chart
             .draw_series(v.levels.iter().enumerate().map(|(i, l)| {
                 let c = if l.matched { red } else { COLOURS[0] };
-                Circle::new((i as f64, l.summary.mean), 5, c.filled())
+                Circle::new((i as f64, bounded(l.summary.mean)), 5, c.filled())
             }))
             .map_err(plot_error)?;
         root.present().map_err(plot_error)?;
@@ -399,6 +412,13 @@ fn write_all(dir: &Path, pictures: &[(String, String)]) -> Result<Vec<PathBuf>, 
 
 /// Runs `ares plot`.
 pub fn run(args: &PlotArgs) -> Result<(), Failure> {
+    // The run folders are checked first: a missing one is the error, not the --out it implies.
+    if let Some(run) = args.runs.iter().find(|r| !r.is_dir()) {
+        return Err(Failure::bad_input(format!(
+            "{}: no such run folder; give folders written by ares evolve",
+            run.display()
+        )));
+    }
     let single = args.runs.len() == 1;
     let out = match (&args.out, single) {
         (Some(dir), _) => dir.clone(),

@@ -10,9 +10,7 @@ use ares_evo::{ChampionPolicy, EvalContext, EvalPurpose, Evaluator, FitnessFunct
 use ares_rng::{Purpose, RngKey};
 use ares_sim::scenario::polygon::check_coordinate;
 use ares_sim::scenario::quote::{number, text};
-use ares_sim::scenario::{
-    Problem, ScenarioConfig, check_lengths, locate_problem, parse_toml, read_text,
-};
+use ares_sim::scenario::{Problem, ScenarioConfig, locate_problem, parse_toml, read_text};
 use ares_sim::{Arena, Brain, MotionRecord, Pose, Vec2, World, WorldConfig};
 use rand::RngExt;
 use std::path::Path;
@@ -57,10 +55,7 @@ impl Experiment {
     /// Parses and checks experiment text; `file` names it in errors.
     pub fn from_toml(src: &str, file: &Path) -> Result<Self, ExperimentError> {
         let config: ExperimentConfig = parse_toml(src, file)?;
-        check_lengths(src, &config)
-            .and_then(|()| crate::own_keys::check_own_keys(src, &config))
-            .and_then(|()| Self::from_config(config))
-            .map_err(|p| locate_problem(src, file, p).into())
+        Self::from_config(config).map_err(|p| locate_problem(src, file, p).into())
     }
 
     /// Checks a configuration (e.g. one embedded in a champion file) and fills in every default.

@@ -8,7 +8,16 @@ use crate::task::TaskKind;
 use ares_evo::OptimizerConfig;
 use ares_evo::optimizers::cmaes::Restarts;
 use ares_evo::{MutationKind, Selection};
-use ares_sim::scenario::Problem;
+use ares_sim::scenario::{Problem, Written, check_lengths};
+
+/// An experiment file is checked for arrays longer than read and for keys of another task or
+/// operator.
+impl Written for ExperimentConfig {
+    fn check_written(&self, src: &str) -> Result<(), Problem> {
+        check_lengths(src, self)?;
+        check_own_keys(src, self)
+    }
+}
 
 /// The `[task]` keys that only one task reads.
 const TASK_KEYS: [(&str, TaskKind); 5] = [

@@ -93,6 +93,7 @@ pub fn parse_grid(text: &str, evolved: &NoiseConfig) -> Result<Vec<NoiseLevel>, 
                     )));
                 }
                 let mut noise = scaled(evolved, 1.0);
+                let mut named: Vec<&str> = Vec::new();
                 for part in level.split(',').filter(|p| !p.trim().is_empty()) {
                     let (source, sigma) = part.split_once('=').ok_or_else(|| {
                         ValidateError::BadNoise(format!(
@@ -108,6 +109,15 @@ pub fn parse_grid(text: &str, evolved: &NoiseConfig) -> Result<Vec<NoiseLevel>, 
                             NoiseConfig::SOURCES.join(", ")
                         ))
                     })?;
+                    // A source named twice in one level would keep only its last sigma.
+                    if named.contains(&source.trim()) {
+                        return Err(ValidateError::BadNoise(format!(
+                            "{:?} names {:?} twice: give each source at most once per level",
+                            level.trim(),
+                            source.trim()
+                        )));
+                    }
+                    named.push(source.trim());
                     *slot = v;
                 }
                 Ok(NoiseLevel {
@@ -194,5 +204,15 @@ mod tests {
         ] {
             assert!(parse_grid(bad, &evolved()).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn a_source_named_twice_in_a_level_is_refused() {
+        let e = parse_grid("ir=0.1,ir=0.5", &evolved())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\"ir\" twice"), "{e}");
+        // The same source in two levels is what a grid is for.
+        assert!(parse_grid("ir=0.1;ir=0.5", &evolved()).is_ok());
     }
 }

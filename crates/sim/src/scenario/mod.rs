@@ -11,10 +11,12 @@ pub mod locate;
 pub mod polygon;
 pub mod quote;
 mod read;
+mod written;
 
 pub use arity::check_lengths;
 pub use check::Problem;
 pub use read::read_text;
+pub use written::Written;
 
 use crate::arena::{Arena, ArenaPreset, Light};
 use crate::brain::Brain;
@@ -117,12 +119,21 @@ pub struct TimingConfig {
     pub accept_unrealistic: bool,
 }
 
-/// Reads a TOML file's text into `T`; a syntax error, an unknown key or a wrong type becomes
-/// one [`ScenarioError::Invalid`] naming `file`, the line and the key.
-pub fn parse_toml<T: serde::de::DeserializeOwned>(
+/// Reads a TOML file's text into `T` and checks the text as written ([`Written`]); a syntax
+/// error, an unknown key, a wrong type or a problem of the text becomes one
+/// [`ScenarioError::Invalid`] naming `file`, the line and the key.
+pub fn parse_toml<T: serde::de::DeserializeOwned + Written>(
     src: &str,
     file: &Path,
 ) -> Result<T, ScenarioError> {
+    let config: T = read_toml(src, file)?;
+    config
+        .check_written(src)
+        .map_err(|p| locate_problem(src, file, p))?;
+    Ok(config)
+}
+
+fn read_toml<T: serde::de::DeserializeOwned>(src: &str, file: &Path) -> Result<T, ScenarioError> {
     toml::from_str(src).map_err(|e| {
         let message = e.message().trim().to_string();
         let mut at = e.span().map(|s| s.start);
@@ -212,9 +223,7 @@ impl Scenario {
     /// Parses and checks scenario text; `file` names it in errors.
     pub fn from_toml(src: &str, file: &Path) -> Result<Self, ScenarioError> {
         let config: ScenarioConfig = parse_toml(src, file)?;
-        check_lengths(src, &config)
-            .and_then(|()| config.check())
-            .map_err(|p| locate_problem(src, file, p))
+        config.check().map_err(|p| locate_problem(src, file, p))
     }
 
     /// A new world at the start pose, with noise streams from the scenario's seed.

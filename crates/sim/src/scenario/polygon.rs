@@ -35,9 +35,9 @@ pub fn check_coordinate(key: &str, v: f64) -> Result<(), Problem> {
         Err(problem(
             key,
             format!(
-                "{} is out of range: allowed are finite numbers from -{m} to {m} (m)",
+                "{} is out of range: allowed are finite numbers from -{m:e} to {m:e} (m)",
                 number(v),
-                m = number(MAX_COORDINATE)
+                m = MAX_COORDINATE
             ),
         ))
     }
@@ -125,22 +125,26 @@ pub fn check_polygon(key: &str, poly: &[[f64; 2]]) -> Result<(), Problem> {
     let area = area(poly);
     let (lo, hi) = bounds(poly);
     let diagonal_sq = (hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2);
-    if area < MIN_AREA.max(1e-12 * diagonal_sq) {
-        return Err(problem(
-            key,
-            format!(
-                "a polygon of area {} m^2 is not allowed: its vertices lie on a line; give a polygon that encloses an area",
-                number(area)
-            ),
-        ));
-    }
-    if let Some((a, b)) = crossing(poly) {
+    let flat = area < MIN_AREA.max(1e-12 * diagonal_sq);
+    let on_a_line = poly
+        .iter()
+        .all(|&p| orient(poly[0], poly[1], p).abs() <= 1e-12 * diagonal_sq);
+    if let Some((a, b)) = crossing(poly).filter(|_| !(flat && on_a_line)) {
         return Err(problem(
             key,
             format!(
                 "edges {a}-{} and {b}-{} cross or touch: a polygon must be simple (its edges meet only where one ends and the next begins)",
                 (a + 1) % n,
                 (b + 1) % n
+            ),
+        ));
+    }
+    if flat {
+        return Err(problem(
+            key,
+            format!(
+                "a polygon of area {} m^2 is not allowed: give a polygon that encloses an area",
+                number(area)
             ),
         ));
     }
