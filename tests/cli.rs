@@ -564,8 +564,6 @@ fn collision_ends_the_run() {
 enum At {
     /// On this line of the scenario file.
     Line(usize),
-    /// The key is not written in the file: no line number.
-    NoLine,
 }
 
 /// Runs `ares simulate` and checks it fails as bad input, with one `error:` line on stderr
@@ -620,13 +618,6 @@ fn assert_bad_scenario(scenario: &str, key: &str, at: At, expected: &[&str]) -> 
         At::Line(n) => {
             let loc = format!("error: {file}:{n}:");
             assert!(line.starts_with(&loc), "expected {loc:?} in: {line}");
-        }
-        At::NoLine => {
-            let loc = format!("error: {file}: ");
-            assert!(
-                line.starts_with(&loc),
-                "expected {loc:?} (no line) in: {line}"
-            );
         }
     }
     assert!(
@@ -750,13 +741,14 @@ fn bad_start_deep_inside_a_polygon() {
 }
 
 #[test]
-fn bad_start_outside_a_preset_arena_without_a_line() {
-    // The default start (-0.2, 0) is in a wall of the e-puck arena; `robot.x` is not written.
+fn bad_start_outside_a_preset_arena_names_the_arena_line() {
+    // The default start (-0.2, 0) is in a wall of the e-puck arena; `robot.x` is not written,
+    // so the error points at the arena that makes the start bad.
     assert_bad_scenario(
         "steps = 10\n[arena]\npreset = \"epuck\"\n",
-        "robot.x",
-        At::NoLine,
-        &["overlapping"],
+        "arena",
+        At::Line(2),
+        &["overlapping", "robot.x"],
     );
 }
 

@@ -329,10 +329,13 @@ impl Experiment {
                 .try_start_pose(&experiment.trial_key(0, trial))
                 .is_none()
             {
-                return Err(problem(
-                    "task.start",
-                    "no free start pose found in the start region: widen task.start.x / task.start.y or lower task.start.clearance".into(),
-                ));
+                return Err(Problem {
+                    fallback: Some("arena".into()),
+                    ..problem(
+                        "task.start",
+                        "no free start pose found in the start region: widen task.start.x / task.start.y or lower task.start.clearance".into(),
+                    )
+                });
             }
         }
         Ok(experiment)

@@ -422,24 +422,29 @@ impl ScenarioConfig {
         let start = Vec2::new(self.robot.x, self.robot.y);
         let radius = self.robot.body.radius;
         let clearance = world.arena.clearance(start);
+        // Where the start is not written, the arena that makes it a bad start is.
+        let at_arena = |p: Problem| Problem {
+            fallback: Some("arena".into()),
+            ..p
+        };
         if clearance < radius {
-            return Err(problem(
+            return Err(at_arena(problem(
                 "robot.x",
                 format!(
                     "the robot starts overlapping an edge: its centre ({}, {}) is {clearance:.4} m from the nearest edge, \
-                     less than its radius {radius} m; move it to where it is clear of every wall",
+                     less than its radius {radius} m; move it (robot.x, robot.y) to where it is clear of every wall",
                     self.robot.x, self.robot.y
                 ),
-            ));
+            )));
         }
         if let Some(i) = world.arena.polygon_containing(start) {
-            return Err(problem(
+            return Err(at_arena(problem(
                 "robot.x",
                 format!(
-                    "the robot starts inside arena polygon {i} at ({}, {}); start it in free space",
+                    "the robot starts inside arena polygon {i} at ({}, {}); start it (robot.x, robot.y) in free space",
                     self.robot.x, self.robot.y
                 ),
-            ));
+            )));
         }
         Ok(())
     }
