@@ -69,46 +69,58 @@ pub fn exploration_grid(arena: &Arena, cell: f64, radius: f64) -> Option<Grid> {
         low(i).total_cmp(&low(j))
     });
 
-    let (mut next_near, mut next_side) = (0, 0);
-    let mut near: Vec<usize> = Vec::new();
-    let mut crossing: Vec<usize> = Vec::new();
-    let mut crossings: Vec<(usize, f64)> = Vec::new();
+    let sweep = |visit: &mut dyn FnMut(f64, &[usize], &[(usize, f64)]) -> bool| {
+        let (mut next_near, mut next_side) = (0, 0);
+        let mut near: Vec<usize> = Vec::new();
+        let mut crossing: Vec<usize> = Vec::new();
+        let mut crossings: Vec<(usize, f64)> = Vec::new();
+        for r in 0..rows {
+            let y = lo.y + (r as f64 + 0.5) * cell;
+            while next_near < near_order.len() && y_range(near_order[next_near]).0 <= y + margin {
+                near.push(near_order[next_near]);
+                next_near += 1;
+            }
+            near.retain(|&i| y_range(i).1 >= y - margin);
+            while next_side < side_order.len() && {
+                let s = sides[side_order[next_side]];
+                s.1.y.min(s.2.y) <= y
+            } {
+                crossing.push(side_order[next_side]);
+                next_side += 1;
+            }
+            crossing.retain(|&s| sides[s].1.y.max(sides[s].2.y) >= y);
+            // Where each side the row crosses meets it, computed as the even-odd test does.
+            crossings.clear();
+            crossings.extend(crossing.iter().filter_map(|&s| {
+                let (k, a, b) = sides[s];
+                ((a.y > y) != (b.y > y)).then(|| (k, a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)))
+            }));
+            crossings.sort_by_key(|&(k, _)| k);
+            if !visit(y, &near, &crossings) {
+                return false;
+            }
+        }
+        true
+    };
+    // The cost first, so that a grid too costly is refused before any of its work is done.
     let mut tests: u64 = 0;
+    let affordable = sweep(&mut |_, near, crossings| {
+        tests += (columns as u64 + 1) * (near.len() + crossings.len()) as u64;
+        tests <= MAX_GRID_TESTS
+    });
+    if !affordable {
+        return None;
+    }
     let mut reachable = 0;
-    for r in 0..rows {
-        let y = lo.y + (r as f64 + 0.5) * cell;
-        while next_near < near_order.len() && y_range(near_order[next_near]).0 <= y + margin {
-            near.push(near_order[next_near]);
-            next_near += 1;
-        }
-        near.retain(|&i| y_range(i).1 >= y - margin);
-        while next_side < side_order.len() && {
-            let s = sides[side_order[next_side]];
-            s.1.y.min(s.2.y) <= y
-        } {
-            crossing.push(side_order[next_side]);
-            next_side += 1;
-        }
-        crossing.retain(|&s| sides[s].1.y.max(sides[s].2.y) >= y);
-        // Where each side the row crosses meets it, computed as the even-odd test does.
-        crossings.clear();
-        crossings.extend(crossing.iter().filter_map(|&s| {
-            let (k, a, b) = sides[s];
-            ((a.y > y) != (b.y > y)).then(|| (k, a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)))
-        }));
-        crossings.sort_by_key(|&(k, _)| k);
-        tests += (columns as u64) * (near.len() + crossings.len()) as u64
-            + (near.len() + crossing.len()) as u64;
-        if tests > MAX_GRID_TESTS {
-            return None;
-        }
+    sweep(&mut |y, near, crossings| {
         for c in 0..columns {
             let p = Vec2::new(lo.x + (c as f64 + 0.5) * cell, y);
-            if !inside_any(&crossings, p.x) && clear(arena, &near, p, radius) {
+            if !inside_any(crossings, p.x) && clear(arena, near, p, radius) {
                 reachable += 1;
             }
         }
-    }
+        true
+    });
     Some(Grid {
         origin: (lo.x, lo.y),
         columns,
