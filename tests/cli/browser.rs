@@ -32,8 +32,9 @@ fn chromium() -> Option<&'static Path> {
     let path = Path::new(CHROMIUM);
     assert!(
         path.is_file(),
-        "{CHROMIUM} is missing: install Debian's chromium (`apt-get install -y chromium`; CI \
-         installs it), or set ARES_SKIP_BROWSER=1 to skip the browser test"
+        "{CHROMIUM} is missing: install Debian's chromium first (`sudo apt-get install -y \
+         chromium`, as the README's test section says; CI installs it), or set \
+         ARES_SKIP_BROWSER=1 to skip the browser test"
     );
     Some(path)
 }

@@ -360,6 +360,6 @@ fn the_readme_says_what_to_install_before_the_test_command() {
     );
     // And the browser test says the same when chromium is missing.
     let browser = include_str!("browser.rs");
-    assert!(browser.contains("apt-get install -y chromium"));
+    assert!(browser.contains("is missing: install Debian's chromium first (`sudo apt-get"));
     let _ = ares_ok(["--version"]);
 }

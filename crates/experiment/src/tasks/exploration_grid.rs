@@ -12,6 +12,10 @@ pub const MAX_GRID_TESTS: u64 = 200_000_000;
 /// The most cells of a grid.
 pub const MAX_CELLS: usize = 10_000_000;
 
+/// What a sweep shows of each row: its y, the edges near it, and the sides that cross it (by
+/// polygon) with where they cross; false stops the sweep.
+type RowVisit<'a> = dyn FnMut(f64, &[usize], &[(usize, f64)]) -> bool + 'a;
+
 /// A grid of square cells over the arena's bounding box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
@@ -69,7 +73,7 @@ pub fn exploration_grid(arena: &Arena, cell: f64, radius: f64) -> Option<Grid> {
         low(i).total_cmp(&low(j))
     });
 
-    let sweep = |visit: &mut dyn FnMut(f64, &[usize], &[(usize, f64)]) -> bool| {
+    let sweep = |visit: &mut RowVisit| {
         let (mut next_near, mut next_side) = (0, 0);
         let mut near: Vec<usize> = Vec::new();
         let mut crossing: Vec<usize> = Vec::new();
