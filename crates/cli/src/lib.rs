@@ -23,6 +23,7 @@ mod io_paths;
 mod matrix_plot;
 mod output;
 mod plot;
+mod plot_range;
 mod progress_bar;
 mod replay;
 mod resume_state;

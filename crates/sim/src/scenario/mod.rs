@@ -4,10 +4,19 @@
 //! raw file is read into [`ScenarioConfig`] (serde), then [`ScenarioConfig::check`] validates it
 //! into a [`Scenario`], so that every later stage works with valid values only.
 
+mod arity;
 mod check;
+mod dynamics;
 pub mod locate;
+pub mod polygon;
+pub mod quote;
+mod read;
+mod written;
 
+pub use arity::check_lengths;
 pub use check::Problem;
+pub use read::read_text;
+pub use written::Written;
 
 use crate::arena::{Arena, ArenaPreset, Light};
 use crate::brain::Brain;
@@ -72,7 +81,8 @@ pub struct ArenaConfig {
     /// given; with polygons, the preset's polygons come first.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub preset: Option<ArenaPreset>,
-    /// Closed polygons, each at least 3 [x, y] vertices (m); the last joins the first.
+    /// Closed simple polygons, each of 3 to 10 000 distinct [x, y] vertices (m, |x|, |y| <= 1e6)
+    /// enclosing an area; the last joins the first. See [`polygon`].
     pub polygons: Vec<Vec<[f64; 2]>>,
     /// Light sources, for light sensors.
     pub lights: Vec<Light>,
@@ -109,12 +119,21 @@ pub struct TimingConfig {
     pub accept_unrealistic: bool,
 }
 
-/// Reads a TOML file's text into `T`; a syntax error, an unknown key or a wrong type becomes
-/// one [`ScenarioError::Invalid`] naming `file`, the line and the key.
-pub fn parse_toml<T: serde::de::DeserializeOwned>(
+/// Reads a TOML file's text into `T` and checks the text as written ([`Written`]); a syntax
+/// error, an unknown key, a wrong type or a problem of the text becomes one
+/// [`ScenarioError::Invalid`] naming `file`, the line and the key.
+pub fn parse_toml<T: serde::de::DeserializeOwned + Written>(
     src: &str,
     file: &Path,
 ) -> Result<T, ScenarioError> {
+    let config: T = read_toml(src, file)?;
+    config
+        .check_written(src)
+        .map_err(|p| locate_problem(src, file, p))?;
+    Ok(config)
+}
+
+fn read_toml<T: serde::de::DeserializeOwned>(src: &str, file: &Path) -> Result<T, ScenarioError> {
     toml::from_str(src).map_err(|e| {
         let message = e.message().trim().to_string();
         let mut at = e.span().map(|s| s.start);
@@ -153,8 +172,8 @@ fn invalid(
         file: file.to_path_buf(),
         line,
         column,
-        key,
-        message,
+        key: quote::text(&key),
+        message: quote::message(&message),
     }
 }
 
@@ -198,11 +217,7 @@ pub struct Scenario {
 impl Scenario {
     /// Reads and checks a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let src = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml(&src, path)
+        Self::from_toml(&read_text(path)?, path)
     }
 
     /// Parses and checks scenario text; `file` names it in errors.
