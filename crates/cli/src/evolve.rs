@@ -354,9 +354,8 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
 /// path and the parsed configuration.
 fn read_experiment(args: &EvolveArgs) -> Result<(String, PathBuf, ExperimentConfig), Failure> {
     let file = args.experiment.clone().unwrap_or_default();
-    let src = std::fs::read_to_string(&file).map_err(|e| {
-        Failure::bad_input(format!("{}: cannot read the file: {e}", file.display()))
-    })?;
+    // Text that is not UTF-8 is refused at the line and column of its first bad byte.
+    let src = ares_sim::scenario::read_text(&file).map_err(Failure::bad_input)?;
     let mut config: ExperimentConfig = parse_toml(&src, &file).map_err(Failure::bad_input)?;
     if let Some(seed) = args.seed {
         config.seed = seed;
