@@ -4,7 +4,7 @@ use crate::task::TaskConfig;
 use ares_brain::NetworkSpec;
 use ares_evo::OptimizerConfig;
 use ares_sim::scenario::ArenaConfig;
-use ares_sim::{PhysicsProfile, RobotConfig};
+use ares_sim::{NoiseSource, PhysicsProfile, RobotConfig};
 use serde::{Deserialize, Serialize};
 
 /// An experiment: what to evolve, on which task, in which world, with which optimiser.
@@ -79,9 +79,9 @@ impl Default for SimulationConfig {
     }
 }
 
-/// The `[noise]` table: standard deviations that replace the sensors' own, source by source,
-/// and per-trial perturbations of the robot's constants (the ways a real robot differs from
-/// its model beyond noise).
+/// The `[noise]` table: standard deviations that replace the sensors' own, source by source
+/// (the sources of [`NoiseSource`]), and per-trial perturbations of the robot's constants (the
+/// ways a real robot differs from its model beyond noise).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NoiseConfig {
@@ -97,6 +97,12 @@ pub struct NoiseConfig {
     /// Motor torque noise (N m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub motor: Option<f64>,
+    /// Light sensor noise (reading units).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub light: Option<f64>,
+    /// Laser range finder noise (m per ray).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub laser: Option<f64>,
     /// Miscalibrated IR sensors: each trial, each IR sensor's constants `a` and `b` (its
     /// reading) are scaled by `max(0, 1 + e)`, `e` normal with this standard deviation.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -107,16 +113,21 @@ pub struct NoiseConfig {
     pub motor_gain: Option<f64>,
 }
 
+/// The per-trial perturbations, the sources of a `[noise]` table beyond the sensors' noise.
+pub const PERTURBATIONS: [&str; 2] = ["ir_gain", "motor_gain"];
+
 impl NoiseConfig {
-    /// Every source's key, in the table's order: the one list that checks, grids and reports
-    /// go through.
-    pub const SOURCES: [&'static str; 6] = [
-        "ir",
-        "odometer",
-        "compass",
-        "motor",
-        "ir_gain",
-        "motor_gain",
+    /// Every source's key, in the table's order: the sensors' ([`NoiseSource::ALL`]) then the
+    /// [`PERTURBATIONS`]. The one list that checks, grids and reports go through.
+    pub const SOURCES: [&'static str; 8] = [
+        NoiseSource::ALL[0].key(),
+        NoiseSource::ALL[1].key(),
+        NoiseSource::ALL[2].key(),
+        NoiseSource::ALL[3].key(),
+        NoiseSource::ALL[4].key(),
+        NoiseSource::ALL[5].key(),
+        PERTURBATIONS[0],
+        PERTURBATIONS[1],
     ];
 
     /// The level of source `name` (one of [`NoiseConfig::SOURCES`]).
@@ -132,6 +143,8 @@ impl NoiseConfig {
             "odometer" => &mut self.odometer,
             "compass" => &mut self.compass,
             "motor" => &mut self.motor,
+            "light" => &mut self.light,
+            "laser" => &mut self.laser,
             "ir_gain" => &mut self.ir_gain,
             "motor_gain" => &mut self.motor_gain,
             _ => return None,
@@ -152,37 +165,52 @@ impl NoiseConfig {
     /// Writes the given sensor and motor noise levels into every sensor of their kind (the
     /// per-trial perturbations are drawn when each trial's world is built).
     pub fn apply(&self, robot: &mut RobotConfig) {
-        if let Some(ir) = self.ir {
-            robot.ir_sensors.iter_mut().for_each(|s| s.noise = ir);
-        }
-        if let Some(odo) = self.odometer {
-            robot.odometer.noise = odo;
-        }
-        if let Some(c) = self.compass
-            && let Some(compass) = robot.compass.as_mut()
-        {
-            compass.noise = c;
-        }
-        if let Some(m) = self.motor {
-            robot.motors.torque_noise = m;
+        for source in NoiseSource::ALL {
+            if let Some(level) = self.get(source.key()) {
+                source.set(robot, level);
+            }
         }
     }
 
-    /// The levels actually in effect on `robot` with these perturbations, every source filled
-    /// in.
+    /// The levels actually in effect on `robot` with these perturbations: ARSim's four sources
+    /// always, light and laser where the robot has them, and the perturbations.
     pub fn of(robot: &RobotConfig, perturbations: &NoiseConfig) -> Self {
-        Self {
-            ir: Some(robot.ir_sensors.first().map_or(0.0, |s| s.noise)),
-            odometer: Some(robot.odometer.noise),
-            compass: Some(robot.compass.map_or(0.0, |c| c.noise)),
-            motor: Some(robot.motors.torque_noise),
-            ir_gain: Some(perturbations.ir_gain.unwrap_or(0.0)),
-            motor_gain: Some(perturbations.motor_gain.unwrap_or(0.0)),
+        let mut out = Self::default();
+        for source in NoiseSource::ALL {
+            let always = !matches!(source, NoiseSource::Light | NoiseSource::Laser);
+            if (always || source.fitted(robot))
+                && let Some(slot) = out.slot(source.key())
+            {
+                *slot = Some(source.level(robot));
+            }
         }
+        for name in PERTURBATIONS {
+            if let Some(slot) = out.slot(name) {
+                *slot = Some(perturbations.get(name).unwrap_or(0.0));
+            }
+        }
+        out
     }
 
     /// Whether any per-trial perturbation is set.
     pub fn perturbs(&self) -> bool {
         self.ir_gain.unwrap_or(0.0) > 0.0 || self.motor_gain.unwrap_or(0.0) > 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every listed source is a key of the `[noise]` table and has its own slot.
+    #[test]
+    fn every_source_is_a_table_key_with_its_own_slot() {
+        for (i, name) in NoiseConfig::SOURCES.iter().enumerate() {
+            let level = 0.125 * (i + 1) as f64;
+            let parsed: NoiseConfig = toml::from_str(&format!("{name} = {level}")).unwrap();
+            assert_eq!(parsed.get(name), Some(level), "{name}");
+            let others = NoiseConfig::SOURCES.iter().filter(|n| *n != name);
+            assert!(others.clone().all(|n| parsed.get(n).is_none()), "{name}");
+        }
     }
 }

@@ -66,9 +66,9 @@ fn unknown_keys_are_refused() {
         "step = 10",
     );
     refused_at(
-        "name = \"x\"\n[noise]\nlaser = 0.1\n",
-        "noise.laser",
-        "laser",
+        "name = \"x\"\n[noise]\nsonar = 0.1\n",
+        "noise.sonar",
+        "sonar",
     );
 }
 
@@ -446,4 +446,31 @@ fn the_comparison_and_reality_gap_experiments_differ_only_where_they_say() {
         assert_eq!(c, real, "{level} differs from real beyond its noise");
     }
     assert!(real.noise.perturbs());
+}
+
+#[test]
+fn light_and_laser_noise_reach_their_sensors() {
+    let src = r#"
+        name = "lit"
+        [noise]
+        light = 0.03
+        laser = 0.02
+        [[robot.light_sensors]]
+        angle = 0.5
+        [[robot.light_sensors]]
+        angle = -0.5
+        [robot.laser]
+        rays = 3
+        [arena]
+        preset = "arsim-default"
+        lights = [{ x = 1.0, y = 0.0 }]
+        "#;
+    let e = Experiment::from_toml(src, Path::new("lit.toml")).unwrap();
+    let robot = &e.world_config().robot;
+    assert!(robot.light_sensors.iter().all(|s| s.noise == 0.03));
+    assert_eq!(robot.laser.map(|l| l.noise), Some(0.02));
+    assert_eq!(e.config().noise.light, Some(0.03));
+    assert_eq!(e.config().noise.laser, Some(0.02));
+    let src = src.replace("light = 0.03", "light = -1");
+    refused_at(&src, "noise.light", "light = -1");
 }

@@ -3,8 +3,8 @@
 //! A grid is written either as scales of the noise the champion was evolved with, all sources
 //! together (`0,0.5,1,2,4`, the default), or as levels per source, separated by `;`, each a list
 //! of `source=sigma` (`ir=0,odometer=0;ir=0.02,odometer=0.0001`), sources being those of
-//! [`NoiseConfig::SOURCES`] (`ir`, `odometer`, `compass`, `motor`, and the per-trial
-//! perturbations `ir_gain`, `motor_gain`); a source a level does not name keeps its evolved
+//! [`NoiseConfig::SOURCES`] (`ir`, `odometer`, `compass`, `motor`, `light`, `laser`, and the
+//! per-trial perturbations `ir_gain`, `motor_gain`); a source a level does not name keeps its evolved
 //! level.
 //!
 //! A champion evolved without any noise has nothing to scale; its scales apply to ARSim
@@ -24,6 +24,8 @@ pub const ARSIM_NOISE: NoiseConfig = NoiseConfig {
     odometer: Some(0.0001),
     compass: Some(0.0),
     motor: Some(0.0),
+    light: Some(0.0),
+    laser: Some(0.0),
     ir_gain: Some(0.0),
     motor_gain: Some(0.0),
 };
@@ -156,9 +158,20 @@ mod tests {
             odometer: Some(0.0001),
             compass: Some(0.0),
             motor: Some(0.0),
+            light: Some(0.01),
+            laser: None,
             ir_gain: Some(0.1),
             motor_gain: Some(0.0),
         }
+    }
+
+    #[test]
+    fn light_and_laser_are_sources_of_a_grid() {
+        let g = parse_grid("light=0.05;laser=0.1,ir=0", &evolved()).unwrap();
+        assert_eq!(g[0].noise.light, Some(0.05));
+        assert_eq!(g[0].noise.ir, Some(0.02));
+        assert_eq!(g[1].noise.laser, Some(0.1));
+        assert_eq!(g[1].noise.light, Some(0.01));
     }
 
     #[test]
@@ -167,6 +180,7 @@ mod tests {
         assert_eq!(g.len(), 2);
         assert_eq!(g[0].noise.ir, Some(0.0));
         assert_eq!(g[1].noise.ir, Some(0.04));
+        assert_eq!(g[1].noise.light, Some(0.02));
         assert_eq!(g[1].noise.odometer, Some(0.0002));
         assert_eq!(default_grid(&evolved()).len(), 5);
     }
