@@ -512,6 +512,19 @@ fn validate_does_not_depend_on_threads() {
     assert_run_folder_untouched(&run, &before);
 }
 
+/// A robot with light sensors but no laser: its evolved noise lists `light` and leaves `laser`
+/// out, and the x1 level, which lists every source, is still the matched one.
+#[test]
+fn validate_matches_x1_for_a_robot_with_light_sensors() {
+    let dir = TempDir::new("validate-light");
+    let noise = format!("{NOISY}\nlight = 0.01\n\n[[robot.light_sensors]]\nangle = 0.3");
+    let run = evolve(&dir, "run", FEEDFORWARD, "", &noise);
+    let (_, v) = validate(&run, &dir.join("v.json"), VALIDATION_TRIALS, &[]);
+    assert_eq!(v["evolved_noise"]["light"], 0.01);
+    assert!(v["evolved_noise"].get("laser").is_none(), "{v}");
+    assert_eq!(matched(&v)["label"], "x1");
+}
+
 #[test]
 fn validate_default_grid_has_five_levels_with_x1_matched() {
     let dir = TempDir::new("validate-grid");

@@ -71,7 +71,9 @@ pub fn validate(
         ));
     }
     let config = loaded.experiment.config();
-    let evolved = config.noise;
+    // A source the evolved table leaves out carries no noise: compare levels with it as 0.
+    let filled = |n: &ares_experiment::NoiseConfig| n.map(|v| Some(v.unwrap_or(0.0)));
+    let evolved = filled(&config.noise);
     let trials_seed = trials_seed.unwrap_or(loaded.champion.seed);
     let reports = levels
         .iter()
@@ -88,7 +90,7 @@ pub fn validate(
                 label: level.label.clone(),
                 scale: level.scale,
                 noise: level.noise,
-                matched: level.noise == evolved,
+                matched: filled(&level.noise) == evolved,
                 summary: Summary::of(&outcomes),
             })
         })
@@ -102,7 +104,7 @@ pub fn validate(
         seed: loaded.champion.seed,
         trials_seed,
         trials,
-        evolved_noise: evolved,
+        evolved_noise: config.noise,
         levels: reports,
     })
 }
