@@ -37,6 +37,7 @@ pub mod export;
 pub mod geometry;
 pub mod motor;
 pub mod noise_source;
+pub mod noise_streams;
 pub mod profile;
 pub mod record;
 pub mod robot;

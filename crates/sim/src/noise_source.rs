@@ -5,6 +5,7 @@
 //! torque noise); setting it writes that level into each such sensor. A new sensor with noise
 //! adds its variant here and nowhere else in this crate.
 
+use crate::rng::Purpose;
 use crate::robot::RobotConfig;
 
 /// A kind of noise a robot's model can carry.
@@ -44,6 +45,24 @@ impl NoiseSource {
             NoiseSource::Motor => "motor",
             NoiseSource::Light => "light",
             NoiseSource::Laser => "laser",
+        }
+    }
+
+    /// Its position in [`NoiseSource::ALL`], to index per-source tables by.
+    #[inline]
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The purpose its random stream is drawn for: each source has its own stream.
+    pub const fn purpose(self) -> Purpose {
+        match self {
+            NoiseSource::Ir => Purpose::IrNoise,
+            NoiseSource::Odometer => Purpose::OdometerNoise,
+            NoiseSource::Compass => Purpose::CompassNoise,
+            NoiseSource::Motor => Purpose::MotorNoise,
+            NoiseSource::Light => Purpose::LightNoise,
+            NoiseSource::Laser => Purpose::LaserNoise,
         }
     }
 
@@ -103,6 +122,7 @@ mod tests {
         for (i, source) in NoiseSource::ALL.into_iter().enumerate() {
             assert!(source.fitted(&robot), "{source:?}");
             assert_eq!(NoiseSource::from_key(source.key()), Some(source));
+            assert_eq!(source.index(), i);
             let level = 0.01 * (i + 1) as f64;
             source.set(&mut robot, level);
             assert_eq!(source.level(&robot), level, "{source:?}");

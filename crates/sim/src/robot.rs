@@ -2,15 +2,18 @@
 
 use crate::body::Body;
 use crate::motor::DcMotor;
+use crate::sensors::fitted::input_names;
 use crate::sensors::{
     BumperConfig, CompassConfig, IrSensorConfig, LaserConfig, LightSensorConfig, OdometerConfig,
+    Sensor,
 };
 use serde::{Deserialize, Serialize};
 
 /// A robot as declared in a scenario file.
 ///
 /// The brain's inputs are, in this order: the IR sensors, the light sensors, the laser's rays,
-/// the compass, the bumpers (each in declared order), then the odometer's x, y and heading if
+/// the compass, the bumpers (each in declared order; the order of
+/// [`crate::sensors::fitted`]'s registration list), then the odometer's x, y and heading if
 /// `odometer.brain_input` is set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -71,24 +74,11 @@ impl Default for RobotConfig {
 }
 
 impl RobotConfig {
-    /// Names of the brain's inputs, in order: ir1.., light1.., laser1.., compass, bumper1..,
-    /// then odo_x, odo_y, odo_heading when the odometer is a brain input.
+    /// Names of the brain's inputs, in order: those of the fitted sensors (ir1.., light1..,
+    /// laser1.., compass, bumper1.., see [`crate::sensors::fitted`]), then odo_x, odo_y,
+    /// odo_heading when the odometer is a brain input.
     pub fn input_names(&self) -> Vec<String> {
-        let mut names = Vec::new();
-        let numbered = |names: &mut Vec<String>, prefix: &str, n: usize| {
-            names.extend((1..=n).map(|i| format!("{prefix}{i}")));
-        };
-        numbered(&mut names, "ir", self.ir_sensors.len());
-        numbered(&mut names, "light", self.light_sensors.len());
-        numbered(
-            &mut names,
-            "laser",
-            self.laser.map_or(0, |l| l.rays as usize),
-        );
-        if self.compass.is_some() {
-            names.push("compass".into());
-        }
-        numbered(&mut names, "bumper", self.bumpers.len());
+        let mut names = input_names(&Sensor::fitted(self));
         if self.odometer.brain_input {
             names.extend(["odo_x", "odo_y", "odo_heading"].map(String::from));
         }

@@ -7,16 +7,13 @@ use crate::brain::Brain;
 use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Edge, Pose, Vec2};
 use crate::motor::DcMotor;
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseStreams;
 use crate::profile::PhysicsProfile;
-use crate::rng::{Purpose, RngKey};
+use crate::rng::RngKey;
 use crate::robot::RobotConfig;
 use crate::sensors::schedule::whole_steps;
-use crate::sensors::{
-    BumperConfig, CompassConfig, IrSensor, Laser, LightSensor, Odometer, SensorTiming,
-    UpdateSchedule,
-};
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
+use crate::sensors::{Odometer, Sensor, SensorTiming, Surroundings, UpdateSchedule};
 use std::sync::Arc;
 
 /// Everything a world is built from (already checked, see [`crate::scenario`]).
@@ -53,40 +50,15 @@ pub struct RobotState {
     sin_h: f64,
 }
 
-/// A sensor together with when it updates.
+/// A fitted sensor together with when it updates and where its inputs go.
 #[derive(Clone, Debug, PartialEq)]
-struct Timed<S> {
-    sensor: S,
+struct Timed {
+    sensor: Sensor,
     schedule: UpdateSchedule,
-}
-
-/// The per-source noise streams of one run.
-#[derive(Clone, Debug)]
-struct NoiseStreams {
-    ir: ChaCha8Rng,
-    odometer: ChaCha8Rng,
-    compass: ChaCha8Rng,
-    motor: ChaCha8Rng,
-    light: ChaCha8Rng,
-    laser: ChaCha8Rng,
-}
-
-impl NoiseStreams {
-    fn new(key: &RngKey) -> Self {
-        Self {
-            ir: key.stream(Purpose::IrNoise),
-            odometer: key.stream(Purpose::OdometerNoise),
-            compass: key.stream(Purpose::CompassNoise),
-            motor: key.stream(Purpose::MotorNoise),
-            light: key.stream(Purpose::LightNoise),
-            laser: key.stream(Purpose::LaserNoise),
-        }
-    }
-}
-
-#[inline]
-fn normal(rng: &mut ChaCha8Rng) -> f64 {
-    StandardNormal.sample(rng)
+    /// Its first slot in the readings.
+    first: usize,
+    /// How many slots it fills ([`Sensor::inputs`], kept so the step need not ask).
+    inputs: usize,
 }
 
 /// What one step did.
@@ -111,11 +83,8 @@ pub struct World {
     coeff_a: f64,
     coeff_b: f64,
     motor: DcMotor,
-    ir: Vec<Timed<IrSensor>>,
-    light: Vec<Timed<LightSensor>>,
-    laser: Option<Timed<Laser>>,
-    compass: Option<Timed<CompassConfig>>,
-    bumpers: Vec<Timed<BumperConfig>>,
+    /// Every fitted sensor but the odometer, in brain-input order.
+    sensors: Vec<Timed>,
     odometer: Odometer,
     odometer_schedule: UpdateSchedule,
     odometer_reading: Pose,
@@ -148,64 +117,56 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
     }
 }
 
+/// How far from the robot's centre an edge can matter: to the body or to any sensor.
+fn reach(sensors: &[Sensor], radius: f64) -> f64 {
+    sensors
+        .iter()
+        .map(|s| s.reach(radius))
+        .fold(radius, f64::max)
+}
+
 impl World {
     /// Builds the world at its start pose with noise streams from `key`.
     pub fn new(config: &WorldConfig, key: &RngKey) -> Self {
-        let grid = config.arena.near_grid(Self::reach(&config.robot));
-        Self::with_grid(config, key, grid)
-    }
-
-    /// How far from the robot's centre an edge can matter: to the body, an IR ray, the laser
-    /// or a bumper.
-    fn reach(robot: &RobotConfig) -> f64 {
-        let radius = robot.body.radius;
-        robot
-            .ir_sensors
-            .iter()
-            .map(|c| radius + c.range)
-            .chain(robot.laser.map(|l| l.range))
-            .chain(robot.bumpers.iter().map(|b| radius + b.margin))
-            .fold(radius, f64::max)
+        let sensors = Sensor::fitted(&config.robot);
+        let grid = config
+            .arena
+            .near_grid(reach(&sensors, config.robot.body.radius));
+        Self::build(config, key, grid, sensors)
     }
 
     /// [`World::new`] with the edges looked up in `grid`, which must list, around any point,
     /// every edge within the robot's reach of it (as [`Arena::near_grid`] does).
     pub fn with_grid(config: &WorldConfig, key: &RngKey, grid: Arc<EdgeGrid>) -> Self {
+        Self::build(config, key, grid, Sensor::fitted(&config.robot))
+    }
+
+    fn build(config: &WorldConfig, key: &RngKey, grid: Arc<EdgeGrid>, fitted: Vec<Sensor>) -> Self {
         let robot = config.robot.clone();
         let dt = config.dt;
-        let radius = robot.body.radius;
-        fn timed<S>(sensor: S, timing: &SensorTiming, dt: f64) -> Timed<S> {
-            Timed {
-                sensor,
-                schedule: schedule(timing, dt),
-            }
-        }
-        let ir: Vec<_> = robot
-            .ir_sensors
-            .iter()
-            .map(|c| timed(IrSensor::new(*c, radius), &c.timing, dt))
+        let reach = reach(&fitted, robot.body.radius);
+        let mut first = 0;
+        let sensors: Vec<Timed> = fitted
+            .into_iter()
+            .map(|sensor| {
+                sensor.prepare(&config.arena); // so that no step allocates
+                let inputs = sensor.inputs();
+                first += inputs;
+                Timed {
+                    schedule: schedule(sensor.timing(), dt),
+                    sensor,
+                    first: first - inputs,
+                    inputs,
+                }
+            })
             .collect();
-        let light = robot
-            .light_sensors
-            .iter()
-            .map(|c| timed(LightSensor::new(*c, radius), &c.timing, dt))
-            .collect();
-        let laser = robot.laser.map(|c| timed(Laser::new(c), &c.timing, dt));
-        let compass = robot.compass.map(|c| timed(c, &c.timing, dt));
-        let bumpers = robot
-            .bumpers
-            .iter()
-            .map(|c| timed(*c, &c.timing, dt))
-            .collect();
-        let reach = Self::reach(&robot);
+        let inputs = first + if robot.odometer.brain_input { 3 } else { 0 };
+        debug_assert_eq!(inputs, robot.input_names().len());
         let start = Pose {
             x: robot.x,
             y: robot.y,
             heading: robot.heading,
         };
-        if !robot.light_sensors.is_empty() {
-            config.arena.touch_grid(); // built now, so that no step allocates
-        }
         let mut world = Self {
             dt,
             profile: config.physics,
@@ -215,15 +176,11 @@ impl World {
             coeff_a: robot.body.a(),
             coeff_b: robot.body.b(),
             motor: robot.motors,
-            ir,
-            light,
-            laser,
-            compass,
-            bumpers,
+            sensors,
             odometer: Odometer::new(robot.odometer, start),
             odometer_schedule: schedule(&robot.odometer.timing, dt),
             odometer_reading: start,
-            readings: vec![0.0; robot.input_names().len()],
+            readings: vec![0.0; inputs],
             near: Vec::with_capacity(grid.longest_list()),
             grid,
             reach_sq: reach * reach,
@@ -279,86 +236,42 @@ impl World {
         }
     }
 
-    /// Step 1 of the flow: every sensor that is due takes a reading at the current pose.
+    /// Step 1 of the flow: every sensor that is due takes a reading at the current pose, and
+    /// the odometer integrates the step's wheel displacements.
     fn read_sensors(&mut self) {
         let k = self.steps;
-        let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
-        let (c, s) = (self.state.cos_h, self.state.sin_h);
-        let edges = self.arena.edges();
-        let mut slot = 0;
-        for t in &self.ir {
+        let st = self.state;
+        let at = Surroundings {
+            centre: Vec2::new(st.pose.x, st.pose.y),
+            cos_h: st.cos_h,
+            sin_h: st.sin_h,
+            heading: st.pose.heading,
+            body_radius: self.body.radius,
+            near: &self.near,
+            arena: &self.arena,
+        };
+        for t in &self.sensors {
             if t.schedule.is_due(k) {
-                let mut r = t.sensor.read(centre, c, s, &self.near);
-                if t.sensor.config().noise > 0.0 {
-                    r = t.sensor.add_noise(r, normal(&mut self.streams.ir));
-                }
-                self.readings[slot] = r;
+                let out = &mut self.readings[t.first..t.first + t.inputs];
+                t.sensor.read(&at, &mut self.streams, out);
             }
-            slot += 1;
         }
 
-        let sigma = self.odometer.config().noise;
-        let noise = if sigma > 0.0 {
-            let left = normal(&mut self.streams.odometer);
-            [left, normal(&mut self.streams.odometer)]
+        let noise = if self.odometer.config().noise > 0.0 {
+            let left = self.streams.normal(NoiseSource::Odometer);
+            [left, self.streams.normal(NoiseSource::Odometer)]
         } else {
             [0.0; 2]
         };
-        let st = self.state;
         self.odometer
             .integrate(st.v, st.phidot, self.body.radius, self.dt, noise);
         if self.odometer_schedule.is_due(k) {
             self.odometer_reading = self.odometer.estimate();
         }
-
-        let lights = self.arena.lights();
-        for t in &self.light {
-            if t.schedule.is_due(k) {
-                let mut r = t
-                    .sensor
-                    .read(centre, c, s, lights, edges, self.arena.touch_grid());
-                if t.sensor.config().noise > 0.0 {
-                    r = t.sensor.add_noise(r, normal(&mut self.streams.light));
-                }
-                self.readings[slot] = r;
-            }
-            slot += 1;
-        }
-        if let Some(t) = &self.laser {
-            let n = t.sensor.config().rays as usize;
-            if t.schedule.is_due(k) {
-                let out = &mut self.readings[slot..slot + n];
-                t.sensor.read(centre, c, s, &self.near, out);
-                if t.sensor.config().noise > 0.0 {
-                    for d in out.iter_mut() {
-                        *d = t.sensor.add_noise(*d, normal(&mut self.streams.laser));
-                    }
-                }
-            }
-            slot += n;
-        }
-        if let Some(t) = &self.compass {
-            if t.schedule.is_due(k) {
-                let n = if t.sensor.noise > 0.0 {
-                    normal(&mut self.streams.compass)
-                } else {
-                    0.0
-                };
-                self.readings[slot] = t.sensor.read(st.pose.heading, n);
-            }
-            slot += 1;
-        }
-        for t in &self.bumpers {
-            if t.schedule.is_due(k) {
-                self.readings[slot] =
-                    t.sensor
-                        .read(centre, st.pose.heading, self.body.radius, &self.near);
-            }
-            slot += 1;
-        }
         if self.robot.odometer.brain_input {
             let o = self.odometer_reading;
-            self.readings[slot..slot + 3].copy_from_slice(&[o.x, o.y, o.heading]);
+            let n = self.readings.len();
+            self.readings[n - 3..].copy_from_slice(&[o.x, o.y, o.heading]);
         }
     }
 
@@ -373,7 +286,7 @@ impl World {
         {
             let mut t = m.wheel_torque(signal * m.max_voltage, omega);
             if m.torque_noise > 0.0 {
-                t += m.torque_noise * normal(&mut self.streams.motor);
+                t += m.torque_noise * self.streams.normal(NoiseSource::Motor);
             }
             *tau = m.clamp(t);
         }
@@ -508,13 +421,13 @@ impl World {
     pub fn ir_rays(&self) -> Vec<(Vec2, Vec<Vec2>)> {
         let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
         let (c, s) = (self.state.cos_h, self.state.sin_h);
-        self.ir
+        self.sensors
             .iter()
-            .map(|t| {
-                (
-                    t.sensor.position(centre, c, s),
-                    t.sensor.ray_directions(c, s).collect(),
-                )
+            .filter_map(|t| match &t.sensor {
+                Sensor::Ir(ir) => {
+                    Some((ir.position(centre, c, s), ir.ray_directions(c, s).collect()))
+                }
+                _ => None,
             })
             .collect()
     }

@@ -1,8 +1,12 @@
 //! A bumper: a binary contact sensor over an arc of the body's rim.
 
+use super::kind::{SensorKind, Surroundings};
 use super::schedule::SensorTiming;
 use crate::angle::wrap;
 use crate::geometry::{Edge, Vec2};
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseDraws;
+use crate::robot::RobotConfig;
 use serde::{Deserialize, Serialize};
 
 /// A bumper as declared in a scenario file.
@@ -51,6 +55,31 @@ impl BumperConfig {
             }
         }
         0.0
+    }
+}
+
+impl SensorKind for BumperConfig {
+    const NOISE: Option<NoiseSource> = None;
+
+    fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
+        robot.bumpers.iter().copied()
+    }
+
+    fn timing(&self) -> &SensorTiming {
+        &self.timing
+    }
+
+    fn input_names(&self, nth: usize, names: &mut Vec<String>) {
+        names.push(format!("bumper{}", nth + 1));
+    }
+
+    fn reach(&self, body_radius: f64) -> f64 {
+        body_radius + self.margin
+    }
+
+    #[inline]
+    fn read(&self, at: &Surroundings<'_>, _noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
+        out[0] = BumperConfig::read(self, at.centre, at.heading, at.body_radius, at.near);
     }
 }
 

@@ -1,7 +1,11 @@
 //! A compass: the heading with additive normal noise.
 
+use super::kind::{SensorKind, Surroundings};
 use super::schedule::SensorTiming;
 use crate::angle::wrap_once;
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseDraws;
+use crate::robot::RobotConfig;
 use serde::{Deserialize, Serialize};
 
 /// The compass as declared in a scenario file (not fitted unless declared).
@@ -19,5 +23,31 @@ impl CompassConfig {
     #[inline]
     pub fn read(&self, heading: f64, normal: f64) -> f64 {
         wrap_once(heading + self.noise * normal)
+    }
+}
+
+impl SensorKind for CompassConfig {
+    const NOISE: Option<NoiseSource> = Some(NoiseSource::Compass);
+
+    fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
+        robot.compass.into_iter()
+    }
+
+    fn timing(&self) -> &SensorTiming {
+        &self.timing
+    }
+
+    fn input_names(&self, _nth: usize, names: &mut Vec<String>) {
+        names.push("compass".into());
+    }
+
+    #[inline]
+    fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
+        let n = if self.noise > 0.0 {
+            noise.normal()
+        } else {
+            0.0
+        };
+        out[0] = CompassConfig::read(self, at.heading, n);
     }
 }

@@ -1,8 +1,12 @@
 //! Ray-traced IR proximity sensors, eqs. 1.48 to 1.52 of the chapter.
 
+use super::kind::{SensorKind, Surroundings};
 use super::ray::{fan, nearest_hit, rotate};
 use super::schedule::SensorTiming;
 use crate::geometry::{Edge, Vec2};
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseDraws;
+use crate::robot::RobotConfig;
 use serde::{Deserialize, Serialize};
 
 /// How noise enters an IR reading.
@@ -137,6 +141,39 @@ impl IrSensor {
             IrNoiseKind::Additive => reading + self.config.noise * normal,
         };
         noisy.clamp(0.0, 1.0)
+    }
+}
+
+impl SensorKind for IrSensor {
+    const NOISE: Option<NoiseSource> = Some(NoiseSource::Ir);
+
+    fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
+        let radius = robot.body.radius;
+        robot
+            .ir_sensors
+            .iter()
+            .map(move |c| IrSensor::new(*c, radius))
+    }
+
+    fn timing(&self) -> &SensorTiming {
+        &self.config.timing
+    }
+
+    fn input_names(&self, nth: usize, names: &mut Vec<String>) {
+        names.push(format!("ir{}", nth + 1));
+    }
+
+    fn reach(&self, body_radius: f64) -> f64 {
+        body_radius + self.config.range
+    }
+
+    #[inline]
+    fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
+        let mut r = IrSensor::read(self, at.centre, at.cos_h, at.sin_h, at.near);
+        if self.config.noise > 0.0 {
+            r = self.add_noise(r, noise.normal());
+        }
+        out[0] = r;
     }
 }
 

@@ -1,8 +1,12 @@
 //! A laser range finder: many rays from the robot's centre, each reading a distance.
 
+use super::kind::{SensorKind, Surroundings};
 use super::ray::{fan, nearest_hit, rotate};
 use super::schedule::SensorTiming;
 use crate::geometry::{Edge, Vec2};
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseDraws;
+use crate::robot::RobotConfig;
 use serde::{Deserialize, Serialize};
 
 /// A laser range finder as declared in a scenario file.
@@ -75,6 +79,41 @@ impl Laser {
     #[inline]
     pub fn add_noise(&self, distance: f64, normal: f64) -> f64 {
         (distance + self.config.noise * normal).clamp(0.0, self.config.range)
+    }
+}
+
+impl SensorKind for Laser {
+    const NOISE: Option<NoiseSource> = Some(NoiseSource::Laser);
+
+    fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
+        robot.laser.map(Laser::new).into_iter()
+    }
+
+    fn timing(&self) -> &SensorTiming {
+        &self.config.timing
+    }
+
+    /// One input per ray.
+    fn inputs(&self) -> usize {
+        self.config.rays as usize
+    }
+
+    fn input_names(&self, _nth: usize, names: &mut Vec<String>) {
+        names.extend((1..=self.config.rays).map(|i| format!("laser{i}")));
+    }
+
+    fn reach(&self, _body_radius: f64) -> f64 {
+        self.config.range
+    }
+
+    #[inline]
+    fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
+        Laser::read(self, at.centre, at.cos_h, at.sin_h, at.near, out);
+        if self.config.noise > 0.0 {
+            for d in out.iter_mut() {
+                *d = self.add_noise(*d, noise.normal());
+            }
+        }
     }
 }
 

@@ -1,10 +1,15 @@
 //! Light (homing) sensors: photocells whose reading follows eq. 1.1, V = V0 cos(theta) / d^2.
 
+use super::kind::{SensorKind, Surroundings};
 use super::ray::rotate;
 use super::schedule::SensorTiming;
+use crate::arena::Arena;
 use crate::arena::Light;
 use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Edge, Vec2};
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseDraws;
+use crate::robot::RobotConfig;
 use serde::{Deserialize, Serialize};
 
 /// A light sensor as declared in a scenario file.
@@ -102,6 +107,49 @@ impl LightSensor {
     #[inline]
     pub fn add_noise(&self, reading: f64, normal: f64) -> f64 {
         (reading + self.config.noise * normal).clamp(0.0, self.config.max_reading)
+    }
+}
+
+impl SensorKind for LightSensor {
+    const NOISE: Option<NoiseSource> = Some(NoiseSource::Light);
+
+    fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
+        let radius = robot.body.radius;
+        robot
+            .light_sensors
+            .iter()
+            .map(move |c| LightSensor::new(*c, radius))
+    }
+
+    fn timing(&self) -> &SensorTiming {
+        &self.config.timing
+    }
+
+    fn input_names(&self, nth: usize, names: &mut Vec<String>) {
+        names.push(format!("light{}", nth + 1));
+    }
+
+    /// Walls between it and a light are looked up in the arena's touch grid: built here.
+    fn prepare(&self, arena: &Arena) {
+        arena.touch_grid();
+    }
+
+    #[inline]
+    fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
+        let arena = at.arena;
+        let mut r = LightSensor::read(
+            self,
+            at.centre,
+            at.cos_h,
+            at.sin_h,
+            arena.lights(),
+            arena.edges(),
+            arena.touch_grid(),
+        );
+        if self.config.noise > 0.0 {
+            r = self.add_noise(r, noise.normal());
+        }
+        out[0] = r;
     }
 }
 

@@ -1,9 +1,27 @@
 //! The robot's sensors. Each has a scenario-file configuration (serde, with defaults) and, where
 //! it needs precomputation, a checked runtime form.
+//!
+//! The world reads them all through one enum, [`Sensor`], whose registration list in
+//! [`fitted`] fixes the order of the brain inputs (and of [`crate::RobotConfig::input_names`]).
+//! The odometer stands apart: it integrates every step, and its estimate is the last three
+//! inputs when it is a brain input.
+//!
+//! # Adding a sensor
+//!
+//! Write one file here with its configuration (serde, `deny_unknown_fields`, defaults) and its
+//! runtime form, and implement [`SensorKind`] for the runtime form: which sensors of the kind a
+//! robot carries, their timing, their inputs' count and names, their noise source, how far
+//! they look for edges, and their reading. Then add one line to the registration list in
+//! [`fitted`], where its inputs are to come among the others. Beside that the kind needs its
+//! field on [`crate::RobotConfig`] and its checks in `scenario/check.rs` (values in range, its
+//! timing event); a sensor with noise adds its [`crate::NoiseSource`] variant too, which gives
+//! it its own noise stream.
 
 pub mod bumper;
 pub mod compass;
+pub mod fitted;
 pub mod ir;
+pub mod kind;
 pub mod laser;
 pub mod light;
 pub mod odometer;
@@ -12,7 +30,9 @@ pub mod schedule;
 
 pub use bumper::BumperConfig;
 pub use compass::CompassConfig;
+pub use fitted::Sensor;
 pub use ir::{IrNoiseKind, IrSensor, IrSensorConfig};
+pub use kind::{SensorKind, Surroundings};
 pub use laser::{Laser, LaserConfig};
 pub use light::{LightSensor, LightSensorConfig};
 pub use odometer::{Odometer, OdometerConfig};

@@ -1,0 +1,66 @@
+//! What every kind of fitted sensor brings to the world: how many brain inputs it has and
+//! their names, its noise source, how far it looks for edges, and its reading.
+
+use super::schedule::SensorTiming;
+use crate::arena::Arena;
+use crate::geometry::{Edge, Vec2};
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseDraws;
+use crate::robot::RobotConfig;
+
+/// Where the robot is when its sensors are read, and what they can see from there.
+#[derive(Clone, Copy, Debug)]
+pub struct Surroundings<'a> {
+    /// The body's centre.
+    pub centre: Vec2,
+    /// Cosine of the heading.
+    pub cos_h: f64,
+    /// Sine of the heading.
+    pub sin_h: f64,
+    /// The heading (rad).
+    pub heading: f64,
+    /// The body's radius (m).
+    pub body_radius: f64,
+    /// The edges within every sensor's reach of the centre (see [`SensorKind::reach`]).
+    pub near: &'a [Edge],
+    /// The whole arena, for sensors that see beyond that reach (lights).
+    pub arena: &'a Arena,
+}
+
+/// A kind of sensor the robot can carry, in its checked runtime form.
+///
+/// The world reads every fitted sensor through [`super::Sensor`], in the order the kinds are
+/// registered there; each sensor's inputs take consecutive brain-input slots.
+pub trait SensorKind: Sized {
+    /// The noise source its noise is drawn from, if it has noise.
+    const NOISE: Option<NoiseSource>;
+
+    /// Every sensor of this kind that `robot` carries, in declared order.
+    fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self>;
+
+    /// When it updates.
+    fn timing(&self) -> &SensorTiming;
+
+    /// How many brain inputs it gives.
+    fn inputs(&self) -> usize {
+        1
+    }
+
+    /// Appends the names of its inputs; `nth` counts the sensors of this kind before it.
+    fn input_names(&self, nth: usize, names: &mut Vec<String>);
+
+    /// How far from the robot's centre an edge can change its reading (m); the world copies
+    /// out the edges within the largest reach before reading. 0 if it ignores edges.
+    fn reach(&self, _body_radius: f64) -> f64 {
+        0.0
+    }
+
+    /// Builds whatever it needs from the arena once, before any step, so that no step
+    /// allocates.
+    fn prepare(&self, _arena: &Arena) {}
+
+    /// Writes its [`SensorKind::inputs`] readings into `out`, drawing any noise from `noise`,
+    /// the stream of its [`SensorKind::NOISE`] source (the draws' order is part of every
+    /// recorded run: keep it when changing a sensor).
+    fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]);
+}
