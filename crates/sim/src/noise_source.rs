@@ -110,13 +110,14 @@ impl NoiseSource {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sensors::{LaserConfig, LightSensorConfig};
+    use crate::sensors::{CompassConfig, LaserConfig, LightSensorConfig};
 
     #[test]
     fn setting_a_level_is_what_the_robot_then_carries() {
         let mut robot = RobotConfig {
             light_sensors: vec![LightSensorConfig::default(); 2],
             laser: Some(LaserConfig::default()),
+            compass: Some(CompassConfig::default()),
             ..RobotConfig::default()
         };
         for (i, source) in NoiseSource::ALL.into_iter().enumerate() {

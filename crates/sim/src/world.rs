@@ -55,9 +55,7 @@ pub struct RobotState {
 struct Timed {
     sensor: Sensor,
     schedule: UpdateSchedule,
-    /// Its first slot in the readings.
-    first: usize,
-    /// How many slots it fills ([`Sensor::inputs`], kept so the step need not ask).
+    /// How many consecutive slots of the readings it fills ([`Sensor::inputs`], kept so the step need not ask).
     inputs: usize,
 }
 
@@ -145,22 +143,21 @@ impl World {
         let robot = config.robot.clone();
         let dt = config.dt;
         let reach = reach(&fitted, robot.body.radius);
-        let mut first = 0;
+        let mut slots = 0;
         let sensors: Vec<Timed> = fitted
             .into_iter()
             .map(|sensor| {
                 sensor.prepare(&config.arena); // so that no step allocates
                 let inputs = sensor.inputs();
-                first += inputs;
+                slots += inputs;
                 Timed {
                     schedule: schedule(sensor.timing(), dt),
                     sensor,
-                    first: first - inputs,
                     inputs,
                 }
             })
             .collect();
-        let inputs = first + if robot.odometer.brain_input { 3 } else { 0 };
+        let inputs = slots + if robot.odometer.brain_input { 3 } else { 0 };
         debug_assert_eq!(inputs, robot.input_names().len());
         let start = Pose {
             x: robot.x,
@@ -250,9 +247,12 @@ impl World {
             near: &self.near,
             arena: &self.arena,
         };
+        // The sensors' slots are consecutive: split them off in turn (one bounds check each).
+        let mut rest = &mut self.readings[..];
         for t in &self.sensors {
+            let (out, tail) = std::mem::take(&mut rest).split_at_mut(t.inputs);
+            rest = tail;
             if t.schedule.is_due(k) {
-                let out = &mut self.readings[t.first..t.first + t.inputs];
                 t.sensor.read(&at, &mut self.streams, out);
             }
         }

@@ -12,7 +12,10 @@ use crate::robot::RobotConfig;
 macro_rules! registered_sensors {
     ($($(#[$doc:meta])* $variant:ident($kind:ty),)*) => {
         /// One fitted sensor of any registered kind.
+        // An explicit tag: the step's dispatch is then one byte load and a jump, where the
+        // niche in a variant's fields would cost a dozen instructions per sensor per step.
         #[derive(Clone, Debug, PartialEq)]
+        #[repr(u8)]
         pub enum Sensor {
             $($(#[$doc])* $variant($kind),)*
         }
@@ -69,6 +72,11 @@ macro_rules! registered_sensors {
             }
 
             /// Writes its readings into `out`, with noise from its source's stream.
+            ///
+            /// Inlined into the world's sensor loop, each arm with its kind's `read`, so that
+            /// the IR sensors (the step's hot path) cost no call. Kinds that run a loop of their
+            /// own (the laser's rays, the lights) mark their `read` `#[inline(never)]`: the call
+            /// is small next to that loop, and the sensor loop keeps its registers.
             #[inline]
             pub(crate) fn read(
                 &self,
@@ -112,4 +120,58 @@ pub fn input_names(sensors: &[Sensor]) -> Vec<String> {
         s.input_names(nth, &mut names);
     }
     names
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensors::{LaserConfig, LightSensorConfig};
+
+    fn every_kind() -> RobotConfig {
+        RobotConfig {
+            light_sensors: vec![LightSensorConfig::default()],
+            laser: Some(LaserConfig {
+                rays: 3,
+                ..LaserConfig::default()
+            }),
+            compass: Some(CompassConfig::default()),
+            bumpers: vec![BumperConfig::default(); 2],
+            ..RobotConfig::default()
+        }
+    }
+
+    #[test]
+    fn inputs_come_in_registration_order_numbered_per_kind() {
+        let robot = every_kind();
+        let sensors = Sensor::fitted(&robot);
+        let names = input_names(&sensors);
+        assert_eq!(
+            names,
+            [
+                "ir1", "ir2", "light1", "laser1", "laser2", "laser3", "compass", "bumper1",
+                "bumper2"
+            ]
+        );
+        assert_eq!(
+            sensors.iter().map(Sensor::inputs).sum::<usize>(),
+            names.len()
+        );
+        assert_eq!(robot.input_names()[..names.len()], names[..]);
+    }
+
+    #[test]
+    fn each_noisy_kind_is_fitted_for_its_noise_source() {
+        let robot = every_kind();
+        let sources: Vec<_> = Sensor::fitted(&robot)
+            .iter()
+            .map(Sensor::noise_source)
+            .collect();
+        use NoiseSource::{Compass, Ir, Laser, Light};
+        let expected = [Ir, Ir, Light, Laser, Compass].map(Some);
+        assert_eq!(sources[..5], expected);
+        assert_eq!(sources[5..], [None, None]);
+        for source in sources.into_iter().flatten() {
+            assert!(source.fitted(&robot), "{source:?}");
+        }
+    }
 }

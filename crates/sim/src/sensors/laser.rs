@@ -106,7 +106,7 @@ impl SensorKind for Laser {
         self.config.range
     }
 
-    #[inline]
+    #[inline(never)] // a loop of its own: see `Sensor::read`
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
         Laser::read(self, at.centre, at.cos_h, at.sin_h, at.near, out);
         if self.config.noise > 0.0 {

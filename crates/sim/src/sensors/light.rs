@@ -134,7 +134,7 @@ impl SensorKind for LightSensor {
         arena.touch_grid();
     }
 
-    #[inline]
+    #[inline(never)] // a loop of its own: see `Sensor::read`
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
         let arena = at.arena;
         let mut r = LightSensor::read(
