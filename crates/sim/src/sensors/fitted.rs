@@ -1,0 +1,177 @@
+//! The sensors a robot carries, of every kind, behind one enum: the registration list below is
+//! the single place that fixes the order of the brain inputs.
+
+use super::kind::{SensorKind, Surroundings};
+use super::{BumperConfig, CompassConfig, IrSensor, Laser, LightSensor, SensorTiming};
+use crate::arena::Arena;
+use crate::noise_source::NoiseSource;
+use crate::noise_streams::NoiseStreams;
+use crate::robot::RobotConfig;
+
+/// Declares [`Sensor`] with one variant per registered kind, and its dispatch.
+macro_rules! registered_sensors {
+    ($($(#[$doc:meta])* $variant:ident($kind:ty),)*) => {
+        /// One fitted sensor of any registered kind.
+        // An explicit tag: the step's dispatch is then one byte load and a jump, where the
+        // niche in a variant's fields would cost a dozen instructions per sensor per step.
+        #[derive(Clone, Debug, PartialEq)]
+        #[repr(u8)]
+        pub enum Sensor {
+            $($(#[$doc])* $variant($kind),)*
+        }
+
+        impl Sensor {
+            /// Every sensor `robot` carries: the kinds in registration order, each kind's
+            /// sensors in declared order.
+            pub fn fitted(robot: &RobotConfig) -> Vec<Sensor> {
+                let mut all = Vec::new();
+                $(all.extend(<$kind as SensorKind>::fitted(robot).map(Sensor::$variant));)*
+                all
+            }
+
+            /// When it updates.
+            pub fn timing(&self) -> &SensorTiming {
+                match self {
+                    $(Sensor::$variant(s) => <$kind as SensorKind>::timing(s),)*
+                }
+            }
+
+            /// How many brain inputs it gives.
+            pub fn inputs(&self) -> usize {
+                match self {
+                    $(Sensor::$variant(s) => <$kind as SensorKind>::inputs(s),)*
+                }
+            }
+
+            /// Appends its inputs' names; `nth` counts the sensors of its kind before it.
+            pub fn input_names(&self, nth: usize, names: &mut Vec<String>) {
+                match self {
+                    $(Sensor::$variant(s) => <$kind as SensorKind>::input_names(s, nth, names),)*
+                }
+            }
+
+            /// The noise source its noise is drawn from, if any.
+            pub fn noise_source(&self) -> Option<NoiseSource> {
+                match self {
+                    $(Sensor::$variant(_) => <$kind as SensorKind>::NOISE,)*
+                }
+            }
+
+            /// How far from the centre an edge can change its reading (m).
+            pub fn reach(&self, body_radius: f64) -> f64 {
+                match self {
+                    $(Sensor::$variant(s) => <$kind as SensorKind>::reach(s, body_radius),)*
+                }
+            }
+
+            /// Builds what it needs from `arena` ahead of the first step.
+            pub fn prepare(&self, arena: &Arena) {
+                match self {
+                    $(Sensor::$variant(s) => <$kind as SensorKind>::prepare(s, arena),)*
+                }
+            }
+
+            /// Writes its readings into `out`, with noise from its source's stream.
+            ///
+            /// Inlined into the world's sensor loop, each arm with its kind's `read`, so that
+            /// the IR sensors (the step's hot path) cost no call. Kinds that run a loop of their
+            /// own (the laser's rays, the lights) mark their `read` `#[inline(never)]`: the call
+            /// is small next to that loop, and the sensor loop keeps its registers.
+            #[inline]
+            pub(crate) fn read(
+                &self,
+                at: &Surroundings<'_>,
+                streams: &mut NoiseStreams,
+                out: &mut [f64],
+            ) {
+                match self {
+                    $(Sensor::$variant(s) => {
+                        <$kind as SensorKind>::read(s, at, &mut streams.draws(<$kind as SensorKind>::NOISE), out)
+                    })*
+                }
+            }
+        }
+    };
+}
+
+// The registration list: the brain inputs come in this order.
+registered_sensors! {
+    /// An IR proximity sensor.
+    Ir(IrSensor),
+    /// A light sensor (photocell).
+    Light(LightSensor),
+    /// The laser range finder.
+    Laser(Laser),
+    /// The compass.
+    Compass(CompassConfig),
+    /// A bumper.
+    Bumper(BumperConfig),
+}
+
+/// The names of the inputs of `sensors`, in order: each kind's sensors numbered from 1.
+pub fn input_names(sensors: &[Sensor]) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut nth = 0;
+    let mut previous = None;
+    for s in sensors {
+        let kind = std::mem::discriminant(s);
+        nth = if previous == Some(kind) { nth + 1 } else { 0 };
+        previous = Some(kind);
+        s.input_names(nth, &mut names);
+    }
+    names
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensors::{LaserConfig, LightSensorConfig};
+
+    fn every_kind() -> RobotConfig {
+        RobotConfig {
+            light_sensors: vec![LightSensorConfig::default()],
+            laser: Some(LaserConfig {
+                rays: 3,
+                ..LaserConfig::default()
+            }),
+            compass: Some(CompassConfig::default()),
+            bumpers: vec![BumperConfig::default(); 2],
+            ..RobotConfig::default()
+        }
+    }
+
+    #[test]
+    fn inputs_come_in_registration_order_numbered_per_kind() {
+        let robot = every_kind();
+        let sensors = Sensor::fitted(&robot);
+        let names = input_names(&sensors);
+        assert_eq!(
+            names,
+            [
+                "ir1", "ir2", "light1", "laser1", "laser2", "laser3", "compass", "bumper1",
+                "bumper2"
+            ]
+        );
+        assert_eq!(
+            sensors.iter().map(Sensor::inputs).sum::<usize>(),
+            names.len()
+        );
+        assert_eq!(robot.input_names()[..names.len()], names[..]);
+    }
+
+    #[test]
+    fn each_noisy_kind_is_fitted_for_its_noise_source() {
+        let robot = every_kind();
+        let sources: Vec<_> = Sensor::fitted(&robot)
+            .iter()
+            .map(Sensor::noise_source)
+            .collect();
+        use NoiseSource::{Compass, Ir, Laser, Light};
+        let expected = [Ir, Ir, Light, Laser, Compass].map(Some);
+        assert_eq!(sources[..5], expected);
+        assert_eq!(sources[5..], [None, None]);
+        for source in sources.into_iter().flatten() {
+            assert!(source.fitted(&robot), "{source:?}");
+        }
+    }
+}
