@@ -134,8 +134,18 @@ impl Edge {
             return None;
         }
         let w = self.start - origin;
-        let t = w.cross(self.dir) / denom;
-        let s = w.cross(dir) / denom;
+        let (tn, sn) = (w.cross(self.dir), w.cross(dir));
+        // Most rays miss, and signs tell that without the two divisions: t = tn / denom is
+        // negative when tn's sign differs from denom's, and s = sn / denom lies outside [0, 1]
+        // when sn's does or |sn| exceeds |denom| by more than rounding could hide. (Flipping
+        // signs is exact; only quotients that would underflow to -0 are judged differently.)
+        let flip = 1f64.copysign(denom);
+        let (tn_s, sn_s) = (tn * flip, sn * flip);
+        if tn_s < 0.0 || sn_s < 0.0 || sn_s > denom * flip * (1.0 + 1e-12) {
+            return None;
+        }
+        let t = tn / denom;
+        let s = sn / denom;
         (t >= 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
     }
 
