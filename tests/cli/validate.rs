@@ -512,8 +512,8 @@ fn validate_does_not_depend_on_threads() {
     assert_run_folder_untouched(&run, &before);
 }
 
-/// A robot with light sensors but no laser: its evolved noise lists `light` and leaves `laser`
-/// out, and the x1 level, which lists every source, is still the matched one.
+/// A robot with light sensors but no laser: its evolved noise lists `light` at its level and
+/// `laser` at 0, and the x1 level is the matched one.
 #[test]
 fn validate_matches_x1_for_a_robot_with_light_sensors() {
     let dir = TempDir::new("validate-light");
@@ -521,7 +521,7 @@ fn validate_matches_x1_for_a_robot_with_light_sensors() {
     let run = evolve(&dir, "run", FEEDFORWARD, "", &noise);
     let (_, v) = validate(&run, &dir.join("v.json"), VALIDATION_TRIALS, &[]);
     assert_eq!(v["evolved_noise"]["light"], 0.01);
-    assert!(v["evolved_noise"].get("laser").is_none(), "{v}");
+    assert_eq!(v["evolved_noise"]["laser"], 0.0);
     assert_eq!(matched(&v)["label"], "x1");
 }
 
@@ -638,7 +638,7 @@ fn validate_noise_zero_is_noise_free() {
     assert_eq!(z[0]["scale"], 0.0);
     assert_eq!(p[0]["label"], "ir=0,odometer=0,compass=0,motor=0");
     assert!(p[0]["scale"].is_null(), "a per-source level has no scale");
-    let silent = serde_json::json!({"ir": 0.0, "odometer": 0.0, "compass": 0.0, "motor": 0.0, "ir_gain": 0.0, "motor_gain": 0.0});
+    let silent = serde_json::json!({"ir": 0.0, "odometer": 0.0, "compass": 0.0, "motor": 0.0, "light": 0.0, "laser": 0.0, "ir_gain": 0.0, "motor_gain": 0.0});
     assert_eq!(z[0]["noise"], silent);
     assert_eq!(p[0]["noise"], silent);
     assert_eq!(
@@ -676,7 +676,7 @@ fn validate_noise_zero_is_noise_free() {
     assert_eq!(x1["label"], "x1");
     assert_eq!(
         x1["noise"],
-        serde_json::json!({"ir": 0.02, "odometer": 0.0001, "compass": 0.0, "motor": 0.0, "ir_gain": 0.0, "motor_gain": 0.0})
+        serde_json::json!({"ir": 0.02, "odometer": 0.0001, "compass": 0.0, "motor": 0.0, "light": 0.0, "laser": 0.0, "ir_gain": 0.0, "motor_gain": 0.0})
     );
     assert_eq!(x1["matched"], false);
 
@@ -827,7 +827,7 @@ fn validate_matrix_holds_each_runs_own_validations() {
         );
         assert_eq!(
             r["evolved_noise"],
-            serde_json::json!({"ir": ir, "odometer": 0.0, "compass": 0.0, "motor": 0.0, "ir_gain": 0.0, "motor_gain": 0.0})
+            serde_json::json!({"ir": ir, "odometer": 0.0, "compass": 0.0, "motor": 0.0, "light": 0.0, "laser": 0.0, "ir_gain": 0.0, "motor_gain": 0.0})
         );
         assert_eq!(
             r["evolved_noise"],

@@ -172,15 +172,12 @@ impl NoiseConfig {
         }
     }
 
-    /// The levels actually in effect on `robot` with these perturbations: ARSim's four sources
-    /// always, light and laser where the robot has them, and the perturbations.
+    /// The levels actually in effect on `robot` with these perturbations, every source filled
+    /// in (0 for a sensor the robot does not carry).
     pub fn of(robot: &RobotConfig, perturbations: &NoiseConfig) -> Self {
         let mut out = Self::default();
         for source in NoiseSource::ALL {
-            let always = !matches!(source, NoiseSource::Light | NoiseSource::Laser);
-            if (always || source.fitted(robot))
-                && let Some(slot) = out.slot(source.key())
-            {
+            if let Some(slot) = out.slot(source.key()) {
                 *slot = Some(source.level(robot));
             }
         }
