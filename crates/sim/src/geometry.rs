@@ -129,12 +129,19 @@ impl Edge {
     /// ray meets it at a distance >= 0 (end points included).
     #[inline]
     pub fn cast_ray(&self, origin: Vec2, dir: Vec2) -> Option<f64> {
+        let w = self.start - origin;
+        self.cast_ray_from(w, w.cross(self.dir), dir)
+    }
+
+    /// [`Edge::cast_ray`] given what depends only on the edge and the origin, which rays from
+    /// one origin share: `w` = start - origin and `tn` = w x (end - start).
+    #[inline]
+    pub fn cast_ray_from(&self, w: Vec2, tn: f64, dir: Vec2) -> Option<f64> {
         let denom = dir.cross(self.dir);
         if denom == 0.0 {
             return None;
         }
-        let w = self.start - origin;
-        let (tn, sn) = (w.cross(self.dir), w.cross(dir));
+        let sn = w.cross(dir);
         // Most rays miss, and signs tell that without the two divisions: t = tn / denom is
         // negative when tn's sign differs from denom's, and s = sn / denom lies outside [0, 1]
         // when sn's does or |sn| exceeds |denom| by more than rounding could hide. (Flipping

@@ -118,19 +118,65 @@ impl IrSensor {
             return 0.0; // every ray reads 0, and so does their mean
         }
         let origin = self.position(centre, cos_h, sin_h);
-        let c = &self.config;
-        let mut sum = 0.0;
-        for ray in &self.rays {
-            let d = nearest_hit(origin, rotate(ray.dir, cos_h, sin_h), near);
-            sum += if d <= 0.0 {
-                1.0
-            } else if d < c.range {
-                (ray.cos_kappa * (c.a / (d * d) + c.b)).min(1.0)
-            } else {
-                0.0
-            };
-        }
+        let sum = match self.rays.len() {
+            1 => self.fan_sum::<1>(origin, cos_h, sin_h, near),
+            2 => self.fan_sum::<2>(origin, cos_h, sin_h, near),
+            3 => self.fan_sum::<3>(origin, cos_h, sin_h, near),
+            4 => self.fan_sum::<4>(origin, cos_h, sin_h, near),
+            _ => None,
+        };
+        let sum = sum.unwrap_or_else(|| {
+            self.rays.iter().fold(0.0, |sum, ray| {
+                let d = nearest_hit(origin, rotate(ray.dir, cos_h, sin_h), near);
+                sum + self.rho(ray, d)
+            })
+        });
         sum / self.rays.len() as f64
+    }
+
+    /// rho_i of eq. 1.50 for a ray whose nearest wall is `d` away.
+    #[inline]
+    fn rho(&self, ray: &IrRay, d: f64) -> f64 {
+        let c = &self.config;
+        if d <= 0.0 {
+            1.0
+        } else if d < c.range {
+            (ray.cos_kappa * (c.a / (d * d) + c.b)).min(1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The sum of the rho_i of a fan of N rays (None if the sensor has another number), edge
+    /// by edge so that the rays share what depends only on the edge and the origin; the same
+    /// hits, in the same order, as casting ray by ray.
+    #[inline]
+    fn fan_sum<const N: usize>(
+        &self,
+        origin: Vec2,
+        cos_h: f64,
+        sin_h: f64,
+        near: &[Edge],
+    ) -> Option<f64> {
+        let rays: &[IrRay; N] = self.rays.as_slice().try_into().ok()?;
+        let dirs = rays.map(|r| rotate(r.dir, cos_h, sin_h));
+        let mut best = [f64::INFINITY; N];
+        for edge in near {
+            let w = edge.start - origin;
+            let tn = w.cross(edge.dir);
+            for (b, &dir) in best.iter_mut().zip(&dirs) {
+                if let Some(t) = edge.cast_ray_from(w, tn, dir)
+                    && t < *b
+                {
+                    *b = t;
+                }
+            }
+        }
+        Some(
+            rays.iter()
+                .zip(best)
+                .fold(0.0, |sum, (ray, d)| sum + self.rho(ray, d)),
+        )
     }
 
     /// Applies the sensor's noise to a reading, given a standard normal draw.
