@@ -65,7 +65,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         rates.sort_by(f64::total_cmp);
         let n = poses.len() as f64;
         write_stdout(&format!(
-            "{:<14} {:>6.3} M robot-steps/s  (min {:.3}, max {:.3}; {:.1} steps and {:.2} m per evaluation, {:.1} cells of {} cm visited, a wall in sight {:.0}% of steps, {:.1} steps in contact, {} of {} evaluations touched a wall)\n",
+            "{:<14} {:>6.3} M robot-steps/s  (min {:.3}, max {:.3}; {:.1} steps and {:.2} m per evaluation, {:.1} cells of {} cm visited, a wall within reach {:.0}% of steps, {:.1} steps in contact, {} of {} evaluations touched a wall)\n",
             w.name(),
             rates[rates.len() / 2] / 1e6,
             rates[0] / 1e6,

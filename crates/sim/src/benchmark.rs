@@ -179,8 +179,8 @@ pub struct LoopTotals {
     pub distance: f64,
     /// Cells of a [`Coverage`] grid visited, summed over evaluations (when one was kept).
     pub cells_visited: u64,
-    /// Steps after which some sensor reading was above 0: a wall in sight (when a coverage
-    /// grid was kept).
+    /// Steps after which some edge was within the sensors' reach (when a coverage grid was
+    /// kept).
     pub sensing_steps: u64,
 }
 
@@ -264,7 +264,7 @@ pub fn evaluate_all(
             collided |= outcome.collided;
             if let Some(c) = coverage.as_deref_mut() {
                 c.visit(Vec2::new(after.x, after.y));
-                totals.sensing_steps += u64::from(world.readings().iter().any(|&r| r > 0.0));
+                totals.sensing_steps += u64::from(world.edges_in_reach() > 0);
             }
             if outcome.terminated {
                 break;
@@ -282,7 +282,7 @@ pub fn evaluate_all(
 mod tests {
     use super::*;
 
-    /// The benchmark robots drive across their arenas with walls in sight.
+    /// The benchmark robots drive across their arenas with walls within their sensors' reach.
     #[test]
     fn every_workload_robot_travels_covers_ground_and_meets_walls() {
         for w in Workload::ALL {

@@ -387,6 +387,11 @@ impl World {
         self.collided
     }
 
+    /// How many edges lie within the sensors' reach of the robot at the current pose.
+    pub fn edges_in_reach(&self) -> usize {
+        self.near.len()
+    }
+
     /// Steps taken since the last reset.
     pub fn steps(&self) -> u64 {
         self.steps
