@@ -13,11 +13,14 @@ use crate::agreement::{VERSION_BYTES, version_of, version_record};
 use crate::wire::{decode, encode};
 use crate::{MpiError, Traffic, chunk};
 
-/// Tag of a worker's message to the coordinator: the results of its last chunk (none at
-/// first), which is also its request for the next one.
+/// Tag of a worker's message to the coordinator: the results of a chunk it computed.
 const RESULTS: i32 = 1;
-/// Tag of the coordinator's answer: a chunk `[start, end)` of unit indices; empty: no more.
+/// Tag of the coordinator's answer to a request: a chunk `[start, end)` of unit indices;
+/// empty: no more.
 const CHUNK: i32 = 2;
+/// Tag of a worker's request for a chunk. A worker asks for its next chunk before it computes
+/// the one it holds, so that the answer is there when it is done.
+const REQUEST: i32 = 4;
 /// Tag of the coordinator's last message of a map to each worker: every result, in order.
 const ALL: i32 = 3;
 /// How long a waiting rank sleeps between polls for a message: short beside a robot trial
@@ -31,15 +34,12 @@ const POLL: Duration = Duration::from_micros(50);
 /// documentation for the protocol).
 ///
 /// Every rank must call [`Evaluator::map`] with the same items in the same order (SPMD). MPI
-/// must have been initialised by the caller (with `Threading::Serialized` or better, so that
-/// the coordinator can serve requests on a thread of its own while it computes; with less it
-/// only serves).
+/// must have been initialised by the caller; only the thread that calls `map` talks to MPI.
 #[derive(Debug)]
 pub struct MpiEvaluator {
     local: ParallelEvaluator,
     rank: usize,
     threads: Vec<usize>,
-    serve_while_computing: bool,
     traffic: Mutex<Traffic>,
 }
 
@@ -47,6 +47,17 @@ pub struct MpiEvaluator {
 struct Book<R> {
     next: usize,
     results: Vec<Option<R>>,
+}
+
+/// What serving the workers of one map came to.
+#[derive(Default)]
+struct Serving {
+    /// Workers told that no unit is left.
+    done: usize,
+    /// Units whose results came from workers.
+    received: usize,
+    messages: u64,
+    bytes: u64,
 }
 
 impl MpiEvaluator {
@@ -90,8 +101,6 @@ impl MpiEvaluator {
             local,
             rank: world.rank() as usize,
             threads,
-            serve_while_computing: mpi::environment::threading_support()
-                >= mpi::Threading::Serialized,
             traffic: Mutex::new(Traffic::default()),
         })
     }
@@ -141,31 +150,48 @@ impl MpiEvaluator {
         self.traffic.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// The coordinator's part of a map: serve the workers, compute, broadcast.
+    /// The coordinator's part of a map, on one thread: answer every waiting worker, compute a
+    /// chunk of one unit per own thread, and again, until no unit is left; then wait for the
+    /// workers' last results and broadcast them all. Serving between small chunks of its own
+    /// keeps a worker's wait for its next chunk under one unit's time, with no serving thread
+    /// that wakes on a timer beside the evaluation threads (on a rank bound to a core, such a
+    /// thread's tens of thousands of wake-ups a second cost the computing ones their core).
     fn coordinate<T, R>(&self, items: &[T], f: &(dyn Fn(usize, &T) -> R + Sync)) -> Vec<R>
     where
         T: Sync,
         R: Send + Serialize + DeserializeOwned,
     {
         let n = items.len();
-        let book = Mutex::new(Book {
+        let mut book = Book {
             next: 0,
             results: (0..n).map(|_| None).collect(),
-        });
-        let total: usize = self.threads.iter().sum();
-        let mut computing = Duration::ZERO;
-        let (messages, bytes) = if self.serve_while_computing {
-            std::thread::scope(|s| {
-                let server = s.spawn(|| self.serve(&book, n, total));
-                computing = self.compute_own(items, f, &book, total);
-                server
-                    .join()
-                    .unwrap_or_else(|_| crate::wire::die("the coordinator's server failed"))
-            })
-        } else {
-            self.serve(&book, n, total)
         };
-        let book = book.into_inner().unwrap_or_else(|e| e.into_inner());
+        let total: usize = self.threads.iter().sum();
+        let own = self.threads[0].max(1);
+        let mut serving = Serving::default();
+        let mut computing = Duration::ZERO;
+        let mut own_units = 0;
+        loop {
+            self.answer_waiting(&mut book, total, &mut serving);
+            let (start, end) = (book.next, (book.next + own).min(n));
+            if start == end {
+                break;
+            }
+            book.next = end;
+            let clock = Instant::now();
+            let values = self.local.map(&items[start..end], &|j, t| f(start + j, t));
+            computing += clock.elapsed();
+            for (k, v) in values.into_iter().enumerate() {
+                book.results[start + k] = Some(v);
+            }
+            own_units += end - start;
+        }
+        // Every worker told that no unit is left, and every unit's result in.
+        while serving.done < self.ranks() - 1 || own_units + serving.received < n {
+            if !self.answer_waiting(&mut book, total, &mut serving) {
+                std::thread::sleep(POLL);
+            }
+        }
         let results: Vec<R> = book
             .results
             .into_iter()
@@ -177,85 +203,57 @@ impl MpiEvaluator {
             world.process_at_rank(r as i32).send_with_tag(&all[..], ALL);
         }
         let mut t = self.lock_traffic();
-        t.messages += messages;
-        t.bytes += bytes;
+        t.messages += serving.messages;
+        t.bytes += serving.bytes;
         t.broadcast_bytes += all.len() as u64 * (self.ranks() as u64 - 1);
         t.computing += computing;
         results
     }
 
-    /// Computes chunks on the coordinator's own threads until none are left; the time spent.
-    fn compute_own<T, R>(
-        &self,
-        items: &[T],
-        f: &(dyn Fn(usize, &T) -> R + Sync),
-        book: &Mutex<Book<R>>,
-        total: usize,
-    ) -> Duration
-    where
-        T: Sync,
-        R: Send + Serialize + DeserializeOwned,
-    {
-        let mut spent = Duration::ZERO;
-        loop {
-            let (start, end) = {
-                let mut b = book.lock().unwrap_or_else(|e| e.into_inner());
-                let c = chunk(items.len() - b.next, self.threads[0], total);
-                let start = b.next;
-                b.next += c;
-                (start, b.next)
-            };
-            if start == end {
-                return spent;
-            }
-            let clock = Instant::now();
-            let values = self.local.map(&items[start..end], &|j, t| f(start + j, t));
-            spent += clock.elapsed();
-            let mut b = book.lock().unwrap_or_else(|e| e.into_inner());
-            for (k, v) in values.into_iter().enumerate() {
-                b.results[start + k] = Some(v);
-            }
-        }
-    }
-
-    /// Answers the workers' requests until each has been told that no work is left; the
-    /// messages and bytes exchanged.
-    fn serve<R>(&self, book: &Mutex<Book<R>>, n: usize, total: usize) -> (u64, u64)
+    /// Takes in every worker's waiting results and answers every waiting request with the
+    /// worker's next chunk (an empty one when no unit is left). Whether anything was waiting.
+    fn answer_waiting<R>(&self, book: &mut Book<R>, total: usize, serving: &mut Serving) -> bool
     where
         R: Send + Serialize + DeserializeOwned,
     {
         let world = SimpleCommunicator::world();
-        let (mut done, mut messages, mut bytes) = (0, 0u64, 0u64);
-        while done < self.ranks() - 1 {
-            let Some(status) = world.any_process().immediate_probe_with_tag(RESULTS) else {
-                std::thread::sleep(POLL);
-                continue;
-            };
+        let mut answered = false;
+        while let Some(status) = world.any_process().immediate_probe_with_tag(RESULTS) {
+            answered = true;
             let from = status.source_rank();
             let (message, _) = world
                 .process_at_rank(from)
                 .receive_vec_with_tag::<u8>(RESULTS);
             let (start, values): (u64, Vec<R>) = decode(&message);
-            let chunk_of = {
-                let mut b = book.lock().unwrap_or_else(|e| e.into_inner());
-                for (k, v) in values.into_iter().enumerate() {
-                    b.results[start as usize + k] = Some(v);
+            for (k, v) in values.into_iter().enumerate() {
+                if book.results[start as usize + k].replace(v).is_none() {
+                    serving.received += 1;
                 }
-                let c = chunk(n - b.next, self.threads[from as usize], total);
-                let s = b.next;
-                b.next += c;
-                [s as u64, b.next as u64]
-            };
-            if chunk_of[0] == chunk_of[1] {
-                done += 1;
+            }
+            serving.messages += 1;
+            serving.bytes += message.len() as u64;
+        }
+        while let Some(status) = world.any_process().immediate_probe_with_tag(REQUEST) {
+            answered = true;
+            let from = status.source_rank();
+            let mut nothing = [0u8; 1];
+            world
+                .process_at_rank(from)
+                .receive_into_with_tag(&mut nothing[..], REQUEST);
+            let n = book.results.len();
+            let c = chunk(n - book.next, self.threads[from as usize], total);
+            let chunk_of = [book.next as u64, (book.next + c) as u64];
+            book.next += c;
+            if c == 0 {
+                serving.done += 1;
             }
             world
                 .process_at_rank(from)
                 .send_with_tag(&chunk_of[..], CHUNK);
-            messages += 2;
-            bytes += message.len() as u64 + 16;
+            serving.messages += 2;
+            serving.bytes += 17;
         }
-        (messages, bytes)
+        answered
     }
 
     /// A worker's part of a map: ask, compute, send back, until told to stop; then receive
@@ -267,24 +265,33 @@ impl MpiEvaluator {
     {
         let world = SimpleCommunicator::world();
         let coordinator = world.process_at_rank(0);
-        let mut message = encode(&(0u64, Vec::<R>::new()));
         let (mut messages, mut bytes) = (0u64, 0u64);
         let mut computing = Duration::ZERO;
-        loop {
-            coordinator.send_with_tag(&message[..], RESULTS);
+        let ask = |messages: &mut u64| {
+            coordinator.send_with_tag(&[0u8][..], REQUEST);
+            *messages += 1;
+        };
+        let answer = |messages: &mut u64| {
             wait_for(&coordinator, CHUNK);
             let mut range = [0u64; 2];
             coordinator.receive_into_with_tag(&mut range[..], CHUNK);
-            messages += 2;
-            bytes += message.len() as u64 + 16;
-            let [start, end] = range.map(|x| x as usize);
-            if start == end {
-                break;
-            }
+            *messages += 1;
+            range.map(|x| x as usize)
+        };
+        ask(&mut messages);
+        let mut held = answer(&mut messages);
+        while held[0] < held[1] {
+            // Ask for the next chunk first: its answer comes while this one is computed.
+            ask(&mut messages);
+            let [start, end] = held;
             let clock = Instant::now();
             let values = self.local.map(&items[start..end], &|j, t| f(start + j, t));
             computing += clock.elapsed();
-            message = encode(&(start as u64, values));
+            let message = encode(&(start as u64, values));
+            coordinator.send_with_tag(&message[..], RESULTS);
+            messages += 1;
+            bytes += message.len() as u64 + 17;
+            held = answer(&mut messages);
         }
         wait_for(&coordinator, ALL);
         let (received, _) = coordinator.receive_vec_with_tag::<u8>(ALL);

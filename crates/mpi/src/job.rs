@@ -21,8 +21,9 @@ impl std::fmt::Debug for Job {
 }
 
 impl Job {
-    /// Initialises MPI with `Threading::Serialized` (the coordinator serves requests on a
-    /// thread of its own); None if MPI was already initialised.
+    /// Initialises MPI with `Threading::Serialized` (only the thread that calls `map` talks to
+    /// MPI; the level leaves room for rayon threads beside it); None if MPI was already
+    /// initialised.
     pub fn start() -> Option<Self> {
         let (universe, _) = mpi::initialize_with_threading(mpi::Threading::Serialized)?;
         let world = universe.world();

@@ -7,9 +7,11 @@
 //!
 //! - Rank 0, the coordinator, hands out chunks of unit indices on request, shrinking as the
 //!   work runs out ([`chunk`], guided self-scheduling), so that uneven units (trials that end
-//!   early at a collision) balance; between requests it computes chunks itself.
-//! - Workers send back each chunk's results (postcard bytes, so NaN and every bit of an `f64`
-//!   cross unchanged) with their next request.
+//!   early at a collision) balance. On one thread it answers every waiting request, then
+//!   computes a chunk of one unit per own thread, and again: a request waits at most one unit.
+//! - Workers ask for their next chunk before computing the one they hold (so the answer is
+//!   there when they are done), and send back each chunk's results (postcard bytes, so NaN and
+//!   every bit of an `f64` cross unchanged).
 //! - Rank 0 then sends every worker the whole ordered result vector, so every rank leaves `map` with
 //!   the same results and runs on with the same state: nothing else needs to be sent.
 //!
