@@ -89,7 +89,7 @@ impl PartialEq for Arena {
 #[derive(Debug, Default)]
 struct GridCache {
     near: Mutex<Vec<(u64, Arc<EdgeGrid>)>>,
-    touch: OnceLock<Arc<EdgeGrid>>,
+    touch: OnceLock<EdgeGrid>,
 }
 
 impl Arena {
@@ -131,7 +131,7 @@ impl Arena {
     pub fn touch_grid(&self) -> &EdgeGrid {
         self.grids
             .touch
-            .get_or_init(|| Arc::new(EdgeGrid::new(&self.edges, 0.0)))
+            .get_or_init(|| EdgeGrid::new(&self.edges, 0.0))
     }
 
     /// A preset arena without lights.

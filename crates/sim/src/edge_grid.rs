@@ -227,16 +227,6 @@ impl EdgeGrid {
         self.longest
     }
 
-    /// The reach the grid was built for (m).
-    pub fn reach(&self) -> f64 {
-        self.reach
-    }
-
-    /// The number of cells.
-    pub fn cells(&self) -> usize {
-        self.cols * self.rows
-    }
-
     /// Whether `hit` holds for some edge listed in a cell the segment from `a` to `b` crosses
     /// (each edge may be offered more than once). Walks the cells in order from `a`.
     pub fn any_along(&self, a: Vec2, b: Vec2, mut hit: impl FnMut(u32) -> bool) -> bool {
