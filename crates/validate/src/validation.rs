@@ -71,9 +71,8 @@ pub fn validate(
         ));
     }
     let config = loaded.experiment.config();
-    // A source the evolved table leaves out carries no noise: compare levels with it as 0.
-    let filled = |n: &ares_experiment::NoiseConfig| n.map(|v| Some(v.unwrap_or(0.0)));
-    let evolved = filled(&config.noise);
+    // Resolved, the evolved noise names every source (NoiseConfig::of), as every level does.
+    let evolved = config.noise;
     let trials_seed = trials_seed.unwrap_or(loaded.champion.seed);
     let reports = levels
         .iter()
@@ -90,7 +89,7 @@ pub fn validate(
                 label: level.label.clone(),
                 scale: level.scale,
                 noise: level.noise,
-                matched: filled(&level.noise) == evolved,
+                matched: level.noise == evolved,
                 summary: Summary::of(&outcomes),
             })
         })
@@ -104,7 +103,7 @@ pub fn validate(
         seed: loaded.champion.seed,
         trials_seed,
         trials,
-        evolved_noise: config.noise,
+        evolved_noise: evolved,
         levels: reports,
     })
 }
