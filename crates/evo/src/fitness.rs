@@ -49,6 +49,7 @@ impl EvalContext {
             generation: self.generation,
             individual: self.individual,
             trial,
+            robot: 0,
         }
     }
 }

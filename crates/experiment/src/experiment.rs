@@ -370,6 +370,7 @@ impl Experiment {
             generation,
             individual: 0,
             trial,
+            robot: 0,
         }
     }
 

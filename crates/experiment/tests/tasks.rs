@@ -528,6 +528,7 @@ fn evaluate_network_runs_the_generations_trial_keys() {
         generation: 7,
         individual: 0,
         trial: 2,
+        robot: 0,
     };
     assert_eq!(e.trial_key(7, 2), key);
 }

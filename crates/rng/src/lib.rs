@@ -9,7 +9,7 @@
 //! use ares_rng::{Purpose, RngKey};
 //! use rand::RngExt;
 //!
-//! let key = RngKey { seed: 7, generation: 3, individual: 11, trial: 0 };
+//! let key = RngKey { seed: 7, generation: 3, individual: 11, trial: 0, robot: 0 };
 //! let a: f64 = key.stream(Purpose::Breeding).random();
 //! let b: f64 = key.stream(Purpose::Breeding).random();
 //! assert_eq!(a, b);
@@ -65,6 +65,14 @@ pub struct RngKey {
     pub individual: u64,
     /// Trial index within an evaluation (0 for a single simulation).
     pub trial: u64,
+    /// Which robot of a team the stream is for (0 for a lone robot, whose streams are
+    /// therefore those of every run before teams existed). Written only when not 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub robot: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 impl RngKey {
@@ -76,8 +84,14 @@ impl RngKey {
         }
     }
 
+    /// The same key for robot `robot` of a team.
+    pub fn for_robot(&self, robot: u64) -> Self {
+        Self { robot, ..*self }
+    }
+
     /// The stream for `purpose`: the ChaCha key is the four coordinates (little endian), the
-    /// stream number the purpose. Portable and stable across platforms.
+    /// stream number the purpose in its low 32 bits and the robot in its high 32 (so robot 0
+    /// draws what a lone robot always drew). Portable and stable across platforms.
     pub fn stream(&self, purpose: Purpose) -> ChaCha8Rng {
         let mut key = [0u8; 32];
         for (chunk, word) in
@@ -87,7 +101,7 @@ impl RngKey {
             chunk.copy_from_slice(&word.to_le_bytes());
         }
         let mut rng = ChaCha8Rng::from_seed(key);
-        rng.set_stream(purpose as u64);
+        rng.set_stream(purpose as u64 | self.robot << 32);
         rng
     }
 }
@@ -104,6 +118,7 @@ mod tests {
             generation: 3,
             individual: 11,
             trial: 2,
+            robot: 0,
         };
         let a: u64 = k.stream(Purpose::IrNoise).random();
         let b: u64 = k.stream(Purpose::IrNoise).random();
@@ -112,6 +127,9 @@ mod tests {
         assert_eq!(a, b);
         assert_ne!(a, c);
         assert_ne!(a, d);
+        let e: u64 = k.for_robot(1).stream(Purpose::IrNoise).random();
+        assert_ne!(a, e);
+        assert_eq!(a, k.for_robot(0).stream(Purpose::IrNoise).random::<u64>());
     }
 
     #[test]

@@ -82,6 +82,41 @@ pub struct Pose {
     pub heading: f64,
 }
 
+/// A robot's body as the other robots' sensors and bodies meet it: a disc.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Disc {
+    /// Centre (m).
+    pub centre: Vec2,
+    /// Radius (m).
+    pub radius: f64,
+}
+
+impl Disc {
+    /// Distance along the ray from `origin` in the unit direction `dir` to the disc's rim, if
+    /// the ray meets it ahead; 0 if `origin` lies inside the disc.
+    #[inline]
+    pub fn cast_ray(&self, origin: Vec2, dir: Vec2) -> Option<f64> {
+        let w = origin - self.centre;
+        let b = w.dot(dir);
+        let c = w.norm_sq() - self.radius * self.radius;
+        if c <= 0.0 {
+            return Some(0.0);
+        }
+        if b >= 0.0 {
+            return None; // outside and heading away
+        }
+        let disc = b * b - c;
+        (disc >= 0.0).then(|| -b - disc.sqrt())
+    }
+
+    /// Whether two discs overlap (touching rims do not).
+    #[inline]
+    pub fn overlaps(&self, other: &Disc) -> bool {
+        let reach = self.radius + other.radius;
+        (self.centre - other.centre).norm_sq() < reach * reach
+    }
+}
+
 /// One straight wall segment of an arena polygon.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Edge {

@@ -5,7 +5,7 @@ use crate::arena::Arena;
 use crate::body::Body;
 use crate::brain::Brain;
 use crate::edge_grid::EdgeGrid;
-use crate::geometry::{Edge, Pose, Vec2};
+use crate::geometry::{Disc, Edge, Pose, Vec2};
 use crate::motor::DcMotor;
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseStreams;
@@ -95,6 +95,8 @@ pub struct World {
     /// the ray loops.
     near: Vec<Edge>,
     reach_sq: f64,
+    /// How far from the centre another robot's rim can matter to a sensor (m).
+    robot_reach: f64,
     streams: NoiseStreams,
     steps: u64,
     collided: bool,
@@ -123,6 +125,14 @@ fn reach(sensors: &[Sensor], radius: f64) -> f64 {
         .fold(radius, f64::max)
 }
 
+/// How far from the robot's centre another robot's rim can matter to any sensor.
+fn robot_reach(sensors: &[Sensor], radius: f64) -> f64 {
+    sensors
+        .iter()
+        .map(|s| s.robot_reach(radius))
+        .fold(0.0, f64::max)
+}
+
 impl World {
     /// Builds the world at its start pose with noise streams from `key`.
     pub fn new(config: &WorldConfig, key: &RngKey) -> Self {
@@ -143,6 +153,7 @@ impl World {
         let robot = config.robot.clone();
         let dt = config.dt;
         let reach = reach(&fitted, robot.body.radius);
+        let robot_reach = robot_reach(&fitted, robot.body.radius);
         let mut slots = 0;
         let sensors: Vec<Timed> = fitted
             .into_iter()
@@ -181,6 +192,7 @@ impl World {
             near: Vec::with_capacity(grid.longest_list()),
             grid,
             reach_sq: reach * reach,
+            robot_reach,
             robot,
             state: RobotState::default(),
             streams: NoiseStreams::new(key),
@@ -216,16 +228,9 @@ impl World {
     /// Advances the world by one time step, in ARSim's order: read the sensors, run the brain,
     /// compute the motor torques, move the robot, check for collisions.
     pub fn step<B: Brain + ?Sized>(&mut self, brain: &mut B) -> StepOutcome {
-        self.read_sensors();
-        let signals = brain.step(&self.readings, self.dt);
-        self.signals = signals.map(|s| if s.is_finite() { s } else { 0.0 });
-        self.torques = self.motor_torques();
-        let before = self.state.pose;
-        self.advance();
-        self.steps += 1;
-        self.collided = self.survey();
+        let before = self.sense_and_move(brain, &[]);
         if self.collided && !self.stop_on_collision {
-            self.stop_at_wall(before);
+            self.stop_at(before);
         }
         StepOutcome {
             collided: self.collided,
@@ -233,9 +238,34 @@ impl World {
         }
     }
 
+    /// The step up to the collision check with the edges: read the sensors (which also see
+    /// `robots`, the other robots' bodies within [`World::robot_reach`]), run the brain,
+    /// move, and survey the edges at the new pose. Returns the pose before the move.
+    #[inline]
+    pub(crate) fn sense_and_move<B: Brain + ?Sized>(
+        &mut self,
+        brain: &mut B,
+        robots: &[Disc],
+    ) -> Pose {
+        self.read_sensors(robots);
+        let signals = brain.step(&self.readings, self.dt);
+        self.signals = signals.map(|s| if s.is_finite() { s } else { 0.0 });
+        self.torques = self.motor_torques();
+        let before = self.state.pose;
+        self.advance();
+        self.steps += 1;
+        self.collided = self.survey();
+        before
+    }
+
+    /// Marks the current pose as colliding (a team's robot touching another robot).
+    pub(crate) fn mark_collided(&mut self) {
+        self.collided = true;
+    }
+
     /// Step 1 of the flow: every sensor that is due takes a reading at the current pose, and
     /// the odometer integrates the step's wheel displacements.
-    fn read_sensors(&mut self) {
+    fn read_sensors(&mut self, robots: &[Disc]) {
         let k = self.steps;
         let st = self.state;
         let at = Surroundings {
@@ -246,6 +276,7 @@ impl World {
             body_radius: self.body.radius,
             near: &self.near,
             arena: &self.arena,
+            robots,
         };
         // The sensors' slots are consecutive: split them off in turn (one bounds check each).
         let mut rest = &mut self.readings[..];
@@ -327,7 +358,7 @@ impl World {
     }
 
     /// Without `stop_on_collision`: the robot stays where it was before the step, at rest.
-    fn stop_at_wall(&mut self, before: Pose) {
+    pub(crate) fn stop_at(&mut self, before: Pose) {
         let st = &mut self.state;
         st.pose.x = before.x;
         st.pose.y = before.y;
@@ -385,6 +416,25 @@ impl World {
     /// Whether the body touched an edge at the current pose.
     pub fn collided(&self) -> bool {
         self.collided
+    }
+
+    /// The robot's body where it is now, as the other robots of a team meet it.
+    pub fn body_disc(&self) -> Disc {
+        Disc {
+            centre: Vec2::new(self.state.pose.x, self.state.pose.y),
+            radius: self.body.radius,
+        }
+    }
+
+    /// How far from the centre another robot's rim can change a sensor's reading (m; 0 for a
+    /// robot whose sensors see no robots).
+    pub fn robot_reach(&self) -> f64 {
+        self.robot_reach
+    }
+
+    /// Whether a collision ends the run.
+    pub fn stops_on_collision(&self) -> bool {
+        self.stop_on_collision
     }
 
     /// How many edges lie within the sensors' reach of the robot at the current pose.

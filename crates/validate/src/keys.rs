@@ -20,6 +20,7 @@ pub fn validation_key(seed: u64, trial: u64) -> RngKey {
         generation: VALIDATION_GENERATION,
         individual: 0,
         trial,
+        robot: 0,
     }
 }
 
@@ -30,5 +31,6 @@ pub fn replay_key(seed: u64, trial: u64) -> RngKey {
         generation: REPLAY_GENERATION,
         individual: 0,
         trial,
+        robot: 0,
     }
 }

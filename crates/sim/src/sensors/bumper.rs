@@ -3,7 +3,7 @@
 use super::kind::{SensorKind, Surroundings};
 use super::schedule::SensorTiming;
 use crate::angle::wrap;
-use crate::geometry::{Edge, Vec2};
+use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
@@ -38,23 +38,41 @@ impl BumperConfig {
     /// 1 if an edge touches the rim (within the margin) inside the arc, else 0.
     #[inline]
     pub fn read(&self, centre: Vec2, heading: f64, radius: f64, near: &[Edge]) -> f64 {
+        self.read_with_robots(centre, heading, radius, near, &[])
+    }
+
+    /// [`BumperConfig::read`] with the other robots' bodies too: a robot counts where its rim
+    /// comes within the margin, at the bearing of its centre.
+    #[inline]
+    pub fn read_with_robots(
+        &self,
+        centre: Vec2,
+        heading: f64,
+        radius: f64,
+        near: &[Edge],
+        robots: &[Disc],
+    ) -> f64 {
         let reach = radius + self.margin;
-        let full_ring = self.width >= 2.0 * std::f64::consts::PI;
-        for edge in near {
-            let contact = edge.closest_point(centre);
-            let offset = contact - centre;
-            if offset.norm_sq() >= reach * reach {
+        let edge_contacts = near
+            .iter()
+            .map(|edge| (edge.closest_point(centre) - centre, 0.0));
+        let robot_contacts = robots.iter().map(|d| (d.centre - centre, d.radius));
+        for (offset, beyond) in edge_contacts.chain(robot_contacts) {
+            let within = reach + beyond;
+            if offset.norm_sq() >= within * within {
                 continue;
             }
-            if full_ring {
-                return 1.0;
-            }
-            let bearing = wrap(offset.y.atan2(offset.x) - heading - self.angle);
-            if bearing.abs() <= self.width / 2.0 {
+            if self.bears(offset, heading) {
                 return 1.0;
             }
         }
         0.0
+    }
+
+    /// Whether a contact at `offset` from the centre lies on the bumper's arc.
+    fn bears(&self, offset: Vec2, heading: f64) -> bool {
+        self.width >= 2.0 * std::f64::consts::PI
+            || wrap(offset.y.atan2(offset.x) - heading - self.angle).abs() <= self.width / 2.0
     }
 }
 
@@ -79,7 +97,7 @@ impl SensorKind for BumperConfig {
 
     #[inline]
     fn read(&self, at: &Surroundings<'_>, _noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
-        out[0] = BumperConfig::read(self, at.centre, at.heading, at.body_radius, at.near);
+        out[0] = self.read_with_robots(at.centre, at.heading, at.body_radius, at.near, at.robots);
     }
 }
 

@@ -64,6 +64,13 @@ macro_rules! registered_sensors {
                 }
             }
 
+            /// How far from the centre another robot's rim can change its reading (m).
+            pub fn robot_reach(&self, body_radius: f64) -> f64 {
+                match self {
+                    $(Sensor::$variant(s) => <$kind as SensorKind>::robot_reach(s, body_radius),)*
+                }
+            }
+
             /// Builds what it needs from `arena` ahead of the first step.
             pub fn prepare(&self, arena: &Arena) {
                 match self {

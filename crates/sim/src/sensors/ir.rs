@@ -1,9 +1,9 @@
 //! Ray-traced IR proximity sensors, eqs. 1.48 to 1.52 of the chapter.
 
 use super::kind::{SensorKind, Surroundings};
-use super::ray::{fan, nearest_hit, rotate};
+use super::ray::{fan, nearest_hit_with_robots, rotate};
 use super::schedule::SensorTiming;
-use crate::geometry::{Edge, Vec2};
+use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
@@ -111,24 +111,31 @@ impl IrSensor {
     }
 
     /// The noise-free reading s of eq. 1.52 (the mean of the rays' rho_i, eq. 1.50), from the
-    /// edges within reach of the robot.
+    /// edges within reach of the robot and the other robots' bodies (discs) within reach.
     #[inline]
-    pub fn read(&self, centre: Vec2, cos_h: f64, sin_h: f64, near: &[Edge]) -> f64 {
-        if near.is_empty() {
+    pub fn read(
+        &self,
+        centre: Vec2,
+        cos_h: f64,
+        sin_h: f64,
+        near: &[Edge],
+        robots: &[Disc],
+    ) -> f64 {
+        if near.is_empty() && robots.is_empty() {
             return 0.0; // every ray reads 0, and so does their mean
         }
         let origin = self.position(centre, cos_h, sin_h);
         let sum = match self.rays.len() {
-            1 => self.fan_sum::<1>(origin, cos_h, sin_h, near),
-            2 => self.fan_sum::<2>(origin, cos_h, sin_h, near),
-            3 => self.fan_sum::<3>(origin, cos_h, sin_h, near),
-            4 => self.fan_sum::<4>(origin, cos_h, sin_h, near),
+            1 => self.fan_sum::<1>(origin, cos_h, sin_h, near, robots),
+            2 => self.fan_sum::<2>(origin, cos_h, sin_h, near, robots),
+            3 => self.fan_sum::<3>(origin, cos_h, sin_h, near, robots),
+            4 => self.fan_sum::<4>(origin, cos_h, sin_h, near, robots),
             _ => None,
         };
         let sum = sum.unwrap_or_else(|| {
             self.rays.iter().fold(0.0, |sum, ray| {
-                let d = nearest_hit(origin, rotate(ray.dir, cos_h, sin_h), near);
-                sum + self.rho(ray, d)
+                let dir = rotate(ray.dir, cos_h, sin_h);
+                sum + self.rho(ray, nearest_hit_with_robots(origin, dir, near, robots))
             })
         });
         sum / self.rays.len() as f64
@@ -157,6 +164,7 @@ impl IrSensor {
         cos_h: f64,
         sin_h: f64,
         near: &[Edge],
+        robots: &[Disc],
     ) -> Option<f64> {
         let rays: &[IrRay; N] = self.rays.as_slice().try_into().ok()?;
         let dirs = rays.map(|r| rotate(r.dir, cos_h, sin_h));
@@ -166,6 +174,15 @@ impl IrSensor {
             let tn = w.cross(edge.dir);
             for (b, &dir) in best.iter_mut().zip(&dirs) {
                 if let Some(t) = edge.cast_ray_from(w, tn, dir)
+                    && t < *b
+                {
+                    *b = t;
+                }
+            }
+        }
+        for disc in robots {
+            for (b, &dir) in best.iter_mut().zip(&dirs) {
+                if let Some(t) = disc.cast_ray(origin, dir)
                     && t < *b
                 {
                     *b = t;
@@ -215,7 +232,7 @@ impl SensorKind for IrSensor {
 
     #[inline]
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
-        let mut r = IrSensor::read(self, at.centre, at.cos_h, at.sin_h, at.near);
+        let mut r = IrSensor::read(self, at.centre, at.cos_h, at.sin_h, at.near, at.robots);
         if self.config.noise > 0.0 {
             r = self.add_noise(r, noise.normal());
         }
@@ -237,7 +254,7 @@ mod tests {
         // 0.5 m from the sensor. Rays at kappa = -0.25, 0, 0.25 travel 0.5 / cos(kappa).
         let s = IrSensor::new(IrSensorConfig::default(), 0.2);
         let edges = wall_at(0.7);
-        let reading = s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &edges);
+        let reading = s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &edges, &[]);
         let rho = |k: f64| {
             let d = 0.5 / k.cos();
             (k.cos() * (0.03 / (d * d) + 0.1)).min(1.0)
@@ -254,8 +271,14 @@ mod tests {
     #[test]
     fn reading_saturates_close_and_vanishes_beyond_range() {
         let s = IrSensor::new(IrSensorConfig::default(), 0.2);
-        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(0.21)), 1.0);
-        assert_eq!(s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(1.3)), 0.0);
+        assert_eq!(
+            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(0.21), &[]),
+            1.0
+        );
+        assert_eq!(
+            s.read(Vec2::new(0.0, 0.0), 1.0, 0.0, &wall_at(1.3), &[]),
+            0.0
+        );
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use super::schedule::SensorTiming;
 use crate::arena::Arena;
-use crate::geometry::{Edge, Vec2};
+use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
@@ -25,6 +25,9 @@ pub struct Surroundings<'a> {
     pub near: &'a [Edge],
     /// The whole arena, for sensors that see beyond that reach (lights).
     pub arena: &'a Arena,
+    /// The bodies of the other robots of the team whose rims come within the sensors' reach
+    /// of the centre (see [`SensorKind::robot_reach`]), in robot order; empty for a lone robot.
+    pub robots: &'a [Disc],
 }
 
 /// A kind of sensor the robot can carry, in its checked runtime form.
@@ -53,6 +56,12 @@ pub trait SensorKind: Sized {
     /// out the edges within the largest reach before reading. 0 if it ignores edges.
     fn reach(&self, _body_radius: f64) -> f64 {
         0.0
+    }
+
+    /// How far from the robot's centre another robot's rim can change its reading (m); by
+    /// default the same as for edges. The world lists the robots within the largest.
+    fn robot_reach(&self, body_radius: f64) -> f64 {
+        self.reach(body_radius)
     }
 
     /// Builds whatever it needs from the arena once, before any step, so that no step

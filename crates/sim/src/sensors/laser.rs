@@ -1,9 +1,9 @@
 //! A laser range finder: many rays from the robot's centre, each reading a distance.
 
 use super::kind::{SensorKind, Surroundings};
-use super::ray::{fan, nearest_hit, rotate};
+use super::ray::{fan, nearest_hit_with_robots, rotate};
 use super::schedule::SensorTiming;
-use crate::geometry::{Edge, Vec2};
+use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
@@ -70,8 +70,22 @@ impl Laser {
     /// edges within the range of the centre.
     #[inline]
     pub fn read(&self, centre: Vec2, cos_h: f64, sin_h: f64, near: &[Edge], out: &mut [f64]) {
+        self.read_with_robots(centre, cos_h, sin_h, near, &[], out);
+    }
+
+    /// [`Laser::read`] with the other robots' bodies as obstacles too.
+    pub fn read_with_robots(
+        &self,
+        centre: Vec2,
+        cos_h: f64,
+        sin_h: f64,
+        near: &[Edge],
+        robots: &[Disc],
+        out: &mut [f64],
+    ) {
         for (slot, &d) in out.iter_mut().zip(&self.dirs) {
-            *slot = nearest_hit(centre, rotate(d, cos_h, sin_h), near).min(self.config.range);
+            let dir = rotate(d, cos_h, sin_h);
+            *slot = nearest_hit_with_robots(centre, dir, near, robots).min(self.config.range);
         }
     }
 
@@ -108,7 +122,7 @@ impl SensorKind for Laser {
 
     #[inline(never)] // a loop of its own: see `Sensor::read`
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
-        Laser::read(self, at.centre, at.cos_h, at.sin_h, at.near, out);
+        self.read_with_robots(at.centre, at.cos_h, at.sin_h, at.near, at.robots, out);
         if self.config.noise > 0.0 {
             for d in out.iter_mut() {
                 *d = self.add_noise(*d, noise.normal());

@@ -1,6 +1,6 @@
 //! Ray casting against the edges near the robot, shared by the IR sensors and the laser.
 
-use crate::geometry::{Edge, Vec2};
+use crate::geometry::{Disc, Edge, Vec2};
 
 /// The distance along the ray from `origin` in unit direction `dir` to the nearest of the
 /// `near` edges (those the world found within the sensors' reach), or infinity if it meets none.
@@ -9,6 +9,20 @@ pub fn nearest_hit(origin: Vec2, dir: Vec2, near: &[Edge]) -> f64 {
     let mut best = f64::INFINITY;
     for edge in near {
         if let Some(t) = edge.cast_ray(origin, dir)
+            && t < best
+        {
+            best = t;
+        }
+    }
+    best
+}
+
+/// [`nearest_hit`] with the other robots' bodies as obstacles too.
+#[inline]
+pub fn nearest_hit_with_robots(origin: Vec2, dir: Vec2, near: &[Edge], robots: &[Disc]) -> f64 {
+    let mut best = nearest_hit(origin, dir, near);
+    for disc in robots {
+        if let Some(t) = disc.cast_ray(origin, dir)
             && t < best
         {
             best = t;

@@ -173,6 +173,7 @@ impl CmaEs {
             generation,
             individual: k as u64,
             trial: 0,
+            robot: 0,
         };
         let mut rng = key.stream(Purpose::Sampling);
         let z: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();

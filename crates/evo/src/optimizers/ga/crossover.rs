@@ -41,6 +41,7 @@ mod tests {
                 generation: 0,
                 individual: i,
                 trial: 0,
+                robot: 0,
             }
             .stream(Purpose::Breeding);
             let c = crossover(Crossover::SinglePoint, &a, &b, &mut rng);

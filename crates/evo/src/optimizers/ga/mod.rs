@@ -111,6 +111,7 @@ impl GeneticAlgorithm {
             generation,
             individual: individual as u64,
             trial: 0,
+            robot: 0,
         }
     }
 }

@@ -155,6 +155,7 @@ mod tests {
             generation: 1,
             individual: i,
             trial: 0,
+            robot: 0,
         }
         .stream(Purpose::Breeding)
     }

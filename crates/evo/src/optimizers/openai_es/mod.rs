@@ -116,6 +116,7 @@ impl OpenAiEs {
             generation,
             individual: pair as u64,
             trial: 0,
+            robot: 0,
         };
         let mut rng = key.stream(Purpose::Sampling);
         (0..self.bounds.len())
