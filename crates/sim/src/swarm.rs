@@ -134,12 +134,12 @@ impl Swarm {
     /// If `brains` does not hold one brain per robot.
     pub fn step<B: Brain>(&mut self, brains: &mut [B]) -> SwarmOutcome {
         assert_eq!(brains.len(), self.robots.len(), "one brain per robot");
-        for i in 0..self.robots.len() {
+        for (i, brain) in brains.iter_mut().enumerate() {
             if self.halted[i] {
                 continue;
             }
             self.collect_others(i);
-            self.before[i] = self.robots[i].sense_and_move(&mut brains[i], &self.others);
+            self.before[i] = self.robots[i].sense_and_move(brain, &self.others);
         }
         self.steps += 1;
         self.refresh_discs();
@@ -222,9 +222,9 @@ impl Swarm {
         let sent = &mut self.joining;
         let mut pushed = 0;
         loop {
-            for i in 0..self.robots.len() {
-                if self.touching[i] && !sent[i] {
-                    sent[i] = true;
+            for (i, was_sent) in sent.iter_mut().enumerate() {
+                if self.touching[i] && !*was_sent {
+                    *was_sent = true;
                     self.robots[i].stop_at(self.before[i]);
                     self.discs[i] = self.robots[i].body_disc();
                 }
