@@ -145,9 +145,17 @@ fn timing(key: &str, t: &SensorTiming, dt: f64) -> Result<UpdateSchedule, Proble
 impl ScenarioConfig {
     /// Validates every value and the consistency of the parts; returns the first problem found.
     pub fn check(&self) -> Result<Scenario, Problem> {
-        let world = self.check_world()?;
+        let mut world = self.check_world()?;
         self.check_brain()?;
-        self.check_start(&world)?;
+        match &self.team {
+            None => self.check_start(&world)?,
+            Some(team) => {
+                team.check(&world)?;
+                // The world a caller builds alone is robot 0's.
+                let [x, y, heading] = team.poses[0];
+                (world.robot.x, world.robot.y, world.robot.heading) = (x, y, heading);
+            }
+        }
         Ok(Scenario {
             config: self.resolved(),
             world,

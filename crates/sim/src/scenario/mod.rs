@@ -11,21 +11,24 @@ pub mod locate;
 pub mod polygon;
 pub mod quote;
 mod read;
+pub mod team;
 mod written;
 
 pub use arity::check_lengths;
 pub use check::Problem;
 pub use read::read_text;
+pub use team::TeamConfig;
 pub use written::Written;
 
 use crate::arena::{Arena, ArenaPreset, Light};
 use crate::brain::Brain;
 use crate::brains::BrainConfig;
 use crate::error::ScenarioError;
-use crate::geometry::Vec2;
+use crate::geometry::{Pose, Vec2};
 use crate::profile::PhysicsProfile;
 use crate::rng::RngKey;
 use crate::robot::RobotConfig;
+use crate::swarm::Swarm;
 use crate::world::{World, WorldConfig};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -49,9 +52,13 @@ pub struct ScenarioConfig {
     pub stop_on_collision: bool,
     /// The arena.
     pub arena: ArenaConfig,
-    /// The robot.
+    /// The robot: every robot's hardware, and the lone robot's start pose.
     pub robot: RobotConfig,
-    /// The brain. Default: ARSim's random walk.
+    /// Several robots in the arena, each with its own start pose (see [`team`]). Default: none,
+    /// one robot started at `[robot]`'s pose.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub team: Option<TeamConfig>,
+    /// The brain (each robot of a team runs its own). Default: ARSim's random walk.
     pub brain: BrainConfig,
     /// Hardware durations of the per-step events.
     pub timing: TimingConfig,
@@ -67,6 +74,7 @@ impl Default for ScenarioConfig {
             stop_on_collision: true,
             arena: ArenaConfig::default(),
             robot: RobotConfig::default(),
+            team: None,
             brain: BrainConfig::default(),
             timing: TimingConfig::default(),
         }
@@ -226,18 +234,60 @@ impl Scenario {
         config.check().map_err(|p| locate_problem(src, file, p))
     }
 
-    /// A new world at the start pose, with noise streams from the scenario's seed.
+    /// A new world at the start pose (robot 0's, for a team), with noise streams from the
+    /// scenario's seed.
     pub fn world(&self) -> World {
         World::new(&self.world, &self.rng_key())
     }
 
-    /// A new brain, reset for the scenario's seed.
+    /// A new brain, reset for the scenario's seed (robot 0's, for a team).
     pub fn brain(&self) -> Box<dyn Brain + Send> {
+        self.robot_brain(0)
+    }
+
+    /// Whether the file declares a `[team]` (of any size, one included).
+    pub fn is_team(&self) -> bool {
+        self.config.team.is_some()
+    }
+
+    /// How many robots the scenario has: 1 without a `[team]`.
+    pub fn team_size(&self) -> usize {
+        self.config.team.as_ref().map_or(1, |t| t.poses.len())
+    }
+
+    /// Every robot's start pose, robot 0 first: the team's, or `[robot]`'s alone.
+    pub fn starts(&self) -> Vec<Pose> {
+        match &self.config.team {
+            Some(team) => team.starts(),
+            None => {
+                let r = &self.config.robot;
+                vec![Pose {
+                    x: r.x,
+                    y: r.y,
+                    heading: r.heading,
+                }]
+            }
+        }
+    }
+
+    /// A new team of every robot at its start pose, robot i's noise streams from
+    /// `rng_key().for_robot(i)`.
+    pub fn swarm(&self) -> Swarm {
+        Swarm::new(&self.world, &self.starts(), &self.rng_key())
+    }
+
+    /// One new brain per robot, robot i's reset with `rng_key().for_robot(i)`, so that each
+    /// stochastic brain draws its own stream (robot 0's is the lone robot's).
+    pub fn brains(&self) -> Vec<Box<dyn Brain + Send>> {
+        (0..self.team_size()).map(|i| self.robot_brain(i)).collect()
+    }
+
+    fn robot_brain(&self, robot: usize) -> Box<dyn Brain + Send> {
         let mut brain = self
             .config
             .brain
             .build(self.config.robot.input_names().len());
-        brain.reset(&self.rng_key());
+        brain.reset(&self.rng_key().for_robot(robot as u64));
         brain
     }
 

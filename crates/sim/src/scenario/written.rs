@@ -15,4 +15,11 @@ pub trait Written: Serialize + Sized {
     }
 }
 
-impl Written for super::ScenarioConfig {}
+/// Besides the arrays' lengths, a scenario may not give a start pose both in `[robot]` and in
+/// `[team]` (see [`super::team`]).
+impl Written for super::ScenarioConfig {
+    fn check_written(&self, src: &str) -> Result<(), Problem> {
+        check_lengths(src, self)?;
+        super::team::check_not_both(src)
+    }
+}
