@@ -4,8 +4,8 @@ use crate::record::MotionRecord;
 use std::io::{self, Write};
 
 /// Writes a record as CSV one row at a time, holding nothing but the writer's buffer: a
-/// header row, then one row per step. `step` and `collided` are integers; every other value
-/// is the shortest decimal that reads back as the same double.
+/// header row, then one row per step. `step`, `collided` and a team's `robot` are integers;
+/// every other value is the shortest decimal that reads back as the same double.
 pub struct CsvWriter<W: Write> {
     out: W,
     /// Which columns are printed as integers.
@@ -21,7 +21,7 @@ impl<W: Write> CsvWriter<W> {
         out.write_all(b"\n")?;
         let integral = columns
             .iter()
-            .map(|c| c == "step" || c == "collided")
+            .map(|c| c == "step" || c == "collided" || c == "robot")
             .collect();
         Ok(Self {
             out,

@@ -1,8 +1,10 @@
-//! Writing runs out: CSV and JSON tables, SVG drawings, and atomic file writes.
+//! Writing runs out: CSV and JSON tables, SVG drawings (of a robot or a team), and atomic file
+//! writes.
 
 pub mod csv;
 pub mod json;
 pub mod svg;
+pub mod team_svg;
 
 use std::io::Write;
 use std::path::Path;

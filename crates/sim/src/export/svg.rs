@@ -1,6 +1,7 @@
 //! A drawing of a run: the arena, the path, the robot, optionally its IR rays and the
 //! odometer's ghost path (ARSim's ShowSensorRays and ShowOdometricGhost).
 
+use crate::arena::Arena;
 use crate::geometry::Vec2;
 use crate::record::MotionRecord;
 use crate::world::World;
@@ -16,7 +17,7 @@ pub struct SvgOptions {
     pub odometric_ghost: bool,
 }
 
-fn points(xs: &[f64], ys: &[f64]) -> String {
+pub(crate) fn points(xs: &[f64], ys: &[f64]) -> String {
     let mut s = String::new();
     for (x, y) in xs.iter().zip(ys) {
         let _ = write!(s, "{x:.5},{y:.5} ");
@@ -166,11 +167,54 @@ pub fn write_svg(
 ) -> io::Result<()> {
     let arena = world.arena();
     let radius = world.robot().body.radius;
+    let mut s = String::new();
+    let stroke = open_drawing(&mut s, arena, radius, lo, hi);
+    if let (true, Some(mut ghost)) = (options.odometric_ghost, ghost) {
+        s.push_str(r#"<polyline id="odometer" points=""#);
+        out.write_all(s.as_bytes())?;
+        s.clear();
+        io::copy(&mut ghost, out)?;
+        let _ = writeln!(
+            s,
+            r##"" fill="none" stroke="#d04a02" stroke-dasharray="{} {}"/>"##,
+            4.0 * stroke,
+            3.0 * stroke
+        );
+    }
+    s.push_str(r#"<polyline id="path" points=""#);
+    out.write_all(s.as_bytes())?;
+    s.clear();
+    io::copy(&mut path, out)?;
+    s.push_str("\" fill=\"none\" stroke=\"#1f5fbf\"/>\n");
+    if options.sensor_rays {
+        s.push_str("<g id=\"rays\" stroke=\"#000\">\n");
+        draw_rays(&mut s, world);
+        s.push_str("</g>\n");
+    }
+    let pose = world.state().pose;
+    let nose = Vec2::new(pose.x, pose.y) + Vec2::from_angle(pose.heading) * radius;
+    let collided = if world.collided() {
+        "#c0392b"
+    } else {
+        "#2e8b57"
+    };
+    let _ = writeln!(
+        s,
+        r##"<g id="robot"><circle cx="{}" cy="{}" r="{radius}" fill="none" stroke="{collided}"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{collided}"/></g>"##,
+        pose.x, pose.y, pose.x, pose.y, nose.x, nose.y
+    );
+    s.push_str("</g>\n</svg>\n");
+    out.write_all(s.as_bytes())
+}
+
+/// Opens a drawing of `arena` spanning `lo` to `hi` and a margin, for robots of `radius`: the
+/// `<svg>` element, its white ground, the flipped group (world y up) and the arena's polygons
+/// and lights. Returns the stroke width (m) of one and a half pixels.
+pub(crate) fn open_drawing(s: &mut String, arena: &Arena, radius: f64, lo: Vec2, hi: Vec2) -> f64 {
     let margin = 0.05 * (hi.x - lo.x).max(hi.y - lo.y).max(1e-3);
     let (w, h) = (hi.x - lo.x + 2.0 * margin, hi.y - lo.y + 2.0 * margin);
     let px_per_m = 600.0 / w.max(h);
     let stroke = 1.5 / px_per_m;
-    let mut s = String::new();
     let _ = writeln!(
         s,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="{} {} {} {}">"#,
@@ -204,56 +248,28 @@ pub fn write_svg(
             2.0 * radius / 3.0
         );
     }
-    if let (true, Some(mut ghost)) = (options.odometric_ghost, ghost) {
-        s.push_str(r#"<polyline id="odometer" points=""#);
-        out.write_all(s.as_bytes())?;
-        s.clear();
-        io::copy(&mut ghost, out)?;
-        let _ = writeln!(
-            s,
-            r##"" fill="none" stroke="#d04a02" stroke-dasharray="{} {}"/>"##,
-            4.0 * stroke,
-            3.0 * stroke
-        );
-    }
-    s.push_str(r#"<polyline id="path" points=""#);
-    out.write_all(s.as_bytes())?;
-    s.clear();
-    io::copy(&mut path, out)?;
-    s.push_str("\" fill=\"none\" stroke=\"#1f5fbf\"/>\n");
-    if options.sensor_rays {
-        s.push_str("<g id=\"rays\" stroke=\"#000\">\n");
-        for ((origin, dirs), cfg) in world.ir_rays().iter().zip(&world.robot().ir_sensors) {
-            for d in dirs {
-                let hit = arena
-                    .edges()
-                    .iter()
-                    .filter_map(|e| e.cast_ray(*origin, *d))
-                    .fold(cfg.range, f64::min);
-                let end = *origin + *d * hit;
-                let _ = writeln!(
-                    s,
-                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}"/>"#,
-                    origin.x, origin.y, end.x, end.y
-                );
-            }
+    stroke
+}
+
+/// Draws `world`'s IR rays at its current pose, each to the arena's edge it meets or to its
+/// range, as `<line>` elements.
+pub(crate) fn draw_rays(s: &mut String, world: &World) {
+    let arena = world.arena();
+    for ((origin, dirs), cfg) in world.ir_rays().iter().zip(&world.robot().ir_sensors) {
+        for d in dirs {
+            let hit = arena
+                .edges()
+                .iter()
+                .filter_map(|e| e.cast_ray(*origin, *d))
+                .fold(cfg.range, f64::min);
+            let end = *origin + *d * hit;
+            let _ = writeln!(
+                s,
+                r#"<line x1="{}" y1="{}" x2="{}" y2="{}"/>"#,
+                origin.x, origin.y, end.x, end.y
+            );
         }
-        s.push_str("</g>\n");
     }
-    let pose = world.state().pose;
-    let nose = Vec2::new(pose.x, pose.y) + Vec2::from_angle(pose.heading) * radius;
-    let collided = if world.collided() {
-        "#c0392b"
-    } else {
-        "#2e8b57"
-    };
-    let _ = writeln!(
-        s,
-        r##"<g id="robot"><circle cx="{}" cy="{}" r="{radius}" fill="none" stroke="{collided}"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{collided}"/></g>"##,
-        pose.x, pose.y, pose.x, pose.y, nose.x, nose.y
-    );
-    s.push_str("</g>\n</svg>\n");
-    out.write_all(s.as_bytes())
 }
 
 #[cfg(test)]
