@@ -147,7 +147,7 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     };
     let mut to_stdout = false;
     if let Some(sink) = sink {
-        to_stdout = sink.finish(&r.world, &mut staging, || {
+        to_stdout = sink.finish(std::slice::from_ref(&r.world), &mut staging, || {
             let doc = json!({
                 "ares_version": env!("CARGO_PKG_VERSION"),
                 "champion": loaded.path.display().to_string(),

@@ -18,14 +18,14 @@ use std::time::Instant;
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The scenario file (TOML).
-    scenario: PathBuf,
+    pub(crate) scenario: PathBuf,
     /// Outputs.
     #[command(flatten)]
-    outputs: TraceOutputs,
+    pub(crate) outputs: TraceOutputs,
 }
 
 #[derive(Serialize)]
-struct SummaryJson {
+pub(crate) struct SummaryJson {
     steps: u64,
     collided: bool,
     terminated_by_collision: bool,
@@ -36,12 +36,13 @@ struct SummaryJson {
     record: &'static str,
 }
 
+/// The JSON output's document: `S` is the summary of a lone robot's run or of a team's.
 #[derive(Serialize)]
-struct RunJson<'a> {
-    ares_version: &'static str,
-    scenario_file: String,
-    scenario: &'a ares_sim::ScenarioConfig,
-    summary: SummaryJson,
+pub(crate) struct RunJson<'a, S> {
+    pub(crate) ares_version: &'static str,
+    pub(crate) scenario_file: String,
+    pub(crate) scenario: &'a ares_sim::ScenarioConfig,
+    pub(crate) summary: S,
 }
 
 /// Runs `ares simulate`.
@@ -52,6 +53,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     paths.input("the scenario file", &args.scenario);
     args.outputs.declare(&mut paths);
     paths.check()?;
+    if scenario.is_team() {
+        return crate::simulate_team::run(args, &scenario);
+    }
     let steps = scenario.config.steps;
     let mut world = scenario.world();
     let mut brain = scenario.brain();
@@ -75,7 +79,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let sink = record
         .into_sink::<TraceSink>()
         .context("the motion record lost its outputs")?;
-    sink.finish(&world, &mut staging, || {
+    sink.finish(std::slice::from_ref(&world), &mut staging, || {
         let doc = RunJson {
             ares_version: env!("CARGO_PKG_VERSION"),
             scenario_file: args.scenario.display().to_string(),
@@ -88,7 +92,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     staging.commit()
 }
 
-fn summary_json(world: &World, s: &RunSummary) -> SummaryJson {
+pub(crate) fn summary_json(world: &World, s: &RunSummary) -> SummaryJson {
     SummaryJson {
         steps: s.steps,
         collided: s.collided,
@@ -100,7 +104,7 @@ fn summary_json(world: &World, s: &RunSummary) -> SummaryJson {
     }
 }
 
-fn summary_text(
+pub(crate) fn summary_text(
     file: &Path,
     scenario: &Scenario,
     world: &World,

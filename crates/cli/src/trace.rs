@@ -8,6 +8,9 @@
 //! drawing is the one a record held in memory gives) go to scratch files and the drawing is
 //! assembled at the end. Every file output is written to a temporary file beside it and moved
 //! into place with the command's other outputs only when all are complete ([`Staging`]).
+//!
+//! A team's trace ([`TraceSink::open_team`]) is every robot's rows, step-major, with a leading
+//! `robot` column in the CSV and JSON, and one path per robot in the drawing.
 
 use crate::Failure;
 use crate::io_paths::IoPaths;
@@ -18,6 +21,7 @@ use ares_sim::World;
 use ares_sim::export::csv::CsvWriter;
 use ares_sim::export::json::{JsonValues, splice_record};
 use ares_sim::export::svg::{SvgOptions, SvgTrace, write_svg};
+use ares_sim::export::team_svg::{TeamSvgTrace, write_team_svg};
 use ares_sim::record::RowSink;
 use clap::Args;
 use std::fs::File;
@@ -103,15 +107,25 @@ fn cannot_write(path: &Path) -> String {
     format!("{}: cannot write the file", path.display())
 }
 
+/// The drawing of a lone robot's run or of a team's, its points in scratch files.
+enum Drawing {
+    Lone(SvgTrace<BufWriter<File>>),
+    Team(TeamSvgTrace<BufWriter<File>>),
+}
+
 /// The asked-for outputs of one run, taking its record's rows as they come (a
-/// [`RowSink`]); [`TraceSink::finish`] completes them.
+/// [`RowSink`]; a team's through [`TraceSink::team_row`]); [`TraceSink::finish`] completes
+/// them.
 pub struct TraceSink {
+    /// The columns of the CSV and JSON: a team's start with `robot`.
     columns: Vec<String>,
     csv: Option<(PathBuf, CsvWriter<Out>)>,
     /// The JSON output, its record's values in a scratch file.
     json: Option<(PathBuf, JsonValues<BufWriter<File>>)>,
     /// The SVG output, its paths' points in scratch files.
-    svg: Option<(PathBuf, SvgOptions, SvgTrace<BufWriter<File>>)>,
+    svg: Option<(PathBuf, SvgOptions, Drawing)>,
+    /// A team's row with its robot index in front (room for one row, kept between rows).
+    team_line: Vec<f64>,
     /// The first failure to write a row, reported by [`TraceSink::finish`].
     error: Option<anyhow::Error>,
 }
@@ -125,10 +139,51 @@ impl TraceSink {
         world: &World,
         columns: &[String],
     ) -> Result<Self, Failure> {
+        Self::open_with(outputs, staging, columns.to_vec(), |staging, path| {
+            let ghost = match outputs.ghost {
+                true => Some(scratch(staging, path, "odometer")?),
+                false => None,
+            };
+            let path_points = scratch(staging, path, "path")?;
+            Ok(Drawing::Lone(SvgTrace::new(
+                world,
+                columns,
+                path_points,
+                ghost,
+            )))
+        })
+    }
+
+    /// Opens the outputs of a run of the team `robots` (their worlds, in team order), each
+    /// robot's rows recorded with `columns`: the CSV and JSON get a leading `robot` column.
+    /// Give it the rows with [`TraceSink::team_row`], step-major.
+    pub fn open_team(
+        outputs: &TraceOutputs,
+        staging: &mut Staging,
+        robots: &[World],
+        columns: &[String],
+    ) -> Result<Self, Failure> {
+        let mut team_columns = Vec::with_capacity(columns.len() + 1);
+        team_columns.push("robot".to_string());
+        team_columns.extend_from_slice(columns);
+        let mut sink = Self::open_with(outputs, staging, team_columns, |staging, path| {
+            let points = scratch(staging, path, "points")?;
+            Ok(Drawing::Team(TeamSvgTrace::new(robots, columns, points)))
+        })?;
+        sink.team_line = Vec::with_capacity(columns.len() + 1);
+        Ok(sink)
+    }
+
+    fn open_with(
+        outputs: &TraceOutputs,
+        staging: &mut Staging,
+        columns: Vec<String>,
+        drawing: impl FnOnce(&mut Staging, &Path) -> Result<Drawing, Failure>,
+    ) -> Result<Self, Failure> {
         let csv = match &outputs.csv {
             Some(path) => Some((
                 path.clone(),
-                CsvWriter::new(open(staging, path)?, columns)
+                CsvWriter::new(open(staging, path)?, &columns)
                     .with_context(|| cannot_write(path))?,
             )),
             None => None,
@@ -146,46 +201,72 @@ impl TraceSink {
                     sensor_rays: outputs.rays,
                     odometric_ghost: outputs.ghost,
                 };
-                let ghost = match options.odometric_ghost {
-                    true => Some(scratch(staging, path, "odometer")?),
-                    false => None,
-                };
-                let path_points = scratch(staging, path, "path")?;
-                let trace = SvgTrace::new(world, columns, path_points, ghost);
-                Some((path.clone(), options, trace))
+                Some((path.clone(), options, drawing(staging, path)?))
             }
             None => None,
         };
         Ok(Self {
-            columns: columns.to_vec(),
+            columns,
             csv,
             json,
             svg,
+            team_line: Vec::new(),
             error: None,
         })
     }
 
-    fn write_row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+    /// Takes robot `robot`'s next row of a team's run (see [`TraceSink::open_team`]); rows
+    /// come step-major, every robot's row of a step in team order.
+    pub fn team_row(&mut self, robot: usize, row: &[f64]) {
+        if self.error.is_some() {
+            return;
+        }
+        let mut line = std::mem::take(&mut self.team_line);
+        line.clear();
+        line.push(robot as f64);
+        line.extend_from_slice(row);
+        let written = self
+            .write_columns(&line)
+            .and_then(|()| match &mut self.svg {
+                Some((path, _, Drawing::Team(w))) => {
+                    w.row(robot, row).with_context(|| cannot_write(path))
+                }
+                _ => Ok(()),
+            });
+        self.team_line = line;
+        if let Err(e) = written {
+            self.error = Some(e);
+        }
+    }
+
+    /// Writes a row of the CSV and JSON columns.
+    fn write_columns(&mut self, row: &[f64]) -> anyhow::Result<()> {
         if let Some((path, w)) = &mut self.csv {
             w.row(row).with_context(|| cannot_write(path))?;
         }
         if let Some((path, w)) = &mut self.json {
             w.row(row).with_context(|| cannot_write(path))?;
         }
-        if let Some((path, _, w)) = &mut self.svg {
+        Ok(())
+    }
+
+    fn write_row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        self.write_columns(row)?;
+        if let Some((path, _, Drawing::Lone(w))) = &mut self.svg {
             w.row(row).with_context(|| cannot_write(path))?;
         }
         Ok(())
     }
 
-    /// Completes every output of the run that ended in `world`: the JSON document is `json`'s
-    /// text (called only if asked for; serde_json's pretty text with
-    /// [`ares_sim::export::json::RECORD_SLOT`] where the record goes) with the record spliced
-    /// in, the drawing shows the world at its end. File outputs stay in `staging` until it is
-    /// committed. Returns whether any output went to standard output.
+    /// Completes every output of the run that ended in `robots` (the lone robot's world, or
+    /// the team's worlds): the JSON document is `json`'s text (called only if asked for;
+    /// serde_json's pretty text with [`ares_sim::export::json::RECORD_SLOT`] where the record
+    /// goes) with the record spliced in, the drawing shows the worlds at their end. File
+    /// outputs stay in `staging` until it is committed. Returns whether any output went to
+    /// standard output.
     pub fn finish(
         self,
-        world: &World,
+        robots: &[World],
         staging: &mut Staging,
         json: impl FnOnce() -> Result<String, Failure>,
     ) -> Result<bool, Failure> {
@@ -211,10 +292,28 @@ impl TraceSink {
         if let Some((path, options, trace)) = self.svg {
             let mut out = open(staging, &path)?;
             (|| {
-                let paths = trace.finish()?;
-                let ghost = paths.ghost.map(reread).transpose()?;
-                let points = reread(paths.path)?;
-                write_svg(&mut out, world, options, paths.lo, paths.hi, points, ghost)?;
+                match trace {
+                    Drawing::Lone(trace) => {
+                        let paths = trace.finish()?;
+                        let ghost = paths.ghost.map(reread).transpose()?;
+                        let points = reread(paths.path)?;
+                        let world = robots
+                            .first()
+                            .ok_or_else(|| std::io::Error::other("a drawing of no robot"))?;
+                        write_svg(&mut out, world, options, paths.lo, paths.hi, points, ghost)?;
+                    }
+                    Drawing::Team(trace) => {
+                        let paths = trace.finish()?;
+                        let file = paths.points.into_inner().map_err(|e| e.into_error())?;
+                        let paths = ares_sim::export::team_svg::TeamSvgPaths {
+                            points: file,
+                            lo: paths.lo,
+                            hi: paths.hi,
+                            steps: paths.steps,
+                        };
+                        write_team_svg(&mut out, robots, options, paths)?;
+                    }
+                }
                 out.flush()
             })()
             .with_context(|| cannot_write(&path))?;
