@@ -24,6 +24,8 @@ mod plot;
 mod run_folder;
 #[path = "cli/streaming.rs"]
 mod streaming;
+#[path = "cli/team.rs"]
+mod team;
 #[path = "cli/validate.rs"]
 mod validate;
 
