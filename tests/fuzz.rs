@@ -168,20 +168,21 @@ fn scenario_case(text: &str) -> Result<(), String> {
     }
     match r {
         Ok(s) => {
-            let mut world = s.world();
-            let mut brain = s.brain();
-            ares_sim::run(&mut world, &mut *brain, s.config.steps.min(100), None);
-            let st = world.state();
-            if [st.pose.x, st.pose.y, st.pose.heading, st.v]
-                .iter()
-                .all(|v| v.is_finite())
-            {
-                Ok(())
-            } else {
-                Err(format!(
-                    "accepted, but its state is not finite: {st:?}\n--- file:\n{text}"
-                ))
+            // A team runs together, as `ares simulate` runs it.
+            let mut swarm = s.swarm();
+            ares_sim::run_team(&mut swarm, &mut s.brains(), s.config.steps.min(100), None);
+            for world in swarm.robots() {
+                let st = world.state();
+                if ![st.pose.x, st.pose.y, st.pose.heading, st.v]
+                    .iter()
+                    .all(|v| v.is_finite())
+                {
+                    return Err(format!(
+                        "accepted, but its state is not finite: {st:?}\n--- file:\n{text}"
+                    ));
+                }
             }
+            Ok(())
         }
         Err(err) => located(&err, file, text),
     }
