@@ -27,6 +27,9 @@ fn snapshot(w: &World) -> Vec<u64> {
     bits
 }
 
+/// Makes a fresh brain of one kind.
+type MakeBrain = Box<dyn Fn() -> Box<dyn Brain>>;
+
 #[test]
 fn a_team_of_one_steps_exactly_as_a_lone_robot() {
     // ARSim's robot with its random walk and noise, stopping at its first collision, and the
@@ -36,7 +39,7 @@ fn a_team_of_one_steps_exactly_as_a_lone_robot() {
         s.noise = 0.05;
     }
     arsim.robot.motors.torque_noise = 0.001;
-    let cases: [(WorldConfig, Box<dyn Fn() -> Box<dyn Brain>>); 2] = [
+    let cases: [(WorldConfig, MakeBrain); 2] = [
         (
             arsim,
             Box::new(|| Box::new(RandomWalkBrain::new(RandomWalkConfig::default()))),
