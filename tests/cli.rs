@@ -12,6 +12,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 mod browser;
 #[path = "cli/clobber.rs"]
 mod clobber;
+#[path = "cli/team_outputs.rs"]
+mod team_outputs;
 #[path = "cli/compare.rs"]
 mod compare;
 #[path = "cli/evolve.rs"]
@@ -24,8 +26,6 @@ mod plot;
 mod run_folder;
 #[path = "cli/streaming.rs"]
 mod streaming;
-#[path = "cli/team.rs"]
-mod team;
 #[path = "cli/validate.rs"]
 mod validate;
 
