@@ -12,8 +12,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 mod browser;
 #[path = "cli/clobber.rs"]
 mod clobber;
-#[path = "cli/team_outputs.rs"]
-mod team_outputs;
 #[path = "cli/compare.rs"]
 mod compare;
 #[path = "cli/evolve.rs"]
@@ -26,6 +24,8 @@ mod plot;
 mod run_folder;
 #[path = "cli/streaming.rs"]
 mod streaming;
+#[path = "cli/team_outputs.rs"]
+mod team_outputs;
 #[path = "cli/validate.rs"]
 mod validate;
 

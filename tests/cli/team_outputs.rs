@@ -33,7 +33,11 @@ fn a_team_scenario_traces_every_robot_step_major_in_every_output() {
 
     let table = Csv::parse(&read(&csv));
     assert_eq!(table.header[..3], ["robot", "step", "time"]);
-    assert_eq!(table.rows.len(), n * (steps + 1), "every robot's row 0 and steps");
+    assert_eq!(
+        table.rows.len(),
+        n * (steps + 1),
+        "every robot's row 0 and steps"
+    );
     let (robot, step) = (table.col("robot"), table.col("step"));
     for (i, row) in table.rows.iter().enumerate() {
         assert_eq!(row[robot], (i % n).to_string(), "row {i}: step-major");
@@ -59,13 +63,19 @@ fn a_team_scenario_traces_every_robot_step_major_in_every_output() {
     assert_eq!(drawing.matches(r#"<polyline id="path-"#).count(), n);
     let colours: BTreeSet<&str> = (0..n)
         .map(|i| {
-            let at = drawing.find(&format!(r#"id="robot-{i}" stroke=""#)).unwrap() + 23;
+            let at = drawing
+                .find(&format!(r#"id="robot-{i}" stroke=""#))
+                .unwrap()
+                + 23;
             &drawing[at..at + 7]
         })
         .collect();
     assert_eq!(colours.len(), n, "a colour per robot: {colours:?}");
     for i in 0..n {
-        assert!(drawing.contains(&format!(">{i}</text>")), "robot {i} labelled");
+        assert!(
+            drawing.contains(&format!(">{i}</text>")),
+            "robot {i} labelled"
+        );
     }
 }
 
@@ -122,7 +132,9 @@ fn two_robots_facing_each_other_collide_at_the_analytic_step() {
     }
     let summary = ares_ok(["simulate".as_ref(), file.as_os_str()]);
     assert!(
-        summary.contains(&format!("ended at step {expected} when every robot had collided")),
+        summary.contains(&format!(
+            "ended at step {expected} when every robot had collided"
+        )),
         "{summary}"
     );
     assert!(summary.contains(", 1 robot-robot contacts"), "{summary}");

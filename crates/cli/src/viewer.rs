@@ -5,10 +5,16 @@
 //! no server, so it opens straight from a `file://` URL. The IR rays are cast in the page
 //! against the arena's edges (a few dozen segments), which keeps the data to the pose and the
 //! charted columns: a 1000-step trial with two IR sensors makes a page of about 150 kB.
+//!
+//! A team's page ([`team_html`]) animates every robot in its own colour (the SVG drawing's
+//! palette) with its index, its IR rays meeting the walls and the other robots' bodies; the
+//! charts are robot 0's.
 
 use crate::Failure;
 use anyhow::Context;
 use ares_experiment::TrialOutcome;
+use ares_sim::export::team_svg::PALETTE;
+use ares_sim::{MotionRecord, World};
 use ares_validate::Replay;
 use serde::Serialize;
 
@@ -39,6 +45,50 @@ struct PageData<'a> {
     heading: Vec<f64>,
     collided: Vec<f64>,
     charts: Vec<Chart>,
+    /// A team's other robots (1 to N-1; none for a lone robot).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    others: Vec<Track>,
+    /// The colours of a team's robots, robot i in `team_colours[i % 10]` (none for a lone robot).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    team_colours: Vec<&'static str>,
+}
+
+/// One robot's motion, a value per row.
+#[derive(Serialize)]
+struct Track {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    heading: Vec<f64>,
+    collided: Vec<f64>,
+}
+
+impl Track {
+    fn of(record: &MotionRecord) -> Result<Self, Failure> {
+        Ok(Self {
+            x: column(record, "x")?,
+            y: column(record, "y")?,
+            heading: column(record, "heading")?,
+            collided: column(record, "collided")?,
+        })
+    }
+}
+
+fn column(record: &MotionRecord, name: &str) -> Result<Vec<f64>, Failure> {
+    Ok(record
+        .column(name)
+        .with_context(|| format!("the motion record has no column {name}"))?)
+}
+
+/// Which trial a page shows and how it went.
+pub struct TrialCaption<'a> {
+    /// The trial's index.
+    pub trial: u64,
+    /// The seed of a fresh trial, if it is one.
+    pub fresh_seed: Option<u64>,
+    /// What the replay gave.
+    pub outcome: &'a TrialOutcome,
+    /// What the champion's evaluation recorded, if anything.
+    pub recorded: Option<&'a TrialOutcome>,
 }
 
 /// What the page needs to cast one IR sensor's rays (as `IrSensor` does, see ares-sim).
@@ -76,19 +126,42 @@ fn chart_name(input: &str) -> &str {
 ///
 /// Fails as bad input if the record has fewer than two rows: there would be nothing to play.
 pub fn replay_html(replay: &Replay, title: &str) -> Result<String, Failure> {
-    let record = &replay.record;
+    let caption = TrialCaption {
+        trial: replay.trial,
+        fresh_seed: replay.fresh_seed,
+        outcome: &replay.outcome,
+        recorded: replay.recorded.as_ref(),
+    };
+    team_html(
+        &caption,
+        std::slice::from_ref(&replay.world),
+        std::slice::from_ref(&replay.record),
+        title,
+    )
+}
+
+/// The HTML page that animates a team's trial: `robots` are the team's worlds at the trial's
+/// end and `records` each robot's record, in team order (one of each for a lone robot, whose
+/// page is [`replay_html`]'s). The charts show robot 0's readings and signals.
+///
+/// Fails as bad input if robot 0's record has fewer than two rows: there would be nothing to
+/// play.
+pub fn team_html(
+    caption: &TrialCaption,
+    robots: &[World],
+    records: &[MotionRecord],
+    title: &str,
+) -> Result<String, Failure> {
+    let (Some(world), Some(record)) = (robots.first(), records.first()) else {
+        return Err(Failure::bad_input("--html: the trial has no robot"));
+    };
     if record.len() < 2 {
         return Err(Failure::bad_input(format!(
             "--html: the trial recorded {} row(s); the viewer needs at least 2 (the start and one step)",
             record.len()
         )));
     }
-    let column = |name: &str| {
-        record
-            .column(name)
-            .with_context(|| format!("the motion record has no column {name}"))
-    };
-    let world = &replay.world;
+    let column = |name: &str| column(record, name);
     let robot = world.robot();
 
     // The brain inputs are the columns right after `vy`, in `input_names` order (see
@@ -130,12 +203,20 @@ pub fn replay_html(replay: &Replay, title: &str) -> Result<String, Failure> {
         ],
     });
 
+    let others = records[1..]
+        .iter()
+        .map(Track::of)
+        .collect::<Result<Vec<_>, _>>()?;
+    let team_colours = match others.is_empty() {
+        true => Vec::new(),
+        false => PALETTE.to_vec(),
+    };
     let data = PageData {
         title,
-        trial: replay.trial,
-        fresh_seed: replay.fresh_seed,
-        outcome: &replay.outcome,
-        recorded: replay.recorded.as_ref(),
+        trial: caption.trial,
+        fresh_seed: caption.fresh_seed,
+        outcome: caption.outcome,
+        recorded: caption.recorded,
         dt: world.dt(),
         radius: robot.body.radius,
         polygons: world
@@ -161,6 +242,8 @@ pub fn replay_html(replay: &Replay, title: &str) -> Result<String, Failure> {
         heading: column("heading")?,
         collided: column("collided")?,
         charts,
+        others,
+        team_colours,
     };
     let json = serde_json::to_string(&data).context("encoding the viewer's data")?;
     // Inside <script>, `</` could close the block and `<!--` change how it is parsed; both
@@ -245,6 +328,62 @@ mod tests {
             TEMPLATE.matches("</script>").count()
         );
         assert!(!page.contains("<!--<script>"));
+    }
+
+    /// A team of three robots' page, after a run of `steps` steps.
+    fn team_page(steps: u64) -> String {
+        let scenario = Scenario::from_toml(
+            &format!(
+                "steps = {steps}\nstop_on_collision = false\n[brain]\nkind = \"constant\"\nsignals = [0.6, 0.5]\n\
+                 [team]\nposes = [[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 3.0]]\n"
+            ),
+            Path::new("viewer-team.toml"),
+        )
+        .expect("the test scenario checks");
+        let mut swarm = scenario.swarm();
+        let mut records: Vec<MotionRecord> = swarm
+            .robots()
+            .iter()
+            .map(|w| MotionRecord::new(w, steps as usize + 1))
+            .collect();
+        ares_sim::run_team(
+            &mut swarm,
+            &mut scenario.brains(),
+            steps,
+            Some(&mut records),
+        );
+        let outcome = TrialOutcome {
+            fitness: 0.5,
+            success: 0.0,
+            collided: false,
+            steps,
+        };
+        let caption = TrialCaption {
+            trial: 1,
+            fresh_seed: None,
+            outcome: &outcome,
+            recorded: None,
+        };
+        team_html(&caption, swarm.robots(), &records, "team").expect("a page")
+    }
+
+    #[test]
+    fn a_team_page_carries_every_robots_track_and_the_palette() {
+        let data = data_of(&team_page(40));
+        assert_eq!(data["x"].as_array().map(Vec::len), Some(41));
+        let others = data["others"].as_array().expect("the other robots");
+        assert_eq!(others.len(), 2);
+        for track in others {
+            for key in ["x", "y", "heading", "collided"] {
+                assert_eq!(track[key].as_array().map(Vec::len), Some(41), "{key}");
+            }
+        }
+        assert_eq!(others[1]["x"][0], 1.0, "robot 2 starts where its pose is");
+        assert_ne!(others[0]["x"][40], others[0]["x"][0], "robot 1 moves");
+        assert_eq!(data["team_colours"][1], PALETTE[1]);
+        // A lone robot's page has neither.
+        let lone = data_of(&replay_html(&replay_of(5), "t").expect("a page"));
+        assert!(lone.get("others").is_none() && lone.get("team_colours").is_none());
     }
 
     #[test]
