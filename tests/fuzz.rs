@@ -40,7 +40,7 @@ fn root() -> &'static Path {
 /// The shipped experiment and scenario files, parsed.
 fn shipped(scenarios: bool) -> Vec<(PathBuf, Table)> {
     let dirs: &[&str] = if scenarios {
-        &["experiments/scenarios"]
+        &["experiments/scenarios", "experiments/scenarios/teams"]
     } else {
         &["experiments", "experiments/reality-gap", "bench/optimizers"]
     };

@@ -9,7 +9,7 @@ use std::collections::BTreeSet;
 use std::path::Path;
 use std::process::Output;
 
-const TEAM: &str = "experiments/scenarios/team-epuck.toml";
+const TEAM: &str = "experiments/scenarios/teams/team-epuck.toml";
 
 #[test]
 fn a_team_scenario_traces_every_robot_step_major_in_every_output() {
