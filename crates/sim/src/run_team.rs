@@ -1,4 +1,4 @@
-//! Running a team to the end, as [`crate::run`] runs a lone robot: the same termination and
+//! Running a team to the end, as [`crate::run()`] runs a lone robot: the same termination and
 //! recording, with totals per robot and robot-robot contacts beside them.
 
 use crate::brain::Brain;

@@ -227,7 +227,7 @@ pub fn write_team_svg<R: Read + Seek>(
 }
 
 /// An SVG drawing of a team's recorded run: `robots` the team's worlds at the end, `records`
-/// each robot's record (as [`crate::run_team`] fills them), in team order.
+/// each robot's record (as [`crate::run_team()`] fills them), in team order.
 pub fn to_team_svg(robots: &[World], records: &[MotionRecord], options: SvgOptions) -> String {
     let draw = || -> io::Result<Vec<u8>> {
         let columns = records.first().map(MotionRecord::columns).unwrap_or(&[]);
