@@ -2,7 +2,7 @@
 //! odometer's ghost path (ARSim's ShowSensorRays and ShowOdometricGhost).
 
 use crate::arena::Arena;
-use crate::geometry::Vec2;
+use crate::geometry::{Disc, Vec2};
 use crate::record::MotionRecord;
 use crate::world::World;
 use std::fmt::Write as _;
@@ -188,7 +188,7 @@ pub fn write_svg(
     s.push_str("\" fill=\"none\" stroke=\"#1f5fbf\"/>\n");
     if options.sensor_rays {
         s.push_str("<g id=\"rays\" stroke=\"#000\">\n");
-        draw_rays(&mut s, world);
+        draw_rays(&mut s, world, &[]);
         s.push_str("</g>\n");
     }
     let pose = world.state().pose;
@@ -251,9 +251,9 @@ pub(crate) fn open_drawing(s: &mut String, arena: &Arena, radius: f64, lo: Vec2,
     stroke
 }
 
-/// Draws `world`'s IR rays at its current pose, each to the arena's edge it meets or to its
-/// range, as `<line>` elements.
-pub(crate) fn draw_rays(s: &mut String, world: &World) {
+/// Draws `world`'s IR rays at its current pose, each to the arena's edge or the body of
+/// `others` (a team's other robots) it meets first, or to its range, as `<line>` elements.
+pub(crate) fn draw_rays(s: &mut String, world: &World, others: &[Disc]) {
     let arena = world.arena();
     for ((origin, dirs), cfg) in world.ir_rays().iter().zip(&world.robot().ir_sensors) {
         for d in dirs {
@@ -261,6 +261,7 @@ pub(crate) fn draw_rays(s: &mut String, world: &World) {
                 .edges()
                 .iter()
                 .filter_map(|e| e.cast_ray(*origin, *d))
+                .chain(others.iter().filter_map(|o| o.cast_ray(*origin, *d)))
                 .fold(cfg.range, f64::min);
             let end = *origin + *d * hit;
             let _ = writeln!(

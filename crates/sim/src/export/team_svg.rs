@@ -8,7 +8,7 @@
 //! memory is one buffer whatever the team's size and the run's length.
 
 use super::svg::{SvgOptions, draw_rays, open_drawing};
-use crate::geometry::Vec2;
+use crate::geometry::{Disc, Vec2};
 use crate::record::MotionRecord;
 use crate::world::World;
 use std::fmt::Write as _;
@@ -144,8 +144,9 @@ fn copy_points<R: Read + Seek>(
 /// at the run's end), spanning `lo` to `hi` and a margin, robot i's path (`<polyline
 /// id="path-i">`, and with [`SvgOptions::odometric_ghost`] its odometer's, dashed) read from
 /// `points` (what [`TeamSvgTrace`] wrote, `steps` rows per robot), then each robot's body,
-/// heading and index at its final pose (and its IR rays with [`SvgOptions::sensor_rays`]). A
-/// robot whose body touched an edge or another robot at the end is filled in red.
+/// heading and index at its final pose (and its IR rays with [`SvgOptions::sensor_rays`], each
+/// to the wall or the other robot's body it meets). A robot whose body touched an edge or
+/// another robot at the end is filled in red.
 pub fn write_team_svg<R: Read + Seek>(
     out: &mut impl Write,
     robots: &[World],
@@ -183,8 +184,15 @@ pub fn write_team_svg<R: Read + Seek>(
     }
     if options.sensor_rays {
         s.push_str("<g id=\"rays\" stroke=\"#000\">\n");
-        for w in robots {
-            draw_rays(&mut s, w);
+        let bodies: Vec<Disc> = robots.iter().map(World::body_disc).collect();
+        for (i, w) in robots.iter().enumerate() {
+            let others: Vec<Disc> = bodies
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(_, &d)| d)
+                .collect();
+            draw_rays(&mut s, w, &others);
         }
         s.push_str("</g>\n");
     }
