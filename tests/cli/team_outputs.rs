@@ -141,6 +141,52 @@ fn two_robots_facing_each_other_collide_at_the_analytic_step() {
 }
 
 #[test]
+fn a_halted_robots_rows_go_on_at_the_teams_step_until_every_robot_has_halted() {
+    // Robots 0 and 1 meet and halt (stop_on_collision); robot 2 drives on along y = 1.2 until
+    // it meets the east wall, which ends the run.
+    let text = facing(0.6).replace(
+        "3.141592653589793]]",
+        "3.141592653589793], [-1.2, 1.2, 0.0]]",
+    );
+    let dir = TempDir::new("halted");
+    let file = dir.write("halted.toml", &text);
+    let csv = dir.join("halted.csv");
+    ares_ok([
+        "simulate".as_ref(),
+        file.as_os_str(),
+        "--csv".as_ref(),
+        csv.as_os_str(),
+    ]);
+    let table = Csv::parse(&read(&csv));
+    let (robot, step, collided) = (table.col("robot"), table.col("step"), table.col("collided"));
+    let steps = table.rows.len() / 3 - 1;
+    assert_eq!(table.rows.len(), 3 * (steps + 1));
+    let halt = (0..table.rows.len())
+        .find(|&i| table.rows[i][collided] == "1")
+        .expect("robots 0 and 1 collide")
+        / 3;
+    assert!(steps > halt + 100, "robot 2 drives on: {halt} then {steps}");
+    for (i, row) in table.rows.iter().enumerate() {
+        let k = i / 3;
+        assert_eq!(row[robot], (i % 3).to_string());
+        assert_eq!(row[step], k.to_string(), "row {i}");
+        assert_eq!(table.num(i, "time"), k as f64 * 0.01, "row {i}");
+        let want = match i % 3 {
+            0 | 1 => k >= halt,
+            _ => k == steps,
+        };
+        assert_eq!(row[collided] == "1", want, "row {i}");
+        if i % 3 < 2 && k > halt {
+            // Halted: its pose stays where it stopped.
+            assert_eq!(
+                table.rows[i][table.col("x")],
+                table.rows[i - 3][table.col("x")]
+            );
+        }
+    }
+}
+
+#[test]
 fn a_team_of_one_writes_the_lone_robots_csv_and_svg_byte_for_byte() {
     let lone = "steps = 1500\nseed = 9\nstop_on_collision = false\n[robot]\nx = 0.4\ny = -0.3\nheading = 2.5\n\
                 [brain]\nkind = \"random-walk\"\n";

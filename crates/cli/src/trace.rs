@@ -107,6 +107,17 @@ fn cannot_write(path: &Path) -> String {
     format!("{}: cannot write the file", path.display())
 }
 
+/// What numbers a team's rows by the team's step: a halted robot is not stepped, so its own
+/// step and time stop where it halted while its rows go on.
+#[derive(Clone, Copy)]
+struct TeamClock {
+    robots: u64,
+    dt: f64,
+    rows: u64,
+    step: Option<usize>,
+    time: Option<usize>,
+}
+
 /// The drawing of a lone robot's run or of a team's, its points in scratch files.
 enum Drawing {
     Lone(SvgTrace<BufWriter<File>>),
@@ -126,6 +137,9 @@ pub struct TraceSink {
     svg: Option<(PathBuf, SvgOptions, Drawing)>,
     /// A team's row with its robot index in front (room for one row, kept between rows).
     team_line: Vec<f64>,
+    /// A team's clock: its size, dt, the rows taken so far, and the columns of `step` and
+    /// `time` in a robot's row (see [`TraceSink::team_row`]).
+    team_clock: Option<TeamClock>,
     /// The first failure to write a row, reported by [`TraceSink::finish`].
     error: Option<anyhow::Error>,
 }
@@ -171,6 +185,14 @@ impl TraceSink {
             Ok(Drawing::Team(TeamSvgTrace::new(robots, columns, points)))
         })?;
         sink.team_line = Vec::with_capacity(columns.len() + 1);
+        let find = |name: &str| columns.iter().position(|c| c == name);
+        sink.team_clock = Some(TeamClock {
+            robots: robots.len().max(1) as u64,
+            dt: robots.first().map_or(0.0, World::dt),
+            rows: 0,
+            step: find("step"),
+            time: find("time"),
+        });
         Ok(sink)
     }
 
@@ -211,12 +233,15 @@ impl TraceSink {
             json,
             svg,
             team_line: Vec::new(),
+            team_clock: None,
             error: None,
         })
     }
 
     /// Takes robot `robot`'s next row of a team's run (see [`TraceSink::open_team`]); rows
-    /// come step-major, every robot's row of a step in team order.
+    /// come step-major, every robot's row of a step in team order. The CSV and JSON give each
+    /// row the team's step and time (what a robot that has not halted shows itself; a halted
+    /// robot's rows repeat where it stopped, at the team's step).
     pub fn team_row(&mut self, robot: usize, row: &[f64]) {
         if self.error.is_some() {
             return;
@@ -225,6 +250,17 @@ impl TraceSink {
         line.clear();
         line.push(robot as f64);
         line.extend_from_slice(row);
+        if let Some(clock) = &mut self.team_clock {
+            let step = clock.rows / clock.robots;
+            clock.rows += 1;
+            if let Some(v) = clock.step.and_then(|j| line.get_mut(1 + j)) {
+                *v = step as f64;
+            }
+            if let Some(v) = clock.time.and_then(|j| line.get_mut(1 + j)) {
+                // As World::time computes it, so that a robot still going reads the same bits.
+                *v = step as f64 * clock.dt;
+            }
+        }
         let written = self
             .write_columns(&line)
             .and_then(|()| match &mut self.svg {
