@@ -236,7 +236,11 @@ pub fn team_html(
                 range: s.range,
             })
             .collect(),
-        time: column("time")?,
+        // A halted robot's own clock stops; a team's page runs on the team's.
+        time: match others.is_empty() {
+            true => column("time")?,
+            false => (0..record.len()).map(|k| k as f64 * world.dt()).collect(),
+        },
         x: column("x")?,
         y: column("y")?,
         heading: column("heading")?,
@@ -381,6 +385,7 @@ mod tests {
         assert_eq!(others[1]["x"][0], 1.0, "robot 2 starts where its pose is");
         assert_ne!(others[0]["x"][40], others[0]["x"][0], "robot 1 moves");
         assert_eq!(data["team_colours"][1], PALETTE[1]);
+        assert_eq!(data["time"][40], 40.0 * 0.01, "the team's clock");
         // A lone robot's page has neither.
         let lone = data_of(&replay_html(&replay_of(5), "t").expect("a page"));
         assert!(lone.get("others").is_none() && lone.get("team_colours").is_none());
