@@ -218,7 +218,7 @@ fn unknown_field(message: &str) -> Option<&str> {
 pub struct Scenario {
     /// The configuration with every default filled in.
     pub config: ScenarioConfig,
-    /// What the world is built from.
+    /// What the world is built from (with robot 0's start pose, for a team).
     pub world: WorldConfig,
 }
 
