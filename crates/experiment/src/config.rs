@@ -1,6 +1,7 @@
 //! The experiment file as written: every section with its defaults; unknown keys are refused.
 
 use crate::task::TaskConfig;
+use crate::team::TeamConfig;
 use ares_brain::NetworkSpec;
 use ares_evo::OptimizerConfig;
 use ares_sim::scenario::ArenaConfig;
@@ -30,6 +31,9 @@ pub struct ExperimentConfig {
     pub brain: NetworkSpec,
     /// The task: fitness function, trials, start poses.
     pub task: TaskConfig,
+    /// The team each trial puts in the arena (default: one robot; not written then).
+    #[serde(skip_serializing_if = "TeamConfig::is_default")]
+    pub team: TeamConfig,
     /// The optimiser: `kind` (`ga`, ...) and that kind's own keys.
     pub optimizer: OptimizerConfig,
     /// Folder under which run folders are made. Default "results".
@@ -48,6 +52,7 @@ impl Default for ExperimentConfig {
             noise: NoiseConfig::default(),
             brain: NetworkSpec::default(),
             task: TaskConfig::default(),
+            team: TeamConfig::default(),
             optimizer: OptimizerConfig::default(),
             output: "results".into(),
         }

@@ -17,19 +17,22 @@ use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Most attempts at drawing one start pose before the start region counts as full.
-const START_ATTEMPTS: usize = 10_000;
+pub(crate) const START_ATTEMPTS: usize = 10_000;
 
 /// A checked experiment. It is the fitness function of its genetic algorithm.
 #[derive(Debug)]
 pub struct Experiment {
-    config: ExperimentConfig,
-    world: WorldConfig,
+    pub(crate) config: ExperimentConfig,
+    pub(crate) world: WorldConfig,
     spec: NetworkSpec,
     /// Start region after defaults: x range, y range, heading range.
-    region: [[f64; 2]; 3],
+    pub(crate) region: [[f64; 2]; 3],
     /// Exploration grid (a single cell for the other tasks).
     grid: Grid,
-    robot_steps: AtomicU64,
+    /// The start poses of a team whose draw failed (those of trial 0 of generation 0, drawn
+    /// when the experiment was checked); empty for a lone robot.
+    pub(crate) team_fallback: Vec<Pose>,
+    pub(crate) robot_steps: AtomicU64,
 }
 
 fn problem(key: &str, message: String) -> Problem {
@@ -225,6 +228,7 @@ impl Experiment {
             ));
         }
         let ir_count = world.robot.ir_sensors.len();
+        crate::team_check::check_team(c)?;
         match t.kind {
             TaskKind::ObstacleAvoidance => {}
             TaskKind::Homing => {
@@ -285,6 +289,7 @@ impl Experiment {
                     ));
                 }
             }
+            TaskKind::Aggregation | TaskKind::Dispersion => {}
         }
 
         let grid = if t.kind == TaskKind::Exploration {
@@ -316,12 +321,14 @@ impl Experiment {
         resolved.task.start.x = Some(x);
         resolved.task.start.y = Some(y);
         resolved.task.max_speed = Some(t.max_speed.unwrap_or_else(|| top_speed(&world)));
-        let experiment = Self {
+        crate::team_check::resolve_swarm_keys(&mut resolved.task, &world);
+        let mut experiment = Self {
             config: resolved,
             world,
             spec,
             region: [x, y, t.start.heading],
             grid,
+            team_fallback: Vec::new(),
             robot_steps: AtomicU64::new(0),
         };
         for trial in 0..20 {
@@ -338,6 +345,7 @@ impl Experiment {
                 });
             }
         }
+        experiment.check_team_starts()?;
         Ok(experiment)
     }
 
@@ -376,16 +384,27 @@ impl Experiment {
 
     fn try_start_pose(&self, key: &RngKey) -> Option<Pose> {
         let mut rng = key.stream(Purpose::StartPose);
+        self.draw_pose(&mut rng, START_ATTEMPTS, |_| true)
+    }
+
+    /// Draws poses from `rng` in the start region until one lies clear of the walls, outside
+    /// every polygon and where `free` allows, in at most `attempts` draws.
+    pub(crate) fn draw_pose(
+        &self,
+        rng: &mut rand_chacha::ChaCha8Rng,
+        attempts: usize,
+        free: impl Fn(Vec2) -> bool,
+    ) -> Option<Pose> {
         let [x, y, h] = self.region;
         let arena = &self.world.arena;
         let need = self.world.robot.body.radius + self.config.task.start.clearance;
         let draw = |rng: &mut rand_chacha::ChaCha8Rng, r: [f64; 2]| {
             r[0] + (r[1] - r[0]) * rng.random::<f64>()
         };
-        for _ in 0..START_ATTEMPTS {
-            let p = Vec2::new(draw(&mut rng, x), draw(&mut rng, y));
-            let heading = draw(&mut rng, h);
-            if arena.clearance(p) >= need && arena.polygon_containing(p).is_none() {
+        for _ in 0..attempts {
+            let p = Vec2::new(draw(rng, x), draw(rng, y));
+            let heading = draw(rng, h);
+            if arena.clearance(p) >= need && arena.polygon_containing(p).is_none() && free(p) {
                 return Some(Pose {
                     x: p.x,
                     y: p.y,
@@ -409,7 +428,7 @@ impl Experiment {
         })
     }
 
-    fn scorer(&self, start: Pose) -> Scorer {
+    pub(crate) fn scorer(&self, start: Pose) -> Scorer {
         let t = &self.config.task;
         let max_speed = t.max_speed.unwrap_or(1.0);
         match t.kind {
@@ -438,22 +457,38 @@ impl Experiment {
             TaskKind::WallFollowing => {
                 Scorer::WallFollowing(WallFollowing::new(max_speed, t.sensor - 1, t.target))
             }
+            // A swarm task scores the team as a whole (see `team_trial`); a lone robot never
+            // runs one (the check refuses it), and would score as an obstacle avoider.
+            TaskKind::Aggregation | TaskKind::Dispersion => Scorer::ObstacleAvoidance(
+                ObstacleAvoidance::new(max_speed, self.world.robot.ir_sensors.len()),
+            ),
         }
     }
 
     /// Runs one trial of `brain` with the start pose and noise draws of `key`, recording it if
     /// asked. The world stops after a collision if the experiment says so.
-    pub fn run_trial(
+    ///
+    /// For a team (`team.size` > 1), every robot runs its own copy of `brain` (see
+    /// [`Experiment::run_team_trial_in`]) and `record`, if given, gets robot 0's rows.
+    pub fn run_trial<B: Brain + Clone>(
         &self,
-        brain: &mut dyn Brain,
+        brain: &mut B,
         key: &RngKey,
         record: Option<&mut MotionRecord>,
     ) -> TrialOutcome {
+        if self.team_size() > 1 {
+            let mut brains = vec![brain.clone(); self.team_size()];
+            let records = record.map(std::slice::from_mut);
+            let outcome = self.run_team_trial_in(&mut self.swarm(key), &mut brains, key, records);
+            *brain = brains.swap_remove(0);
+            return outcome;
+        }
         self.run_trial_in(&mut self.world(key), brain, key, record)
     }
 
-    /// [`Experiment::run_trial`] in a given world (made by [`Experiment::world`]), which is left
-    /// at the trial's end, e.g. for drawing.
+    /// [`Experiment::run_trial`] of a lone robot in a given world (made by
+    /// [`Experiment::world`]), which is left at the trial's end, e.g. for drawing. A team's
+    /// trials run in a [`ares_sim::Swarm`] instead: see [`Experiment::run_team_trial_in`].
     pub fn run_trial_in(
         &self,
         world: &mut World,
@@ -489,9 +524,15 @@ impl Experiment {
     /// rows): the experiment's, with the trial's perturbations of the robot's constants
     /// (`noise.ir_gain`, `noise.motor_gain`) drawn from the key's own stream.
     pub fn world(&self, key: &RngKey) -> World {
+        World::new(&self.trial_world_config(key), key)
+    }
+
+    /// What the world of the trial with this key is built from: the experiment's, with the
+    /// trial's perturbations (one draw for the whole team, whose robots share their hardware).
+    pub fn trial_world_config(&self, key: &RngKey) -> std::borrow::Cow<'_, WorldConfig> {
         let noise = &self.config.noise;
         if !noise.perturbs() {
-            return World::new(&self.world, key);
+            return std::borrow::Cow::Borrowed(&self.world);
         }
         let mut config = self.world.clone();
         let mut rng = key.stream(Purpose::Perturbation);
@@ -505,7 +546,7 @@ impl Experiment {
             sensor.b *= g;
         }
         config.robot.motors.torque_constant *= (1.0 + draw(noise.motor_gain)).max(0.05);
-        World::new(&config, key)
+        std::borrow::Cow::Owned(config)
     }
 
     /// Evaluates a network on the trials of generation `generation`: each trial's outcome, and

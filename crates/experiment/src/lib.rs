@@ -34,6 +34,10 @@ pub mod experiment;
 pub mod own_keys;
 pub mod task;
 pub mod tasks;
+pub mod team;
+mod team_check;
+mod team_start;
+mod team_trial;
 
 pub use champion::{CHAMPION_FORMAT, ChampionFile};
 pub use champion_writer::ChampionWriter;
@@ -42,3 +46,4 @@ pub use error::ExperimentError;
 pub use experiment::Experiment;
 pub use task::{CollisionCost, Combine, StartRegion, TaskConfig, TaskKind};
 pub use tasks::TrialOutcome;
+pub use team::TeamConfig;

@@ -20,12 +20,14 @@ impl Written for ExperimentConfig {
 }
 
 /// The `[task]` keys that only one task reads.
-const TASK_KEYS: [(&str, TaskKind); 5] = [
+const TASK_KEYS: [(&str, TaskKind); 7] = [
     ("light", TaskKind::Homing),
     ("success_radius", TaskKind::Homing),
     ("cell_size", TaskKind::Exploration),
     ("sensor", TaskKind::WallFollowing),
     ("target", TaskKind::WallFollowing),
+    ("cluster_gap", TaskKind::Aggregation),
+    ("target_gap", TaskKind::Dispersion),
 ];
 
 /// Refuses a key of `src` that belongs to a task or a GA operator other than the one

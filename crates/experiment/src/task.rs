@@ -15,6 +15,11 @@ pub enum TaskKind {
     Exploration,
     /// Move along a wall, keeping one IR sensor's reading near a target, without collisions.
     WallFollowing,
+    /// A team's task: gather in one cluster (needs `team.size` of 2 or more).
+    Aggregation,
+    /// A team's task: spread out until no robot has a neighbour nearer than a target gap
+    /// (needs `team.size` of 2 or more).
+    Dispersion,
 }
 
 impl TaskKind {
@@ -25,7 +30,15 @@ impl TaskKind {
             TaskKind::Homing => "homing",
             TaskKind::Exploration => "exploration",
             TaskKind::WallFollowing => "wall-following",
+            TaskKind::Aggregation => "aggregation",
+            TaskKind::Dispersion => "dispersion",
         }
+    }
+
+    /// Whether the task scores a team as a whole (so it needs two robots or more) rather than
+    /// each robot on its own.
+    pub fn is_swarm(self) -> bool {
+        matches!(self, TaskKind::Aggregation | TaskKind::Dispersion)
     }
 }
 
@@ -86,7 +99,8 @@ impl Default for StartRegion {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TaskConfig {
-    /// The task: "obstacle-avoidance" (default), "homing", "exploration", "wall-following".
+    /// The task: "obstacle-avoidance" (default), "homing", "exploration", "wall-following",
+    /// or a team's "aggregation" or "dispersion".
     pub kind: TaskKind,
     /// Trials per evaluation, each from its own start pose. Default 3.
     pub trials: u64,
@@ -122,6 +136,16 @@ pub struct TaskConfig {
     pub sensor: usize,
     /// Wall following: the reading to keep on that sensor. Default 0.3.
     pub target: f64,
+    /// Aggregation: two robots whose bodies are at most this far apart (rim to rim, m) are in
+    /// one cluster. Default: one body diameter. Written only for aggregation, so other
+    /// experiments keep their fingerprints.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cluster_gap: Option<f64>,
+    /// Dispersion: the free space (rim to rim, m) each robot should keep to its nearest
+    /// neighbour. Default: the robots' sensing range (the longest IR range, or two body
+    /// diameters without IR sensors). Written only for dispersion.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_gap: Option<f64>,
 }
 
 impl Default for TaskConfig {
@@ -141,6 +165,8 @@ impl Default for TaskConfig {
             cell_size: 0.2,
             sensor: 2,
             target: 0.3,
+            cluster_gap: None,
+            target_gap: None,
         }
     }
 }

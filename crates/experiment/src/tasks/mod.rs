@@ -9,16 +9,28 @@
 //! Each per-step term is summed and divided by the trial's full length in steps, so a trial cut
 //! short by a collision scores nothing for the steps it did not run; under the task's default
 //! collision cost ([`CollisionCost::ZeroTrial`]) a trial with a collision scores 0 in all.
+//!
+//! A team's trial is scored by a [`TeamScorer`]: a lone robot's task as the mean over the
+//! robots of each robot's own score, a swarm task ([`Aggregation`], [`Dispersion`]) over the
+//! team as a whole.
 
+pub mod aggregation;
+pub mod dispersion;
 mod exploration;
 pub mod exploration_grid;
 mod homing;
+mod neighbours;
 mod obstacle_avoidance;
+mod team_scorer;
 mod wall_following;
 
+pub use aggregation::Aggregation;
+pub use dispersion::Dispersion;
 pub use exploration::Exploration;
 pub use homing::Homing;
+pub use neighbours::Neighbours;
 pub use obstacle_avoidance::ObstacleAvoidance;
+pub use team_scorer::TeamScorer;
 pub use wall_following::WallFollowing;
 
 use crate::task::CollisionCost;

@@ -1,0 +1,71 @@
+//! Dispersion: a team spreads out until every robot keeps a target gap to its nearest
+//! neighbour.
+//!
+//! With `g_i` the free space between robot `i`'s body and its nearest neighbour's (rim to rim,
+//! 0 when they touch) and `G` the task's `target_gap`, the per-step term is
+//!
+//! `mean_i min(1, g_i / G)`,
+//!
+//! in [0, 1]: 1 once no robot has a neighbour nearer than `G`, and a robot touching another
+//! adds nothing, so colliding never pays. The fitness is the term's mean over the trial's full
+//! length. Success is the fraction of robots whose nearest neighbour is at least `G` away at
+//! the end.
+
+use super::neighbours::Neighbours;
+use ares_sim::{Vec2, World};
+
+/// Accumulates the dispersion fitness of a team.
+#[derive(Clone, Debug)]
+pub struct Dispersion {
+    target_gap: f64,
+    neighbours: Neighbours,
+    /// Sum of the per-step terms so far.
+    pub total: f64,
+}
+
+impl Dispersion {
+    /// A scorer for a team of `robots` robots of body radius `radius` in the box from `low` to
+    /// `high`, aiming at gaps of `target_gap` (m, > 0).
+    pub fn new(robots: usize, radius: f64, low: Vec2, high: Vec2, target_gap: f64) -> Self {
+        Self {
+            target_gap,
+            neighbours: Neighbours::new(low, high, 2.0 * radius + target_gap, robots),
+            total: 0.0,
+        }
+    }
+
+    /// Each robot's gap to its nearest neighbour as a fraction of the target, at most 1, for
+    /// the team standing as `robots` do; `each` gets them in robot order.
+    fn fractions(&mut self, robots: &[World], mut each: impl FnMut(f64)) {
+        self.neighbours.update(robots);
+        let discs = self.neighbours.discs();
+        for (i, me) in discs.iter().enumerate() {
+            let nearest = self
+                .neighbours
+                .near(i)
+                .map(|(j, d)| (d - me.radius - discs[j].radius).max(0.0))
+                .fold(f64::INFINITY, f64::min);
+            let f = (nearest / self.target_gap).min(1.0);
+            each(if f.is_nan() { 0.0 } else { f });
+        }
+    }
+
+    /// The term of the team standing as `robots` do.
+    pub fn term(&mut self, robots: &[World]) -> f64 {
+        let mut sum = 0.0;
+        self.fractions(robots, |f| sum += f);
+        sum / robots.len().max(1) as f64
+    }
+
+    /// Adds the term of the step just taken.
+    pub fn observe(&mut self, robots: &[World]) {
+        self.total += self.term(robots);
+    }
+
+    /// The fraction of the robots whose nearest neighbour is at least the target gap away.
+    pub fn dispersed(&mut self, robots: &[World]) -> f64 {
+        let mut count = 0usize;
+        self.fractions(robots, |f| count += usize::from(f >= 1.0));
+        count as f64 / robots.len().max(1) as f64
+    }
+}
