@@ -2,10 +2,12 @@
 //!
 //! With `p_i` the robots' centres, `c` their centroid and `r` the body radius, the team's
 //! spread is `d = mean_i |p_i - c|`. However they crowd, `N` bodies cannot come closer than
-//! packed together, so the spread is measured down to a floor: that of the bodies packed
-//! hexagonally into one disc, `d* = (2/3) r sqrt(N / eta)`, `eta = pi / (2 sqrt 3)` (the mean
-//! distance to the centre of a uniform disc of area `N pi r^2 / eta`; for two touching robots
-//! `d*` is 0.99 r against their true 1 r, for seven 1.85 r against 1.71 r). Per step the term is
+//! packed together, so the spread is measured down to a floor: about that of the bodies packed
+//! hexagonally into one disc, `d* = r max(1, (2/3) sqrt(N / eta))`, `eta = pi / (2 sqrt 3)`
+//! (the mean distance to the centre of a uniform disc of area `N pi r^2 / eta`, and at least
+//! `r`, the spread of two touching robots; for three touching robots `d*` is 1.21 r against
+//! their 1.15 r, for seven 1.85 r against 1.71 r, so a packed team reaches it). Per step the
+//! term is
 //!
 //! `1 - max(0, d - d*) / max(d0 - d*, r)`, clamped to [0, 1],
 //!
@@ -44,10 +46,11 @@ pub fn spread(centres: impl ExactSizeIterator<Item = Vec2> + Clone) -> f64 {
         / n
 }
 
-/// The floor `d*`: the spread of `robots` bodies of radius `radius` packed hexagonally (m).
+/// The floor `d*`: about the spread of `robots` bodies of radius `radius` packed hexagonally,
+/// and at least `radius` (m).
 pub fn packed_spread(robots: usize, radius: f64) -> f64 {
     let eta = std::f64::consts::PI / (2.0 * 3f64.sqrt());
-    2.0 / 3.0 * radius * (robots as f64 / eta).sqrt()
+    radius * (2.0 / 3.0 * (robots as f64 / eta).sqrt()).max(1.0)
 }
 
 impl Aggregation {
@@ -121,4 +124,67 @@ fn root(parent: &mut [usize], mut i: usize) -> usize {
 
 fn centre(w: &World) -> Vec2 {
     w.body_disc().centre
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tasks::neighbours::worlds_at;
+
+    fn scorer(start: &[(f64, f64)], gap: f64) -> Aggregation {
+        let worlds = worlds_at(start, 0.2);
+        Aggregation::new(&worlds, Vec2::new(-5.0, -5.0), Vec2::new(5.0, 5.0), gap)
+    }
+
+    #[test]
+    fn spread_is_the_mean_distance_to_the_centroid() {
+        let square = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)];
+        let d = spread(square.iter().map(|&(x, y)| Vec2::new(x, y)));
+        assert!((d - 2f64.sqrt()).abs() < 1e-12, "{d}");
+        // Two robots 3 m apart: 1.5 m each from their midpoint, however unevenly it lies.
+        let d = spread([Vec2::new(4.0, 0.0), Vec2::new(4.0, 3.0)].into_iter());
+        assert!((d - 1.5).abs() < 1e-12, "{d}");
+    }
+
+    #[test]
+    fn the_floor_is_a_radius_for_two_and_the_hexagonal_packing_beyond() {
+        assert_eq!(packed_spread(2, 0.2), 0.2);
+        // (2/3) sqrt(7 / 0.9069) = 1.8522 radii.
+        assert!((packed_spread(7, 1.0) - 1.852_158).abs() < 1e-6);
+        assert!((packed_spread(100, 1.0) - 7.000_501).abs() < 1e-6);
+    }
+
+    #[test]
+    fn two_robots_score_by_how_much_of_the_way_to_touching_they_closed() {
+        // Start 2 m apart: d0 = 1, floor 0.2, span 0.8.
+        let s = scorer(&[(0.0, 0.0), (2.0, 0.0)], 0.4);
+        assert_eq!(s.term(&worlds_at(&[(0.0, 0.0), (2.0, 0.0)], 0.2)), 0.0);
+        // 1 m apart: d = 0.5, term 1 - 0.3 / 0.8.
+        let t = s.term(&worlds_at(&[(0.5, 0.0), (1.5, 0.0)], 0.2));
+        assert!((t - 0.625).abs() < 1e-12, "{t}");
+        // Touching (0.4 m between centres) scores 1, and so does overlapping: no gain.
+        assert_eq!(s.term(&worlds_at(&[(0.8, 0.0), (1.2, 0.0)], 0.2)), 1.0);
+        assert_eq!(s.term(&worlds_at(&[(0.9, 0.0), (1.1, 0.0)], 0.2)), 1.0);
+        // Farther apart than at the start: 0, not negative.
+        assert_eq!(s.term(&worlds_at(&[(-1.0, 0.0), (3.0, 0.0)], 0.2)), 0.0);
+    }
+
+    #[test]
+    fn a_team_that_starts_packed_scores_by_a_radius_of_spread() {
+        // d0 = 0.25 is within a radius of the floor 0.2: the span is the radius.
+        let s = scorer(&[(0.0, 0.0), (0.5, 0.0)], 0.4);
+        let t = s.term(&worlds_at(&[(0.0, 0.0), (0.5, 0.0)], 0.2));
+        assert!((t - 0.75).abs() < 1e-12, "{t}");
+    }
+
+    #[test]
+    fn the_largest_cluster_links_robots_through_gaps_up_to_cluster_gap() {
+        // Three in a chain with 0.15 m gaps (rim to rim: 0.55 m between centres, radius 0.2),
+        // the first and last 0.7 m apart, and one far away.
+        let team = [(0.0, 0.0), (0.55, 0.0), (1.1, 0.0), (4.0, 4.0)];
+        let worlds = worlds_at(&team, 0.2);
+        assert_eq!(scorer(&team, 0.15).largest_cluster(&worlds), 0.75);
+        assert_eq!(scorer(&team, 0.1).largest_cluster(&worlds), 0.25);
+        assert_eq!(scorer(&team, 5.0).largest_cluster(&worlds), 1.0);
+    }
 }

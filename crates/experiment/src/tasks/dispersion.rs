@@ -69,3 +69,43 @@ impl Dispersion {
         count as f64 / robots.len().max(1) as f64
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tasks::neighbours::worlds_at;
+
+    fn scorer(robots: usize, gap: f64) -> Dispersion {
+        Dispersion::new(robots, 0.1, Vec2::new(-2.0, -2.0), Vec2::new(2.0, 2.0), gap)
+    }
+
+    #[test]
+    fn each_robot_scores_its_nearest_gap_over_the_target_up_to_one() {
+        // Radius 0.1: A and B 0.3 m apart (gap 0.1, half the target), C 0.7 m from B (gap 0.5).
+        let worlds = worlds_at(&[(0.0, 0.0), (0.3, 0.0), (1.0, 0.0)], 0.1);
+        let mut s = scorer(3, 0.2);
+        let t = s.term(&worlds);
+        assert!((t - 2.0 / 3.0).abs() < 1e-12, "{t}");
+        assert!((s.dispersed(&worlds) - 1.0 / 3.0).abs() < 1e-12);
+        // A target of 0.05 m: everyone is far enough.
+        let mut s = scorer(3, 0.05);
+        assert_eq!(s.term(&worlds), 1.0);
+        assert_eq!(s.dispersed(&worlds), 1.0);
+    }
+
+    #[test]
+    fn touching_or_overlapping_robots_score_nothing() {
+        let mut s = scorer(2, 0.2);
+        assert_eq!(s.term(&worlds_at(&[(0.0, 0.0), (0.2, 0.0)], 0.1)), 0.0);
+        assert_eq!(s.term(&worlds_at(&[(0.0, 0.0), (0.1, 0.0)], 0.1)), 0.0);
+        assert_eq!(s.dispersed(&worlds_at(&[(0.0, 0.0), (0.1, 0.0)], 0.1)), 0.0);
+    }
+
+    #[test]
+    fn the_term_accumulates_per_step() {
+        let mut s = scorer(2, 0.2);
+        s.observe(&worlds_at(&[(0.0, 0.0), (0.25, 0.0)], 0.1)); // gap 0.05: 0.25
+        s.observe(&worlds_at(&[(0.0, 0.0), (1.0, 0.0)], 0.1)); // 1
+        assert!((s.total - 1.25).abs() < 1e-12, "{}", s.total);
+    }
+}

@@ -49,3 +49,50 @@ impl Neighbours {
         })
     }
 }
+
+/// Worlds of robots of body radius `radius` standing at `centres`, heading along +x, in an
+/// open arena with no sensors (for the swarm tasks' tests).
+#[cfg(test)]
+pub(crate) fn worlds_at(centres: &[(f64, f64)], radius: f64) -> Vec<World> {
+    use ares_sim::{Arena, PhysicsProfile, Pose, RngKey, RobotConfig, WorldConfig};
+    let mut robot = RobotConfig {
+        ir_sensors: Vec::new(),
+        ..RobotConfig::default()
+    };
+    robot.body.radius = radius;
+    let config = WorldConfig {
+        dt: 0.01,
+        physics: PhysicsProfile::Textbook,
+        stop_on_collision: false,
+        arena: Arena::new(Vec::new(), Vec::new()),
+        robot,
+    };
+    centres
+        .iter()
+        .map(|&(x, y)| {
+            let mut w = World::new(&config, &RngKey::default());
+            w.reset(Pose { x, y, heading: 0.0 }, &RngKey::default());
+            w
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn near_lists_every_other_robot_within_reach_with_its_distance() {
+        let worlds = worlds_at(&[(0.0, 0.0), (0.3, 0.4), (1.0, 0.0), (-0.6, 0.0)], 0.1);
+        let mut n = Neighbours::new(Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0), 0.6, 4);
+        n.update(&worlds);
+        let mut near: Vec<(usize, f64)> = n.near(0).collect();
+        near.sort_by_key(|&(j, _)| j);
+        assert_eq!(near.len(), 2, "{near:?}");
+        assert_eq!(near[0].0, 1);
+        assert!((near[0].1 - 0.5).abs() < 1e-12);
+        assert_eq!(near[1].0, 3);
+        assert!((near[1].1 - 0.6).abs() < 1e-12);
+        assert_eq!(n.near(2).count(), 0);
+    }
+}
