@@ -361,3 +361,56 @@ fn swarm_task_keys_are_checked_and_kept_to_their_task() {
     );
     assert_eq!(line, line_of(&src, "target_gap"), "{err}");
 }
+
+fn shipped(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../experiments")
+        .join(format!("{name}.toml"))
+}
+
+#[test]
+fn the_shipped_swarm_experiments_load_check_again_and_score_a_motionless_team_as_documented() {
+    for name in ["aggregation", "dispersion"] {
+        let e = Experiment::load(&shipped(name)).unwrap_or_else(|err| panic!("{err}"));
+        let c = e.config();
+        assert_eq!(c.name, name);
+        assert_eq!(c.task.kind.name(), name);
+        assert_eq!(e.team_size(), 10, "{name}");
+        assert_eq!(e.world_config().robot.ir_sensors.len(), 8, "{name}");
+        assert!(!c.simulation.stop_on_collision, "{name}");
+        assert_eq!(c.task.collision, CollisionCost::ForfeitRest, "{name}");
+        // The resolved configuration checks again to itself (a resume depends on it).
+        let again = Experiment::from_config(c.clone()).unwrap_or_else(|p| panic!("{p:?}"));
+        assert_eq!(again.fingerprint(), e.fingerprint(), "{name}");
+        let mut config = c.clone();
+        config.simulation.steps = 50;
+        let short = Experiment::from_config(config).unwrap();
+        let mut network = short
+            .spec()
+            .decode(&vec![0.0; short.spec().genome_len()])
+            .unwrap();
+        let (fitness, trials) = short.evaluate_network(&mut network, 0);
+        assert!(trials.iter().all(|t| t.steps == 50), "{name}: {trials:?}");
+        if name == "aggregation" {
+            // Only the motors' noise moves it: next to nothing.
+            assert!((0.0..1e-3).contains(&fitness), "{fitness}");
+        } else {
+            // Started close together in the middle: some robots are nearer than the target.
+            assert!(fitness > 0.0 && fitness < 1.0, "{fitness}");
+        }
+    }
+}
+
+#[test]
+fn a_team_experiment_checks_again_to_itself() {
+    let e = experiment(&swarm_task("aggregation", ""));
+    let again = Experiment::from_config(e.config().clone()).unwrap();
+    assert_eq!(again.config(), e.config());
+    assert_eq!(again.fingerprint(), e.fingerprint());
+    let json = serde_json::to_string(e.config()).unwrap();
+    assert!(
+        json.contains("\"team\":{\"size\":5,\"spacing\":0.1}"),
+        "{json}"
+    );
+    assert!(json.contains("\"cluster_gap\":0.4"), "{json}");
+}
