@@ -24,6 +24,8 @@ mod plot;
 mod run_folder;
 #[path = "cli/streaming.rs"]
 mod streaming;
+#[path = "cli/teams.rs"]
+mod teams;
 #[path = "cli/validate.rs"]
 mod validate;
 
