@@ -122,7 +122,7 @@ impl Experiment {
         let own = radius + spacing / 2.0;
         let need = n as f64 * std::f64::consts::PI * own * own;
         let room = self.start_room(own);
-        if !(need <= MAX_FILL * room) {
+        if need > MAX_FILL * room {
             return Err(team_problem(format!(
                 "a team of {n} robots is too large for its start region: their bodies, each with \
                  half the spacing around it, cover {} m^2 (n pi (radius + spacing/2)^2), and drawn at \
