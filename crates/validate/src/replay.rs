@@ -17,9 +17,10 @@ pub struct Replay {
     pub outcome: TrialOutcome,
     /// What the champion's evaluation recorded for this trial (not for fresh trials).
     pub recorded: Option<TrialOutcome>,
-    /// Every step: pose, readings, neuron activations, signals, torques, odometer, collisions.
+    /// Every step: pose, readings, neuron activations, signals, torques, odometer, collisions
+    /// (robot 0's, for a team).
     pub record: MotionRecord,
-    /// The world at the trial's end.
+    /// The world at the trial's end (robot 0's, for a team).
     pub world: World,
 }
 
@@ -44,10 +45,22 @@ pub fn replay(
         }
     };
     let mut network = champion.network.clone();
-    let mut world = experiment.world(&key);
     let steps = experiment.config().simulation.steps as usize;
-    let mut record = MotionRecord::with_brain(&world, steps + 1, network.neuron_names());
-    let outcome = experiment.run_trial_in(&mut world, &mut network, &key, Some(&mut record));
+    let names = network.neuron_names();
+    let (outcome, record, world) = if experiment.team_size() > 1 {
+        // A team's trial, traced for robot 0 (its outcome is the team's).
+        let mut swarm = experiment.swarm(&key);
+        let mut brains = vec![network; experiment.team_size()];
+        let mut record = MotionRecord::with_brain(&swarm.robots()[0], steps + 1, names);
+        let records = Some(std::slice::from_mut(&mut record));
+        let outcome = experiment.run_team_trial_in(&mut swarm, &mut brains, &key, records);
+        (outcome, record, swarm.robots()[0].clone())
+    } else {
+        let mut world = experiment.world(&key);
+        let mut record = MotionRecord::with_brain(&world, steps + 1, names);
+        let outcome = experiment.run_trial_in(&mut world, &mut network, &key, Some(&mut record));
+        (outcome, record, world)
+    };
     Ok(Replay {
         trial,
         fresh_seed,
