@@ -4,7 +4,9 @@
 //! which task (obstacle avoidance, homing, exploration, wall following), in which world (the
 //! simulator's arena and robot schema), with which noise and which genetic algorithm (ares-evo).
 //! [`Experiment`] checks it and is the GA's fitness function: it decodes a genome into a
-//! network, runs the task's trials in fresh worlds and scores them.
+//! network, runs the task's trials in fresh worlds and scores them. With a `[team]` of several
+//! robots, each trial is a [`ares_sim::Swarm`] in which every robot runs its own copy of the
+//! network, scored by the team's tasks (aggregation, dispersion) or the mean of each robot's.
 //!
 //! ```
 //! use ares_experiment::Experiment;

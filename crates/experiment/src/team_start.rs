@@ -184,3 +184,38 @@ fn team_problem(message: String) -> Problem {
         fallback: Some("team".into()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const TEAM: &str = "name = \"t\"\n[simulation]\nsteps = 10\n[task]\nselection_trials = 2\n\
+                        [team]\nsize = 6\nspacing = 0.1\n";
+
+    #[test]
+    fn a_failed_draw_falls_back_to_the_team_of_the_first_trial() {
+        let mut e = Experiment::from_toml(TEAM, Path::new("t.toml")).unwrap();
+        let first = e.team_start_poses(&e.trial_key(0, 0));
+        assert_eq!(e.team_fallback, first);
+        let key = e.trial_key(4, 2);
+        assert_ne!(e.team_start_poses(&key), first);
+        // No second robot fits 100 m from the first in ARSim's 4 m arena: every draw fails,
+        // and the trial starts from the checked team, whatever its key.
+        e.config.team.spacing = Some(100.0);
+        assert!(e.try_team_start_poses(&key).is_none());
+        assert_eq!(e.team_start_poses(&key), first);
+    }
+
+    #[test]
+    fn placed_robots_are_found_across_cells_and_far_from_the_origin() {
+        let mut placed = Placed::new(0.5);
+        placed.add(Vec2::new(1e6, 1e6));
+        placed.add(Vec2::new(0.0, 0.0));
+        assert!(!placed.clear(Vec2::new(0.49, 0.0)));
+        assert!(!placed.clear(Vec2::new(-0.3, -0.3)));
+        assert!(placed.clear(Vec2::new(0.36, 0.36)));
+        assert!(!placed.clear(Vec2::new(1e6 + 0.2, 1e6 - 0.2)));
+        assert!(placed.clear(Vec2::new(1e6 + 0.6, 1e6)));
+    }
+}
