@@ -384,11 +384,19 @@ impl Experiment {
 
     fn try_start_pose(&self, key: &RngKey) -> Option<Pose> {
         let mut rng = key.stream(Purpose::StartPose);
-        self.draw_pose(&mut rng, START_ATTEMPTS, |_| true)
+        let arena = &self.world.arena;
+        let need = self.start_clearance();
+        self.draw_pose(&mut rng, START_ATTEMPTS, |p| arena.clearance(p) >= need)
     }
 
-    /// Draws poses from `rng` in the start region until one lies clear of the walls, outside
-    /// every polygon and where `free` allows, in at most `attempts` draws.
+    /// How far a robot's centre must start from every edge: a body radius and the clearance.
+    pub(crate) fn start_clearance(&self) -> f64 {
+        self.world.robot.body.radius + self.config.task.start.clearance
+    }
+
+    /// Draws poses from `rng` in the start region until one lies where `free` allows (clear of
+    /// the walls, and of whatever else the caller asks) and outside every polygon, in at most
+    /// `attempts` draws.
     pub(crate) fn draw_pose(
         &self,
         rng: &mut rand_chacha::ChaCha8Rng,
@@ -397,14 +405,13 @@ impl Experiment {
     ) -> Option<Pose> {
         let [x, y, h] = self.region;
         let arena = &self.world.arena;
-        let need = self.world.robot.body.radius + self.config.task.start.clearance;
         let draw = |rng: &mut rand_chacha::ChaCha8Rng, r: [f64; 2]| {
             r[0] + (r[1] - r[0]) * rng.random::<f64>()
         };
         for _ in 0..attempts {
             let p = Vec2::new(draw(rng, x), draw(rng, y));
             let heading = draw(rng, h);
-            if arena.clearance(p) >= need && arena.polygon_containing(p).is_none() && free(p) {
+            if free(p) && arena.polygon_containing(p).is_none() {
                 return Some(Pose {
                     x: p.x,
                     y: p.y,

@@ -99,11 +99,30 @@ impl Experiment {
         let radius = self.world.robot.body.radius;
         let mut placed = Placed::new(2.0 * radius + self.team_spacing());
         let mut poses = Vec::with_capacity(n);
-        let first = self.draw_pose(&mut rng, crate::experiment::START_ATTEMPTS, |_| true)?;
+        let arena = &self.world.arena;
+        let need = self.start_clearance();
+        let first = self.draw_pose(&mut rng, crate::experiment::START_ATTEMPTS, |p| {
+            arena.clearance(p) >= need
+        })?;
         placed.add(Vec2::new(first.x, first.y));
         poses.push(first);
+        // The further robots meet only the edges near them (the same test as robot 0's: every
+        // edge within `need` is listed, so the nearest is whenever it matters), so that a large
+        // team in a many-edge arena costs what its robots' neighbourhoods cost.
+        let near = arena.near_grid(need);
+        let edges = arena.edges();
+        let clear_of_walls = |p: Vec2| {
+            let d2 = near
+                .near(p)
+                .iter()
+                .map(|&e| edges[e as usize].distance_sq(p))
+                .fold(f64::INFINITY, f64::min);
+            d2.sqrt() >= need
+        };
         for _ in 1..n {
-            let pose = self.draw_pose(&mut rng, TEAM_ATTEMPTS, |p| placed.clear(p))?;
+            let pose = self.draw_pose(&mut rng, TEAM_ATTEMPTS, |p| {
+                placed.clear(p) && clear_of_walls(p)
+            })?;
             placed.add(Vec2::new(pose.x, pose.y));
             poses.push(pose);
         }
