@@ -2,11 +2,13 @@
 //! running its own copy of the network) evolves to the same champion and fitness history on 1
 //! and 2 threads and after a resume, and `ares validate` replays its champion as a team.
 
-use super::TempDir;
 use super::evolve::{
     champion_bytes, checkpoint_population, curve, evolve_new, evolve_resume, experiment, json,
+    line_of,
 };
 use super::validate::{matched, validate};
+use super::{TempDir, assert_bad_input_run};
+use std::ffi::OsStr;
 use std::path::Path;
 
 /// The tiny experiment of `ares evolve`'s tests as a team of four aggregating robots.
@@ -84,4 +86,52 @@ fn validate_replays_a_team_champion_alike_on_one_and_two_threads() {
     assert!((0.0..=1.0).contains(&num("mean")), "{s}");
     // Success is the fraction of the team in its largest cluster: at least one robot of four.
     assert!((0.25..=1.0).contains(&num("success")), "{s}");
+}
+
+/// Evolving a team experiment whose `[team]` or swarm task is bad exits with code 2 and one
+/// error naming the file, the line and the key, and makes no run folder.
+#[test]
+fn evolve_refuses_bad_teams_at_their_file_line_and_key() {
+    let cases: [(&str, &str, &str, &str, &str); 4] = [
+        ("team", "size", "0", "size = 0", "team.size"),
+        ("team", "spacing", "-0.5", "spacing = -0.5", "team.spacing"),
+        // Fifty bodies of radius 0.2 (0.25 with half the spacing) in ARSim's 4 m arena.
+        ("team", "size", "50", "size = 50", "team.size"),
+        (
+            "task",
+            "cluster_gap",
+            "1e9",
+            "cluster_gap = 1e9",
+            "task.cluster_gap",
+        ),
+    ];
+    for (section, key, value, written, named) in cases {
+        let dir = TempDir::new("team-bad");
+        // The team experiment's edits, the bad one last (it replaces a key already edited).
+        let edited = experiment(
+            &dir.join("results"),
+            &[
+                ("simulation", "stop_on_collision", "false"),
+                ("task", "kind", "\"aggregation\""),
+                ("task", "collision", "\"forfeit-rest\""),
+                ("team", "size", "4"),
+                ("team", "spacing", "0.1"),
+                (section, key, value),
+            ],
+        );
+        let file = dir.write("bad.toml", &edited);
+        let out = dir.join("run");
+        let args: Vec<&OsStr> = vec![
+            "evolve".as_ref(),
+            file.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+            "--quiet".as_ref(),
+        ];
+        let key_text = format!("key `{named}`");
+        let line = assert_bad_input_run(&args, &[&key_text]);
+        let at = format!("error: {}:{}:", file.display(), line_of(&edited, written));
+        assert!(line.starts_with(&at), "expected {at:?} in: {line}");
+        dir.assert_entries(&["bad.toml"]);
+    }
 }
