@@ -4,7 +4,9 @@
 //! which task (obstacle avoidance, homing, exploration, wall following), in which world (the
 //! simulator's arena and robot schema), with which noise and which genetic algorithm (ares-evo).
 //! [`Experiment`] checks it and is the GA's fitness function: it decodes a genome into a
-//! network, runs the task's trials in fresh worlds and scores them.
+//! network, runs the task's trials in fresh worlds and scores them. With a `[team]` of several
+//! robots, each trial is a [`ares_sim::Swarm`] in which every robot runs its own copy of the
+//! network, scored by the team's tasks (aggregation, dispersion) or the mean of each robot's.
 //!
 //! ```
 //! use ares_experiment::Experiment;
@@ -34,6 +36,10 @@ pub mod experiment;
 pub mod own_keys;
 pub mod task;
 pub mod tasks;
+pub mod team;
+mod team_check;
+mod team_start;
+mod team_trial;
 
 pub use champion::{CHAMPION_FORMAT, ChampionFile};
 pub use champion_writer::ChampionWriter;
@@ -42,3 +48,4 @@ pub use error::ExperimentError;
 pub use experiment::Experiment;
 pub use task::{CollisionCost, Combine, StartRegion, TaskConfig, TaskKind};
 pub use tasks::TrialOutcome;
+pub use team::TeamConfig;
