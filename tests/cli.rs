@@ -26,6 +26,8 @@ mod run_folder;
 mod streaming;
 #[path = "cli/team_outputs.rs"]
 mod team_outputs;
+#[path = "cli/team_replay.rs"]
+mod team_replay;
 #[path = "cli/teams.rs"]
 mod teams;
 #[path = "cli/validate.rs"]

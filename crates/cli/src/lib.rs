@@ -26,6 +26,7 @@ mod plot;
 mod plot_range;
 mod progress_bar;
 mod replay;
+mod replay_team;
 mod resume_state;
 mod run_lock;
 mod simulate;

@@ -1,4 +1,5 @@
-//! `ares replay`: one trial of a champion, with its full trace.
+//! `ares replay`: one trial of a champion, with its full trace (every robot's, for a team:
+//! see [`crate::replay_team`]).
 
 use crate::Failure;
 use crate::io_paths::IoPaths;
@@ -9,7 +10,7 @@ use anyhow::Context;
 use ares_experiment::TrialOutcome;
 use ares_sim::export::json::RECORD_SLOT;
 use ares_sim::record::RowSink;
-use ares_sim::{MotionRecord, World};
+use ares_sim::{MotionRecord, RngKey, World};
 use ares_validate::keys::replay_key;
 use ares_validate::{LoadedChampion, load_champion, replay};
 use clap::Args;
@@ -42,8 +43,33 @@ struct Played {
     fresh_seed: Option<u64>,
     outcome: TrialOutcome,
     recorded: Option<TrialOutcome>,
-    /// The world at the trial's end.
-    world: World,
+    /// The world at the trial's end (each robot's, for a team).
+    robots: Vec<World>,
+}
+
+/// The key of the trial `args` asks for: one of the champion's evaluation, or a fresh one.
+fn trial_key(loaded: &LoadedChampion, args: &ReplayArgs) -> Result<RngKey, Failure> {
+    let experiment = &loaded.experiment;
+    let trials = experiment.config().task.trials;
+    match args.seed {
+        Some(seed) => Ok(replay_key(seed, args.trial)),
+        None if args.trial < trials => {
+            Ok(experiment.trial_key(loaded.champion.generation, args.trial))
+        }
+        None => Err(Failure::bad_input(format!(
+            "--trial {}: the champion's evaluation had {trials} trials, numbered 0 to {}; give one of them, or --seed for a fresh trial",
+            args.trial,
+            trials - 1
+        ))),
+    }
+}
+
+/// What the champion's evaluation recorded for the trial `args` asks for (none for a fresh one).
+fn recorded(loaded: &LoadedChampion, args: &ReplayArgs) -> Option<TrialOutcome> {
+    args.seed
+        .is_none()
+        .then(|| loaded.champion.trials.get(args.trial as usize).copied())
+        .flatten()
 }
 
 /// Replays the trial as [`ares_validate::replay`] does (the same key, world and network), but
@@ -55,18 +81,7 @@ fn replay_streaming(
 ) -> Result<(Played, Option<TraceSink>), Failure> {
     let experiment = &loaded.experiment;
     let champion = &loaded.champion;
-    let trials = experiment.config().task.trials;
-    let key = match args.seed {
-        Some(seed) => replay_key(seed, args.trial),
-        None if args.trial < trials => experiment.trial_key(champion.generation, args.trial),
-        None => {
-            return Err(Failure::bad_input(format!(
-                "--trial {}: the champion's evaluation had {trials} trials, numbered 0 to {}; give one of them, or --seed for a fresh trial",
-                args.trial,
-                trials - 1
-            )));
-        }
-    };
+    let key = trial_key(loaded, args)?;
     let mut network = champion.network.clone();
     let mut world = experiment.world(&key);
     let mut record = None;
@@ -87,12 +102,8 @@ fn replay_streaming(
         trial: args.trial,
         fresh_seed: args.seed,
         outcome,
-        recorded: args
-            .seed
-            .is_none()
-            .then(|| champion.trials.get(args.trial as usize).copied())
-            .flatten(),
-        world,
+        recorded: recorded(loaded, args),
+        robots: vec![world],
     };
     Ok((played, sink))
 }
@@ -117,7 +128,7 @@ fn replay_for_viewer(
         fresh_seed: r.fresh_seed,
         outcome: r.outcome,
         recorded: r.recorded,
-        world: r.world,
+        robots: vec![r.world],
     };
     Ok((played, sink, html))
 }
@@ -135,19 +146,41 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     }
     paths.check()?;
     let mut staging = Staging::new();
-    let (r, sink, html) = match &args.html {
-        Some(path) => {
-            let (played, sink, html) = replay_for_viewer(&loaded, args, &mut staging)?;
-            (played, sink, Some((path, html)))
-        }
-        None => {
-            let (played, sink) = replay_streaming(&loaded, args, &mut staging)?;
-            (played, sink, None)
+    let (r, sink, html) = if loaded.experiment.team_size() > 1 {
+        let key = trial_key(&loaded, args)?;
+        let recorded = recorded(&loaded, args);
+        let caption = (args.trial, args.seed, recorded);
+        let t = crate::replay_team::replay_team(
+            &loaded,
+            &key,
+            caption,
+            &args.outputs,
+            args.html.is_some(),
+            &mut staging,
+        )?;
+        let played = Played {
+            trial: args.trial,
+            fresh_seed: args.seed,
+            outcome: t.outcome,
+            recorded,
+            robots: t.robots,
+        };
+        (played, t.sink, args.html.as_ref().zip(t.html))
+    } else {
+        match &args.html {
+            Some(path) => {
+                let (played, sink, html) = replay_for_viewer(&loaded, args, &mut staging)?;
+                (played, sink, Some((path, html)))
+            }
+            None => {
+                let (played, sink) = replay_streaming(&loaded, args, &mut staging)?;
+                (played, sink, None)
+            }
         }
     };
     let mut to_stdout = false;
     if let Some(sink) = sink {
-        to_stdout = sink.finish(std::slice::from_ref(&r.world), &mut staging, || {
+        to_stdout = sink.finish(&r.robots, &mut staging, || {
             let doc = json!({
                 "ares_version": env!("CARGO_PKG_VERSION"),
                 "champion": loaded.path.display().to_string(),
@@ -193,6 +226,10 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
                 }
             ),
             None => String::new(),
+        };
+        let which = match r.robots.len() {
+            1 => which,
+            n => format!("{which}, a team of {n} robots"),
         };
         write_stdout(&format!(
             "{}: {which}\nfitness {} (success {:.3}, {} steps, {}){recorded}\n",
