@@ -73,4 +73,21 @@ fn a_team_champion_replays_identically_with_every_robot_in_every_output() {
     let last = |name: &str| table.num(table.rows.len() - 1, name);
     assert_eq!(data["others"][2]["x"][STEPS as usize], last("x"));
     assert_eq!(data["others"][2]["y"][STEPS as usize], last("y"));
+
+    // The run's trajectory picture draws every robot's path, each in its own colour.
+    let picture = read(&run.join("trajectory.svg"));
+    let parsed = roxmltree::Document::parse(&picture).unwrap();
+    let paths: Vec<(usize, &str)> = parsed
+        .descendants()
+        .filter(|n| n.tag_name().name() == "polyline")
+        .filter_map(|n| Some((n.attribute("points")?, n.attribute("stroke")?)))
+        .map(|(points, stroke)| (points.split_whitespace().count(), stroke))
+        .filter(|&(n, _)| n > 10)
+        .collect();
+    assert_eq!(paths.len(), 4, "{paths:?}");
+    let mut colours: Vec<&str> = paths.iter().map(|&(_, c)| c).collect();
+    colours.sort();
+    colours.dedup();
+    assert_eq!(colours.len(), 4, "{paths:?}");
+    assert!(picture.contains("team of 4"), "the caption names the team");
 }

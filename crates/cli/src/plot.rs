@@ -180,7 +180,15 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
     Ok(svg)
 }
 
-/// The champion's trial 0, as its evaluation ran it, drawn in its arena.
+/// The colour of robot `i` of a team: the palette of the team SVGs and the viewer.
+fn robot_colour(i: usize) -> RGBColor {
+    let hex = ares_sim::export::team_svg::colour(i).trim_start_matches('#');
+    let byte = |k: usize| u8::from_str_radix(hex.get(k..k + 2).unwrap_or("00"), 16).unwrap_or(0);
+    RGBColor(byte(0), byte(2), byte(4))
+}
+
+/// The champion's trial 0, as its evaluation ran it, drawn in its arena (every robot of a
+/// team, each in its own colour).
 pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
     let champion_path = run.join(crate::evolve::CHAMPION_FILE);
     if !champion_path.exists() {
@@ -196,12 +204,19 @@ pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
     }
     let arena = r.world.arena();
     let radius = r.world.robot().body.radius;
-    let xs = r.record.column("x").unwrap_or_default();
-    let ys = r.record.column("y").unwrap_or_default();
+    let team: Vec<(&ares_sim::World, Vec<f64>, Vec<f64>)> = std::iter::once((&r.world, &r.record))
+        .chain(r.others.iter().map(|(w, rec)| (w, rec)))
+        .map(|(w, rec)| {
+            let xs = rec.column("x").unwrap_or_default();
+            (w, xs, rec.column("y").unwrap_or_default())
+        })
+        .collect();
     let (mut lo, mut hi) = arena.bounds().unwrap_or_default();
-    for (&x, &y) in xs.iter().zip(&ys) {
-        lo = ares_sim::Vec2::new(lo.x.min(x - radius), lo.y.min(y - radius));
-        hi = ares_sim::Vec2::new(hi.x.max(x + radius), hi.y.max(y + radius));
+    for (_, xs, ys) in &team {
+        for (&x, &y) in xs.iter().zip(ys) {
+            lo = ares_sim::Vec2::new(lo.x.min(x - radius), lo.y.min(y - radius));
+            hi = ares_sim::Vec2::new(hi.x.max(x + radius), hi.y.max(y + radius));
+        }
     }
     let (lo, hi) = (
         ares_sim::Vec2::new(bounded(lo.x), bounded(lo.y)),
@@ -217,8 +232,12 @@ pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
         root.fill(&WHITE).map_err(plot_error)?;
         let name = &loaded.experiment.config().name;
         let o = r.outcome;
+        let who = match team.len() {
+            1 => "champion".to_string(),
+            n => format!("champion's team of {n}"),
+        };
         let caption = format!(
-            "{name}: champion, trial 0 (fitness {:.3}{})",
+            "{name}: {who}, trial 0 (fitness {:.3}{})",
             o.fitness,
             if o.collided { ", collided" } else { "" }
         );
@@ -257,41 +276,47 @@ pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
                     .map(|l| Circle::new((l.x, l.y), 6, light.filled())),
             )
             .map_err(plot_error)?;
-        chart
-            .draw_series(LineSeries::new(
-                xs.iter()
-                    .map(|&x| bounded(x))
-                    .zip(ys.iter().map(|&y| bounded(y))),
-                COLOURS[0].stroke_width(2),
-            ))
-            .map_err(plot_error)?;
-        let pose = r.world.state().pose;
-        let r_px = (radius / side * px).max(2.0) as i32;
-        let green = RGBColor(46, 139, 87);
-        let nose = (
-            pose.x + radius * pose.heading.cos(),
-            pose.y + radius * pose.heading.sin(),
-        );
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                (pose.x, pose.y),
-                r_px,
-                green.stroke_width(2),
-            )))
-            .map_err(plot_error)?;
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(pose.x, pose.y), nose],
-                green.stroke_width(2),
-            )))
-            .map_err(plot_error)?;
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                (xs[0], ys[0]),
-                4,
-                BLACK.filled(),
-            )))
-            .map_err(plot_error)?;
+        let lone = team.len() == 1;
+        for (i, (world, xs, ys)) in team.iter().enumerate() {
+            // A lone robot keeps the picture it always had: blue path, green body.
+            let (path, body) = if lone {
+                (COLOURS[0], RGBColor(46, 139, 87))
+            } else {
+                (robot_colour(i), robot_colour(i))
+            };
+            chart
+                .draw_series(LineSeries::new(
+                    xs.iter()
+                        .map(|&x| bounded(x))
+                        .zip(ys.iter().map(|&y| bounded(y))),
+                    path.stroke_width(2),
+                ))
+                .map_err(plot_error)?;
+            let pose = world.state().pose;
+            let r_px = (radius / side * px).max(2.0) as i32;
+            let nose = (
+                pose.x + radius * pose.heading.cos(),
+                pose.y + radius * pose.heading.sin(),
+            );
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    (pose.x, pose.y),
+                    r_px,
+                    body.stroke_width(2),
+                )))
+                .map_err(plot_error)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(pose.x, pose.y), nose],
+                    body.stroke_width(2),
+                )))
+                .map_err(plot_error)?;
+            if let (Some(&x0), Some(&y0)) = (xs.first(), ys.first()) {
+                chart
+                    .draw_series(std::iter::once(Circle::new((x0, y0), 4, BLACK.filled())))
+                    .map_err(plot_error)?;
+            }
+        }
         root.present().map_err(plot_error)?;
     }
     Ok(Some(svg))

@@ -22,6 +22,9 @@ pub struct Replay {
     pub record: MotionRecord,
     /// The world at the trial's end (robot 0's, for a team).
     pub world: World,
+    /// The other robots of a team (1, 2, ...), each at the trial's end with its trace; empty
+    /// for a lone robot.
+    pub others: Vec<(World, MotionRecord)>,
 }
 
 /// Replays trial `trial` of the champion's evaluation (with the start pose and noise draws it
@@ -47,19 +50,25 @@ pub fn replay(
     let mut network = champion.network.clone();
     let steps = experiment.config().simulation.steps as usize;
     let names = network.neuron_names();
-    let (outcome, record, world) = if experiment.team_size() > 1 {
-        // A team's trial, traced for robot 0 (its outcome is the team's).
+    let (outcome, record, world, others) = if experiment.team_size() > 1 {
+        // A team's trial, every robot traced (its outcome is the team's).
         let mut swarm = experiment.swarm(&key);
         let mut brains = vec![network; experiment.team_size()];
-        let mut record = MotionRecord::with_brain(&swarm.robots()[0], steps + 1, names);
-        let records = Some(std::slice::from_mut(&mut record));
-        let outcome = experiment.run_team_trial_in(&mut swarm, &mut brains, &key, records);
-        (outcome, record, swarm.robots()[0].clone())
+        let mut records: Vec<MotionRecord> = swarm
+            .robots()
+            .iter()
+            .map(|w| MotionRecord::with_brain(w, steps + 1, names.clone()))
+            .collect();
+        let outcome =
+            experiment.run_team_trial_in(&mut swarm, &mut brains, &key, Some(&mut records));
+        let mut team = swarm.robots().iter().cloned().zip(records);
+        let (world, record) = team.next().expect("a team has a robot");
+        (outcome, record, world, team.collect())
     } else {
         let mut world = experiment.world(&key);
         let mut record = MotionRecord::with_brain(&world, steps + 1, names);
         let outcome = experiment.run_trial_in(&mut world, &mut network, &key, Some(&mut record));
-        (outcome, record, world)
+        (outcome, record, world, Vec::new())
     };
     Ok(Replay {
         trial,
@@ -71,5 +80,6 @@ pub fn replay(
             .flatten(),
         record,
         world,
+        others,
     })
 }
