@@ -103,6 +103,10 @@ pub struct NoiseConfig {
     /// Laser range finder noise (m per ray).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub laser: Option<f64>,
+    /// Range-and-bearing sensor noise (reading units per sector). Written only when above 0,
+    /// so that the files and reports of robots without the sensor read as they did before it.
+    #[serde(skip_serializing_if = "unset_or_zero")]
+    pub range_and_bearing: Option<f64>,
     /// Miscalibrated IR sensors: each trial, each IR sensor's constants `a` and `b` (its
     /// reading) are scaled by `max(0, 1 + e)`, `e` normal with this standard deviation.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -113,19 +117,24 @@ pub struct NoiseConfig {
     pub motor_gain: Option<f64>,
 }
 
+fn unset_or_zero(level: &Option<f64>) -> bool {
+    level.is_none_or(|v| v == 0.0)
+}
+
 /// The per-trial perturbations, the sources of a `[noise]` table beyond the sensors' noise.
 pub const PERTURBATIONS: [&str; 2] = ["ir_gain", "motor_gain"];
 
 impl NoiseConfig {
     /// Every source's key, in the table's order: the sensors' ([`NoiseSource::ALL`]) then the
     /// [`PERTURBATIONS`]. The one list that checks, grids and reports go through.
-    pub const SOURCES: [&'static str; 8] = [
+    pub const SOURCES: [&'static str; 9] = [
         NoiseSource::ALL[0].key(),
         NoiseSource::ALL[1].key(),
         NoiseSource::ALL[2].key(),
         NoiseSource::ALL[3].key(),
         NoiseSource::ALL[4].key(),
         NoiseSource::ALL[5].key(),
+        NoiseSource::ALL[6].key(),
         PERTURBATIONS[0],
         PERTURBATIONS[1],
     ];
@@ -145,6 +154,7 @@ impl NoiseConfig {
             "motor" => &mut self.motor,
             "light" => &mut self.light,
             "laser" => &mut self.laser,
+            "range_and_bearing" => &mut self.range_and_bearing,
             "ir_gain" => &mut self.ir_gain,
             "motor_gain" => &mut self.motor_gain,
             _ => return None,

@@ -52,6 +52,8 @@ pub enum Purpose {
     Validation = 13,
     /// Per-trial perturbations of a robot's constants (a reality that differs from the model).
     Perturbation = 14,
+    /// Range-and-bearing sensor noise.
+    RangeAndBearingNoise = 15,
 }
 
 /// The coordinates of one unit of work: a master seed and where in a run the work sits.

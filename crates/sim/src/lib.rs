@@ -46,6 +46,7 @@ pub mod run;
 pub mod scenario;
 pub mod sensors;
 pub mod swarm;
+pub mod swarm_benchmark;
 pub mod timing;
 pub mod world;
 

@@ -23,17 +23,20 @@ pub enum NoiseSource {
     Light,
     /// Laser range finder (m per ray).
     Laser,
+    /// Range-and-bearing sensor (reading units per sector).
+    RangeAndBearing,
 }
 
 impl NoiseSource {
     /// Every source, in the order files and reports list them.
-    pub const ALL: [NoiseSource; 6] = [
+    pub const ALL: [NoiseSource; 7] = [
         NoiseSource::Ir,
         NoiseSource::Odometer,
         NoiseSource::Compass,
         NoiseSource::Motor,
         NoiseSource::Light,
         NoiseSource::Laser,
+        NoiseSource::RangeAndBearing,
     ];
 
     /// Its key in `[noise]` tables and `--noise` grids.
@@ -45,6 +48,7 @@ impl NoiseSource {
             NoiseSource::Motor => "motor",
             NoiseSource::Light => "light",
             NoiseSource::Laser => "laser",
+            NoiseSource::RangeAndBearing => "range_and_bearing",
         }
     }
 
@@ -63,6 +67,7 @@ impl NoiseSource {
             NoiseSource::Motor => Purpose::MotorNoise,
             NoiseSource::Light => Purpose::LightNoise,
             NoiseSource::Laser => Purpose::LaserNoise,
+            NoiseSource::RangeAndBearing => Purpose::RangeAndBearingNoise,
         }
     }
 
@@ -79,6 +84,7 @@ impl NoiseSource {
             NoiseSource::Compass => robot.compass.is_some(),
             NoiseSource::Light => !robot.light_sensors.is_empty(),
             NoiseSource::Laser => robot.laser.is_some(),
+            NoiseSource::RangeAndBearing => robot.range_and_bearing.is_some(),
         }
     }
 
@@ -91,6 +97,12 @@ impl NoiseSource {
             NoiseSource::Motor => robot.motors.torque_noise = level,
             NoiseSource::Light => robot.light_sensors.iter_mut().for_each(|s| s.noise = level),
             NoiseSource::Laser => robot.laser.iter_mut().for_each(|l| l.noise = level),
+            NoiseSource::RangeAndBearing => {
+                robot
+                    .range_and_bearing
+                    .iter_mut()
+                    .for_each(|s| s.noise = level);
+            }
         }
     }
 
@@ -103,6 +115,7 @@ impl NoiseSource {
             NoiseSource::Motor => robot.motors.torque_noise,
             NoiseSource::Light => robot.light_sensors.first().map_or(0.0, |s| s.noise),
             NoiseSource::Laser => robot.laser.map_or(0.0, |l| l.noise),
+            NoiseSource::RangeAndBearing => robot.range_and_bearing.map_or(0.0, |s| s.noise),
         }
     }
 }
@@ -110,7 +123,7 @@ impl NoiseSource {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sensors::{CompassConfig, LaserConfig, LightSensorConfig};
+    use crate::sensors::{CompassConfig, LaserConfig, LightSensorConfig, RangeAndBearingConfig};
 
     #[test]
     fn setting_a_level_is_what_the_robot_then_carries() {
@@ -118,6 +131,7 @@ mod tests {
             light_sensors: vec![LightSensorConfig::default(); 2],
             laser: Some(LaserConfig::default()),
             compass: Some(CompassConfig::default()),
+            range_and_bearing: Some(RangeAndBearingConfig::default()),
             ..RobotConfig::default()
         };
         for (i, source) in NoiseSource::ALL.into_iter().enumerate() {

@@ -16,7 +16,7 @@ pub trait RowSink: Any + Send + Sync {
 /// A table of the run: row 0 the initial state, row k the state after step k.
 ///
 /// Columns: `step, time, x, y, heading, V, phidot, vx, vy`, the brain inputs (`ir1..irN`,
-/// `light1..`, `laser1..`, `compass`, `bumper1..`, `odo_*` when the odometer is an input; the
+/// `light1..`, `laser1..`, `compass`, `bumper1..`, `rab1..`, `odo_*` when the odometer is an input; the
 /// readings used in that step), `odo_x, odo_y, odo_heading` (the estimate read in that step),
 /// `sigL, sigR` (signals), `tauL, tauR` (wheel torques), `omegaL, omegaR` (wheel-axis speeds
 /// stored for the next step), `collided` (1 if the body touched an edge after the step).

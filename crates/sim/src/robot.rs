@@ -5,14 +5,14 @@ use crate::motor::DcMotor;
 use crate::sensors::fitted::input_names;
 use crate::sensors::{
     BumperConfig, CompassConfig, IrSensorConfig, LaserConfig, LightSensorConfig, OdometerConfig,
-    Sensor,
+    RangeAndBearingConfig, Sensor,
 };
 use serde::{Deserialize, Serialize};
 
 /// A robot as declared in a scenario file.
 ///
 /// The brain's inputs are, in this order: the IR sensors, the light sensors, the laser's rays,
-/// the compass, the bumpers (each in declared order; the order of
+/// the compass, the bumpers, the range-and-bearing sectors (each in declared order; the order of
 /// [`crate::sensors::fitted`]'s registration list), then the odometer's x, y and heading if
 /// `odometer.brain_input` is set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,6 +40,10 @@ pub struct RobotConfig {
     pub compass: Option<CompassConfig>,
     /// Bumpers. Default none.
     pub bumpers: Vec<BumperConfig>,
+    /// A range-and-bearing sensor (the other robots of a team, sector by sector), if fitted.
+    /// Default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub range_and_bearing: Option<RangeAndBearingConfig>,
     /// The odometer (always fitted).
     pub odometer: OdometerConfig,
 }
@@ -68,6 +72,7 @@ impl Default for RobotConfig {
             laser: None,
             compass: None,
             bumpers: Vec::new(),
+            range_and_bearing: None,
             odometer: OdometerConfig::default(),
         }
     }
@@ -75,7 +80,7 @@ impl Default for RobotConfig {
 
 impl RobotConfig {
     /// Names of the brain's inputs, in order: those of the fitted sensors (ir1.., light1..,
-    /// laser1.., compass, bumper1.., see [`crate::sensors::fitted`]), then odo_x, odo_y,
+    /// laser1.., compass, bumper1.., rab1.., see [`crate::sensors::fitted`]), then odo_x, odo_y,
     /// odo_heading when the odometer is a brain input.
     pub fn input_names(&self) -> Vec<String> {
         let mut names = input_names(&Sensor::fitted(self));

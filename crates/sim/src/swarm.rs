@@ -32,6 +32,8 @@ pub struct SwarmOutcome {
     pub collided: usize,
     /// Pairs of robots whose bodies touched after the move.
     pub robot_contacts: usize,
+    /// Robots whose bodies touched an edge after the move (before any was sent back).
+    pub wall_contacts: usize,
     /// Whether the run should end here: every robot has halted (`stop_on_collision` only).
     pub terminated: bool,
 }
@@ -146,10 +148,13 @@ impl Swarm {
         self.grid.rebuild(&self.discs);
         let robot_contacts = self.find_contacts();
         let mut collided = 0;
+        let mut wall_contacts = 0;
         for i in 0..self.robots.len() {
             if self.halted[i] {
                 continue;
             }
+            // Only the survey of the edges has set it so far.
+            wall_contacts += usize::from(self.robots[i].collided());
             if self.touching[i] {
                 self.robots[i].mark_collided();
             }
@@ -166,6 +171,7 @@ impl Swarm {
         SwarmOutcome {
             collided,
             robot_contacts,
+            wall_contacts,
             terminated: self.stop_on_collision && self.halted.iter().all(|&h| h),
         }
     }

@@ -3,9 +3,9 @@
 //! A grid is written either as scales of the noise the champion was evolved with, all sources
 //! together (`0,0.5,1,2,4`, the default), or as levels per source, separated by `;`, each a list
 //! of `source=sigma` (`ir=0,odometer=0;ir=0.02,odometer=0.0001`), sources being those of
-//! [`NoiseConfig::SOURCES`] (`ir`, `odometer`, `compass`, `motor`, `light`, `laser`, and the
-//! per-trial perturbations `ir_gain`, `motor_gain`); a source a level does not name keeps its evolved
-//! level.
+//! [`NoiseConfig::SOURCES`] (`ir`, `odometer`, `compass`, `motor`, `light`, `laser`,
+//! `range_and_bearing`, and the per-trial perturbations `ir_gain`, `motor_gain`); a source a
+//! level does not name keeps its evolved level.
 //!
 //! A champion evolved without any noise has nothing to scale; its scales apply to ARSim
 //! v1.1.9's noise instead ([`ARSIM_NOISE`]: IR sigma 0.02, odometer sigma 0.0001), so that its
@@ -26,6 +26,7 @@ pub const ARSIM_NOISE: NoiseConfig = NoiseConfig {
     motor: Some(0.0),
     light: Some(0.0),
     laser: Some(0.0),
+    range_and_bearing: Some(0.0),
     ir_gain: Some(0.0),
     motor_gain: Some(0.0),
 };
@@ -160,6 +161,7 @@ mod tests {
             motor: Some(0.0),
             light: Some(0.01),
             laser: None,
+            range_and_bearing: None,
             ir_gain: Some(0.1),
             motor_gain: Some(0.0),
         }

@@ -5,6 +5,7 @@ use super::quote::number;
 use super::{MAX_STEPS, Scenario, ScenarioConfig};
 use crate::brains::BrainConfig;
 use crate::geometry::Vec2;
+use crate::sensors::range_bearing::MAX_SECTORS;
 use crate::sensors::schedule::whole_steps;
 use crate::sensors::{SensorTiming, UpdateSchedule};
 use crate::timing::{TimedEvent, busiest_step};
@@ -196,6 +197,7 @@ impl ScenarioConfig {
             .chain(r.laser.iter_mut().map(|s| &mut s.timing))
             .chain(r.compass.iter_mut().map(|s| &mut s.timing))
             .chain(r.bumpers.iter_mut().map(|s| &mut s.timing))
+            .chain(r.range_and_bearing.iter_mut().map(|s| &mut s.timing))
             .chain([&mut r.odometer.timing]);
         for t in timings {
             t.period = t.period.or(dt);
@@ -315,6 +317,19 @@ impl ScenarioConfig {
             non_negative(&format!("{key}.margin"), s.margin)?;
             let sched = timing(&key, &s.timing, dt)?;
             event(format!("bumper{} read", i + 1), &key, &s.timing, sched);
+        }
+        if let Some(s) = &r.range_and_bearing {
+            let key = "robot.range_and_bearing";
+            count(
+                &format!("{key}.sectors"),
+                u64::from(s.sectors),
+                1,
+                u64::from(MAX_SECTORS),
+            )?;
+            positive(&format!("{key}.range"), s.range)?;
+            non_negative(&format!("{key}.noise"), s.noise)?;
+            let sched = timing(key, &s.timing, dt)?;
+            event("range and bearing read".into(), key, &s.timing, sched);
         }
         non_negative("robot.odometer.noise", r.odometer.noise)?;
         let sched = timing("robot.odometer", &r.odometer.timing, dt)?;

@@ -2,7 +2,9 @@
 //! the single place that fixes the order of the brain inputs.
 
 use super::kind::{SensorKind, Surroundings};
-use super::{BumperConfig, CompassConfig, IrSensor, Laser, LightSensor, SensorTiming};
+use super::{
+    BumperConfig, CompassConfig, IrSensor, Laser, LightSensor, RangeAndBearing, SensorTiming,
+};
 use crate::arena::Arena;
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseStreams;
@@ -113,6 +115,8 @@ registered_sensors! {
     Compass(CompassConfig),
     /// A bumper.
     Bumper(BumperConfig),
+    /// The range-and-bearing sensor (last, so that robots without it keep every input's slot).
+    RangeAndBearing(RangeAndBearing),
 }
 
 /// The names of the inputs of `sensors`, in order: each kind's sensors numbered from 1.

@@ -25,6 +25,7 @@ pub mod kind;
 pub mod laser;
 pub mod light;
 pub mod odometer;
+pub mod range_bearing;
 pub mod ray;
 pub mod schedule;
 
@@ -36,4 +37,5 @@ pub use kind::{SensorKind, Surroundings};
 pub use laser::{Laser, LaserConfig};
 pub use light::{LightSensor, LightSensorConfig};
 pub use odometer::{Odometer, OdometerConfig};
+pub use range_bearing::{RangeAndBearing, RangeAndBearingConfig};
 pub use schedule::{SensorTiming, UpdateSchedule};
