@@ -1,9 +1,11 @@
-//! `ares bench`: robot-steps per second on one core for the fixed workloads.
+//! `ares bench`: robot-steps per second on one core for the fixed workloads, the lone robot's
+//! and the swarms'.
 
 use crate::Failure;
 use crate::output::write_stdout;
 use ares_sim::World;
 use ares_sim::benchmark::{Coverage, Workload, evaluate_all};
+use ares_sim::swarm_benchmark::{SwarmWorkload, evaluate_swarm};
 use clap::Args;
 use std::time::Instant;
 
@@ -13,53 +15,76 @@ const COVERAGE_CELL: f64 = 0.05;
 /// Arguments of `ares bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Which workload: arsim-default, epuck, epuck-noise or all.
+    /// Which workload: arsim-default, epuck, epuck-noise, swarm-10, swarm-100 or all.
     #[arg(long, default_value = "all")]
     workload: String,
-    /// Evaluations (start poses) per repeat.
-    #[arg(long, default_value_t = 200)]
-    evaluations: usize,
-    /// Steps per evaluation.
-    #[arg(long, default_value_t = 1000)]
-    steps: u64,
+    /// Evaluations (start poses) per repeat [default: 200; for the swarms 10, as Enki's cases b
+    /// and c].
+    #[arg(long)]
+    evaluations: Option<usize>,
+    /// Steps per evaluation [default: 1000; for swarm-10 10000, as Enki's case b].
+    #[arg(long)]
+    steps: Option<u64>,
     /// Timed repeats of the whole loop; the median is reported.
     #[arg(long, default_value_t = 5)]
     repeats: usize,
 }
 
+/// Evaluations per repeat of the lone-robot workloads unless told.
+const EVALUATIONS: usize = 200;
+/// Steps per evaluation of the lone-robot workloads unless told.
+const STEPS: u64 = 1000;
+/// Evaluations per repeat of the swarm workloads unless told (Enki's E for cases b and c).
+const SWARM_EVALUATIONS: usize = 10;
+
 /// Runs `ares bench`.
 pub fn run(args: &BenchArgs) -> Result<(), Failure> {
-    let workloads: Vec<Workload> = if args.workload == "all" {
-        Workload::ALL.to_vec()
+    let (workloads, swarms): (Vec<Workload>, Vec<SwarmWorkload>) = if args.workload == "all" {
+        (Workload::ALL.to_vec(), SwarmWorkload::ALL.to_vec())
+    } else if let Some(w) = Workload::from_name(&args.workload) {
+        (vec![w], Vec::new())
+    } else if let Some(w) = SwarmWorkload::from_name(&args.workload) {
+        (Vec::new(), vec![w])
     } else {
-        vec![Workload::from_name(&args.workload).ok_or_else(|| {
-            Failure::bad_input(format!(
-                "--workload {}: unknown workload; allowed are arsim-default, epuck, epuck-noise, all",
-                args.workload
-            ))
-        })?]
+        return Err(Failure::bad_input(format!(
+            "--workload {}: unknown workload; allowed are arsim-default, epuck, epuck-noise, swarm-10, swarm-100, all",
+            args.workload
+        )));
     };
-    if args.evaluations == 0 || args.steps == 0 || args.repeats == 0 {
+    if args.evaluations == Some(0) || args.steps == Some(0) || args.repeats == 0 {
         return Err(Failure::bad_input(
             "--evaluations, --steps and --repeats must each be at least 1",
         ));
     }
+    if !workloads.is_empty() {
+        lone_robots(args, &workloads)?;
+    }
+    for w in swarms {
+        swarm(args, w)?;
+    }
+    Ok(())
+}
+
+/// The lone-robot workloads, under one header.
+fn lone_robots(args: &BenchArgs, workloads: &[Workload]) -> Result<(), Failure> {
+    let evaluations = args.evaluations.unwrap_or(EVALUATIONS);
+    let steps = args.steps.unwrap_or(STEPS);
     write_stdout(&format!(
         "one core, {} evaluations of {} steps per repeat, {} repeats (median, min, max)\n",
-        args.evaluations, args.steps, args.repeats
+        evaluations, steps, args.repeats
     ))?;
-    for w in workloads {
+    for &w in workloads {
         let config = w.world_config();
-        let poses = w.start_poses(args.evaluations, 2026);
+        let poses = w.start_poses(evaluations, 2026);
         let mut world = World::new(&config, &Default::default());
         let mut brain = w.brain();
         // The warm-up also measures the work: how much of the arena the robots cover.
         let mut cells = Coverage::new(&config, COVERAGE_CELL);
-        let work = evaluate_all(&mut world, &mut brain, &poses, args.steps, Some(&mut cells));
+        let work = evaluate_all(&mut world, &mut brain, &poses, steps, Some(&mut cells));
         let mut rates = Vec::with_capacity(args.repeats);
         for _ in 0..args.repeats {
             let started = Instant::now();
-            let totals = evaluate_all(&mut world, &mut brain, &poses, args.steps, None);
+            let totals = evaluate_all(&mut world, &mut brain, &poses, steps, None);
             rates.push(totals.steps as f64 / started.elapsed().as_secs_f64().max(1e-9));
         }
         rates.sort_by(f64::total_cmp);
@@ -80,5 +105,43 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             poses.len()
         ))?;
     }
+    Ok(())
+}
+
+/// One swarm workload, with a header of its own (its team size and evaluation length).
+fn swarm(args: &BenchArgs, w: SwarmWorkload) -> Result<(), Failure> {
+    let evaluations = args.evaluations.unwrap_or(SWARM_EVALUATIONS);
+    let steps = args.steps.unwrap_or(w.steps());
+    write_stdout(&format!(
+        "one core, {} robots in a {} m arena, {} evaluations of {} steps per repeat, {} repeats (median, min, max)\n",
+        w.robots(),
+        w.side(),
+        evaluations,
+        steps,
+        args.repeats
+    ))?;
+    let starts = w.all_start_poses(2026, evaluations);
+    let mut team = w.swarm(&starts[0]);
+    let mut brains = w.brains();
+    // The warm-up also measures the work: how far the robots go and how often they touch.
+    let work = evaluate_swarm(&mut team, &mut brains, &starts, steps);
+    let mut rates = Vec::with_capacity(args.repeats);
+    for _ in 0..args.repeats {
+        let started = Instant::now();
+        let totals = evaluate_swarm(&mut team, &mut brains, &starts, steps);
+        rates.push(totals.robot_steps as f64 / started.elapsed().as_secs_f64().max(1e-9));
+    }
+    rates.sort_by(f64::total_cmp);
+    write_stdout(&format!(
+        "{:<14} {:>6.3} M robot-steps/s  (min {:.3}, max {:.3}; {} robot-steps per repeat, {:.2} m per robot per evaluation, {:.5} robot-robot contacts and {:.5} wall contacts per robot-step)\n",
+        w.name(),
+        rates[rates.len() / 2] / 1e6,
+        rates[0] / 1e6,
+        rates[rates.len() - 1] / 1e6,
+        work.robot_steps,
+        work.path_per_robot(w.robots()),
+        work.robot_contact_rate(),
+        work.wall_contact_rate(),
+    ))?;
     Ok(())
 }

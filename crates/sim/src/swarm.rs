@@ -85,10 +85,11 @@ impl Swarm {
             (low, high)
         });
         let n = starts.len();
-        let mut robots = vec![first; n];
-        for (i, world) in robots.iter_mut().enumerate().skip(1) {
-            *world = World::new(config, &key.for_robot(i as u64));
-        }
+        // Each robot built afresh: a clone's edge buffer has only the capacity of its length
+        // then, and would grow (allocate) in a later step.
+        let mut robots = Vec::with_capacity(n);
+        robots.push(first);
+        robots.extend((1..n).map(|i| World::new(config, &key.for_robot(i as u64))));
         let mut swarm = Self {
             robots,
             discs: vec![Disc::default(); n],

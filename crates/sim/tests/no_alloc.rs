@@ -1,12 +1,15 @@
 //! The world step allocates nothing: a counting global allocator sees zero allocations across
-//! thousands of steps and resets, with every kind of sensor, noise on every source, and both
-//! benchmark workloads.
+//! thousands of steps and resets, with every kind of sensor, noise on every source, and every
+//! benchmark workload; nor does a team's step, for the swarm workloads and for a team with every
+//! kind of sensor.
 
 // A global allocator can only be written with `unsafe impl`; it forwards to the system one.
 #![allow(unsafe_code)]
 
 use ares_sim::benchmark::Workload;
-use ares_sim::{Brain, Pose, RngKey, Scenario, World};
+use ares_sim::brains::LinearBrain;
+use ares_sim::swarm_benchmark::SwarmWorkload;
+use ares_sim::{Brain, Pose, RngKey, Scenario, Swarm, World};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::Path;
@@ -71,6 +74,33 @@ fn allocations_while_stepping(
     ALLOCATIONS.load(Ordering::Relaxed)
 }
 
+/// Allocations made while resetting `team` to each of `starts` and stepping it `steps` steps.
+fn allocations_while_stepping_a_team<B: Brain>(
+    team: &mut Swarm,
+    brains: &mut [B],
+    starts: &[Vec<Pose>],
+    steps: usize,
+) -> usize {
+    ALLOCATIONS.store(0, Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
+    let mut contacts = 0;
+    for (i, poses) in starts.iter().enumerate() {
+        let key = RngKey {
+            trial: i as u64,
+            ..RngKey::default()
+        };
+        team.reset(poses, &key);
+        for _ in 0..steps {
+            let outcome = team.step(brains);
+            contacts += outcome.robot_contacts + outcome.wall_contacts;
+        }
+    }
+    COUNTING.with(|c| c.set(false));
+    assert!(team.steps() as usize == steps, "the loop must really step");
+    std::hint::black_box(contacts);
+    ALLOCATIONS.load(Ordering::Relaxed)
+}
+
 // One test only: the counter is global, and tests in one binary run on parallel threads.
 #[test]
 fn stepping_and_resetting_allocate_nothing() {
@@ -118,6 +148,10 @@ fn stepping_and_resetting_allocate_nothing() {
         noise = 0.05
         [[robot.bumpers]]
         width = 1.5
+        [robot.range_and_bearing]
+        sectors = 8
+        range = 0.6
+        noise = 0.02
         [robot.odometer]
         noise = 0.001
         brain_input = true
@@ -141,4 +175,26 @@ fn stepping_and_resetting_allocate_nothing() {
     ];
     let n = allocations_while_stepping(&mut world, &mut *brain, &starts, 3000);
     assert_eq!(n, 0, "all sensors: {n} allocations");
+
+    // The same robot in a team of six, seeing each other through every sensor.
+    let team_starts: Vec<Pose> = (0..6)
+        .map(|i| Pose {
+            x: -0.6 + 0.25 * f64::from(i),
+            y: 0.1 * f64::from(i % 2),
+            heading: f64::from(i),
+        })
+        .collect();
+    let mut team = Swarm::new(&scenario.world, &team_starts, &RngKey::default());
+    let inputs = scenario.world.robot.input_names().len();
+    let mut brains = vec![LinearBrain::new([0.5, 0.4], &[], inputs); 6];
+    let n = allocations_while_stepping_a_team(&mut team, &mut brains, &[team_starts], 2000);
+    assert_eq!(n, 0, "a team with all sensors: {n} allocations");
+
+    for w in SwarmWorkload::ALL {
+        let starts = w.all_start_poses(1, 2);
+        let mut team = w.swarm(&starts[0]);
+        let mut brains = w.brains();
+        let n = allocations_while_stepping_a_team(&mut team, &mut brains, &starts, 300);
+        assert_eq!(n, 0, "{}: {n} allocations", w.name());
+    }
 }

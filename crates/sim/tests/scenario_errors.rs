@@ -474,3 +474,86 @@ fn an_empty_scenario_is_arsims_test_run() {
         (0.5, 0.7, 0.01, 0.03)
     );
 }
+
+#[test]
+fn range_and_bearing_sectors_out_of_range() {
+    for (sectors, shown) in [("0", "0 is out of range"), ("17", "17 is out of range")] {
+        let src = format!("[robot.range_and_bearing]\nrange = 0.4\nsectors = {sectors}\n");
+        refused(
+            &src,
+            "sectors",
+            "robot.range_and_bearing.sectors",
+            &[shown, "whole numbers from 1 to 16"],
+        );
+    }
+}
+
+#[test]
+fn range_and_bearing_range_not_positive() {
+    for range in ["0.0", "-0.5", "nan", "inf"] {
+        let src = format!("[robot.range_and_bearing]\nsectors = 8\nrange = {range}\n");
+        refused(
+            &src,
+            "range =",
+            "robot.range_and_bearing.range",
+            &["finite numbers > 0"],
+        );
+    }
+}
+
+#[test]
+fn range_and_bearing_noise_negative() {
+    let src = "[robot.range_and_bearing]\nnoise = -0.1\n";
+    refused(
+        src,
+        "noise",
+        "robot.range_and_bearing.noise",
+        &["-0.1 is out of range", "finite numbers >= 0"],
+    );
+}
+
+#[test]
+fn range_and_bearing_unknown_key_and_bad_timing() {
+    let src = "[robot.range_and_bearing]\nsector = 4\n";
+    refused(
+        src,
+        "sector",
+        "robot.range_and_bearing.sector",
+        &["unknown field `sector`", "`sectors`", "`range`"],
+    );
+    let src = "dt = 0.01\n[robot.range_and_bearing]\ntiming = { period = 0.015 }\n";
+    refused(
+        src,
+        "timing",
+        "robot.range_and_bearing.timing.period",
+        &["whole multiple of dt"],
+    );
+}
+
+#[test]
+fn range_and_bearing_inputs_come_last_before_the_odometer() {
+    let src = "[robot.range_and_bearing]\nsectors = 3\n[robot.odometer]\nbrain_input = true\n";
+    let s = Scenario::from_toml(src, Path::new(FILE)).expect("accepted");
+    let names = s.config.robot.input_names();
+    assert_eq!(
+        names,
+        [
+            "ir1",
+            "ir2",
+            "rab1",
+            "rab2",
+            "rab3",
+            "odo_x",
+            "odo_y",
+            "odo_heading"
+        ]
+    );
+    let rab = s.config.robot.range_and_bearing.expect("fitted");
+    assert_eq!((rab.sectors, rab.range, rab.noise), (3, 0.5, 0.0));
+    assert_eq!(rab.timing.period, Some(0.01), "the period resolved to dt");
+    // A lone robot sees no other: every sector reads 0.
+    let mut world = s.world();
+    let mut brain = s.brain();
+    world.step(&mut *brain);
+    assert_eq!(world.readings()[2..5], [0.0; 3]);
+}

@@ -284,4 +284,56 @@ mod tests {
         assert_eq!(s.reach(0.037), 0.0);
         assert_eq!(s.robot_reach(0.037), 0.7);
     }
+
+    /// In a team, each robot's sectors see the others where they stood before the step.
+    #[test]
+    fn a_team_sees_each_other_at_the_analytic_readings() {
+        use crate::arena::{Arena, ArenaPreset};
+        use crate::brains::ConstantBrain;
+        use crate::geometry::Pose;
+        use crate::profile::PhysicsProfile;
+        use crate::rng::RngKey;
+        use crate::swarm::Swarm;
+        use crate::world::WorldConfig;
+        let config = WorldConfig {
+            dt: 0.01,
+            physics: PhysicsProfile::Textbook,
+            stop_on_collision: false,
+            arena: Arena::preset(ArenaPreset::ArsimDefault),
+            robot: RobotConfig {
+                ir_sensors: Vec::new(),
+                range_and_bearing: Some(RangeAndBearingConfig {
+                    sectors: 4,
+                    range: 0.8,
+                    ..RangeAndBearingConfig::default()
+                }),
+                ..RobotConfig::default()
+            },
+        };
+        let pose = |x, y, heading| Pose { x, y, heading };
+        // Robot 0 faces +x; robot 1 is 0.4 m ahead of it and faces it, robot 2 is 0.6 m to its
+        // right and faces +y.
+        let starts = [
+            pose(0.0, 0.0, 0.0),
+            pose(0.4, 0.0, PI),
+            pose(0.0, -0.6, FRAC_PI_2),
+        ];
+        let mut team = Swarm::new(&config, &starts, &RngKey::default());
+        let mut brains = [ConstantBrain([0.0, 0.0]); 3];
+        team.step(&mut brains);
+        let r = |i: usize| team.robots()[i].readings().to_vec();
+        let close = |got: Vec<f64>, want: [f64; 4]| {
+            assert!(
+                got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-12),
+                "{got:?} != {want:?}"
+            );
+        };
+        close(r(0), [0.5, 0.0, 0.0, 0.25]);
+        // Robot 1 sees robot 0 0.4 m ahead, and robot 2 0.72 m away at 56 degrees to its left.
+        let d12 = (0.4f64 * 0.4 + 0.6 * 0.6).sqrt();
+        close(r(1), [0.5, 1.0 - d12 / 0.8, 0.0, 0.0]);
+        // Robot 2 sees robot 0 0.6 m ahead, and robot 1 0.72 m away at 34 degrees to its right:
+        // in sector 1 too, but farther, so robot 0 sets its reading.
+        close(r(2), [0.25, 0.0, 0.0, 0.0]);
+    }
 }
