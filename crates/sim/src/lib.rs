@@ -2,8 +2,9 @@
 //!
 //! A headless re-creation of ARSim, Mattias Wahde's simulator for two-wheeled, differentially
 //! steered robots: a circular body driven by two DC motors with gears, ray-traced IR proximity
-//! sensors, wheel odometry, a compass, light sensors, a laser range finder and bumpers, in an
-//! arena of polygons. Two physics profiles: `textbook` (the chapter's equations) and
+//! sensors, wheel odometry, a compass, light sensors, a laser range finder, bumpers and a
+//! range-and-bearing sensor that sees the other robots of a team ([`Swarm`]), in an arena of
+//! polygons. Two physics profiles: `textbook` (the chapter's equations) and
 //! `arsim-1.1.9` (exactly what ARSim v1.1.9 computes).
 //!
 //! A [`World`] is built once and stepped many times; [`World::step`] allocates nothing.

@@ -70,9 +70,12 @@ impl NeighbourGrid {
     /// Column and row of the cell holding `p` (clamped into the grid; not-a-number to 0).
     #[inline]
     fn cell(&self, p: Vec2) -> (usize, usize) {
-        // `as` saturates: below 0 and NaN give 0, beyond the grid the last cell.
-        let cx = (((p.x - self.origin.x) * self.inv_cell) as usize).min(self.columns - 1);
-        let cy = (((p.y - self.origin.y) * self.inv_cell) as usize).min(self.rows - 1);
+        // `as` saturates: NaN gives 0, and the clamp takes the rest into the grid. Through
+        // i32, the cast is one instruction and a check, where `as usize` costs a dozen (a
+        // quarter of a query); the grid has at most 2^16 cells, so nothing is cut short.
+        let clamped = |v: f64, n: usize| (v as i32).clamp(0, n as i32 - 1) as usize;
+        let cx = clamped((p.x - self.origin.x) * self.inv_cell, self.columns);
+        let cy = clamped((p.y - self.origin.y) * self.inv_cell, self.rows);
         (cx, cy)
     }
 
@@ -105,14 +108,24 @@ impl NeighbourGrid {
     /// (each run in cell order, robot order within a cell).
     #[inline]
     pub fn around(&self, p: Vec2) -> impl Iterator<Item = u32> + '_ {
+        self.around_runs(p).into_iter().flatten().copied()
+    }
+
+    /// [`NeighbourGrid::around`] as its runs, one per row of cells (those past the grid's edge
+    /// empty): looping over each slice in turn is a tight loop, where the chained iterator
+    /// costs a few instructions more per robot met.
+    #[inline(always)] // a handful of loads: a call and its 48-byte result cost as much again
+    pub fn around_runs(&self, p: Vec2) -> [&[u32]; 3] {
         let (cx, cy) = self.cell(p);
         let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.columns - 1));
         let (y0, y1) = (cy.saturating_sub(1), (cy + 1).min(self.rows - 1));
-        (y0..=y1).flat_map(move |y| {
+        let mut runs: [&[u32]; 3] = [&[]; 3];
+        for (run, y) in runs.iter_mut().zip(y0..=y1) {
             let from = self.starts[y * self.columns + x0] as usize;
             let to = self.starts[y * self.columns + x1 + 1] as usize;
-            self.members[from..to].iter().copied()
-        })
+            *run = &self.members[from..to];
+        }
+        runs
     }
 }
 

@@ -187,14 +187,19 @@ impl Swarm {
         }
         let me = self.discs[i].centre;
         self.nearby.clear();
-        for j in self.grid.around(me) {
-            let d = self.discs[j as usize];
-            let within = reach + d.radius;
-            if j as usize != i && (d.centre - me).norm_sq() <= within * within {
-                self.nearby.push((j, d));
+        for run in self.grid.around_runs(me) {
+            for &j in run {
+                let d = self.discs[j as usize];
+                let within = reach + d.radius;
+                if j as usize != i && (d.centre - me).norm_sq() <= within * within {
+                    self.nearby.push((j, d));
+                }
             }
         }
-        self.nearby.sort_unstable_by_key(|&(j, _)| j);
+        // Most robots see no other, or one: nothing to sort then.
+        if self.nearby.len() > 1 {
+            self.nearby.sort_unstable_by_key(|&(j, _)| j);
+        }
         self.others.extend(self.nearby.iter().map(|&(_, d)| d));
     }
 
@@ -210,12 +215,14 @@ impl Swarm {
         let mut pairs = 0;
         for i in 0..self.discs.len() {
             let a = self.discs[i];
-            for j in self.grid.around(a.centre) {
-                let j = j as usize;
-                if j > i && a.overlaps(&self.discs[j]) {
-                    self.touching[i] = true;
-                    self.touching[j] = true;
-                    pairs += 1;
+            for run in self.grid.around_runs(a.centre) {
+                for &j in run {
+                    let j = j as usize;
+                    if j > i && a.overlaps(&self.discs[j]) {
+                        self.touching[i] = true;
+                        self.touching[j] = true;
+                        pairs += 1;
+                    }
                 }
             }
         }

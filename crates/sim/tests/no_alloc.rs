@@ -96,7 +96,7 @@ fn allocations_while_stepping_a_team<B: Brain>(
         }
     }
     COUNTING.with(|c| c.set(false));
-    assert!(team.steps() as usize == steps, "the loop must really step");
+    assert_eq!(team.steps(), steps as u64, "the loop must really step");
     std::hint::black_box(contacts);
     ALLOCATIONS.load(Ordering::Relaxed)
 }

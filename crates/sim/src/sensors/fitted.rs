@@ -136,7 +136,7 @@ pub fn input_names(sensors: &[Sensor]) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sensors::{LaserConfig, LightSensorConfig};
+    use crate::sensors::{LaserConfig, LightSensorConfig, RangeAndBearingConfig};
 
     fn every_kind() -> RobotConfig {
         RobotConfig {
@@ -147,6 +147,10 @@ mod tests {
             }),
             compass: Some(CompassConfig::default()),
             bumpers: vec![BumperConfig::default(); 2],
+            range_and_bearing: Some(RangeAndBearingConfig {
+                sectors: 2,
+                ..RangeAndBearingConfig::default()
+            }),
             ..RobotConfig::default()
         }
     }
@@ -160,7 +164,7 @@ mod tests {
             names,
             [
                 "ir1", "ir2", "light1", "laser1", "laser2", "laser3", "compass", "bumper1",
-                "bumper2"
+                "bumper2", "rab1", "rab2"
             ]
         );
         assert_eq!(
@@ -177,10 +181,10 @@ mod tests {
             .iter()
             .map(Sensor::noise_source)
             .collect();
-        use NoiseSource::{Compass, Ir, Laser, Light};
+        use NoiseSource::{Compass, Ir, Laser, Light, RangeAndBearing};
         let expected = [Ir, Ir, Light, Laser, Compass].map(Some);
         assert_eq!(sources[..5], expected);
-        assert_eq!(sources[5..], [None, None]);
+        assert_eq!(sources[5..], [None, None, Some(RangeAndBearing)]);
         for source in sources.into_iter().flatten() {
             assert!(source.fitted(&robot), "{source:?}");
         }

@@ -11,11 +11,17 @@
 //! Write one file here with its configuration (serde, `deny_unknown_fields`, defaults) and its
 //! runtime form, and implement [`SensorKind`] for the runtime form: which sensors of the kind a
 //! robot carries, their timing, their inputs' count and names, their noise source, how far
-//! they look for edges, and their reading. Then add one line to the registration list in
-//! [`fitted`], where its inputs are to come among the others. Beside that the kind needs its
-//! field on [`crate::RobotConfig`] and its checks in `scenario/check.rs` (values in range, its
-//! timing event); a sensor with noise adds its [`crate::NoiseSource`] variant too, which gives
-//! it its own noise stream.
+//! they look for edges and for other robots (a sensor that sees only robots, like
+//! [`range_bearing`], has an edge reach of 0 and a robot reach of its range), and their
+//! reading. Then add one line to the registration list in [`fitted`], where its inputs are to
+//! come among the others (a new kind goes last, so that robots without it keep every input's
+//! slot and every recorded trace). Beside that the kind needs its field on
+//! [`crate::RobotConfig`] and its checks in `scenario/check.rs` (values in range, its timing
+//! event, its timing in `resolved`). A sensor with noise adds its [`crate::NoiseSource`]
+//! variant too, with a new [`crate::Purpose`] (the next free number: never renumber one),
+//! which gives it its own noise stream; then its field in the experiment's `[noise]` table
+//! (`NoiseConfig`, whose `SOURCES` list the checks, grids and reports go through) and its
+//! level in the validator's `ARSIM_NOISE`.
 
 pub mod bumper;
 pub mod compass;
