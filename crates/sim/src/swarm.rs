@@ -244,19 +244,25 @@ impl Swarm {
                 }
             }
             self.grid.rebuild(&self.discs);
-            // Only robots sent back in earlier passes count, so the order of this pass does not.
+            // Every robot not yet touching that meets one sent back joins them. Only robots sent
+            // back in earlier passes count, so the order of this pass does not; and the few sent
+            // back look for the robots they meet (the grid's 3 x 3 cells are symmetric), rather
+            // than every robot looking for one sent back.
             let mut added = 0;
-            for i in 0..self.robots.len() {
-                let a = self.discs[i];
-                let meets_one_sent_back = !self.touching[i]
-                    && self.grid.around(a.centre).any(|j| {
-                        let j = j as usize;
-                        j != i && sent[j] && a.overlaps(&self.discs[j])
-                    });
-                if meets_one_sent_back {
-                    self.touching[i] = true;
-                    self.robots[i].mark_collided();
-                    added += 1;
+            for j in 0..self.robots.len() {
+                if !sent[j] {
+                    continue;
+                }
+                let b = self.discs[j];
+                for run in self.grid.around_runs(b.centre) {
+                    for &i in run {
+                        let i = i as usize;
+                        if i != j && !self.touching[i] && self.discs[i].overlaps(&b) {
+                            self.touching[i] = true;
+                            self.robots[i].mark_collided();
+                            added += 1;
+                        }
+                    }
                 }
             }
             if added == 0 {

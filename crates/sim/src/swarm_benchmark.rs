@@ -366,4 +366,27 @@ mod tests {
             assert_eq!(looped.robot_steps, t.robot_steps);
         }
     }
+
+    /// Robots that touched go back where they stood, and so does, in turn, every robot that
+    /// then touches one of them: after every step no two bodies overlap, though many touched
+    /// after the move.
+    #[test]
+    fn after_every_step_no_two_robots_overlap() {
+        let w = SwarmWorkload::Swarm100;
+        let starts = w.all_start_poses(5, 1);
+        let mut swarm = w.swarm(&starts[0]);
+        let mut brains = w.brains();
+        let mut contacts = 0;
+        for _ in 0..600 {
+            let outcome = swarm.step(&mut brains);
+            contacts += outcome.robot_contacts;
+            let discs: Vec<_> = swarm.robots().iter().map(|r| r.body_disc()).collect();
+            for (i, a) in discs.iter().enumerate() {
+                for b in &discs[..i] {
+                    assert!(!a.overlaps(b), "{a:?} overlaps {b:?}");
+                }
+            }
+        }
+        assert!(contacts > 20, "{contacts} contacts");
+    }
 }
