@@ -249,10 +249,7 @@ impl Swarm {
             // back look for the robots they meet (the grid's 3 x 3 cells are symmetric), rather
             // than every robot looking for one sent back.
             let mut added = 0;
-            for j in 0..self.robots.len() {
-                if !sent[j] {
-                    continue;
-                }
+            for (j, _) in sent.iter().enumerate().filter(|&(_, &was_sent)| was_sent) {
                 let b = self.discs[j];
                 for run in self.grid.around_runs(b.centre) {
                     for &i in run {

@@ -28,7 +28,8 @@ fn a_robot_that_meets_one_sent_back_goes_back_too() {
     };
     let mut lone = World::new(&config, &RngKey::default());
     lone.reset(at(0.0), &RngKey::default());
-    lone.step(&mut drive.clone());
+    let mut driver = drive;
+    lone.step(&mut driver);
     let step = lone.state().pose.x;
     assert!(step > 0.0);
 
@@ -36,7 +37,7 @@ fn a_robot_that_meets_one_sent_back_goes_back_too() {
     let gap = diameter + step / 2.0;
     let starts = [at(-0.5), at(-0.5 + gap), at(-0.5 + 2.0 * gap)];
     let mut team = Swarm::new(&config, &starts, &RngKey::default());
-    let mut brains = [drive.clone(), drive, still];
+    let mut brains = [drive, drive, still];
     let outcome = team.step(&mut brains);
     assert_eq!(
         outcome.robot_contacts, 1,
