@@ -336,4 +336,59 @@ mod tests {
         // in sector 1 too, but farther, so robot 0 sets its reading.
         close(r(2), [0.25, 0.0, 0.0, 0.0]);
     }
+
+    /// Its noise comes from a stream of its own: fitting it, noisy or not, leaves every other
+    /// reading and the motion of a lone robot exactly as they were without it.
+    #[test]
+    fn its_noise_changes_no_other_draw() {
+        use crate::arena::{Arena, ArenaPreset};
+        use crate::brains::ConstantBrain;
+        use crate::profile::PhysicsProfile;
+        use crate::rng::RngKey;
+        use crate::world::{World, WorldConfig};
+        let world = |rab: Option<RangeAndBearingConfig>| {
+            let mut robot = RobotConfig {
+                range_and_bearing: rab,
+                ..RobotConfig::default()
+            };
+            robot.ir_sensors.iter_mut().for_each(|s| s.noise = 0.05);
+            robot.motors.torque_noise = 0.01;
+            let config = WorldConfig {
+                dt: 0.01,
+                physics: PhysicsProfile::Textbook,
+                stop_on_collision: false,
+                arena: Arena::preset(ArenaPreset::ArsimDefault),
+                robot,
+            };
+            World::new(&config, &RngKey::from_seed(3))
+        };
+        let noisy = RangeAndBearingConfig {
+            noise: 0.2,
+            ..RangeAndBearingConfig::default()
+        };
+        let mut worlds = [
+            world(None),
+            world(Some(RangeAndBearingConfig::default())),
+            world(Some(noisy)),
+        ];
+        let mut brain = ConstantBrain([0.4, 0.5]);
+        let mut rab_read = 0.0;
+        for _ in 0..300 {
+            for w in &mut worlds {
+                w.step(&mut brain);
+            }
+            let [plain, quiet, loud] = &worlds;
+            for w in [quiet, loud] {
+                assert_eq!(w.state(), plain.state());
+                assert_eq!(w.readings()[..2], plain.readings()[..2], "the IR readings");
+            }
+            assert_eq!(
+                quiet.readings()[2..],
+                [0.0; 4],
+                "a lone robot sees no other"
+            );
+            rab_read += loud.readings()[2..].iter().sum::<f64>();
+        }
+        assert!(rab_read > 0.0, "the noise shows in the readings");
+    }
 }
