@@ -32,6 +32,8 @@ pub struct SwarmOutcome {
     pub collided: usize,
     /// Pairs of robots whose bodies touched after the move.
     pub robot_contacts: usize,
+    /// Robots whose bodies touched an edge after the move (before any was sent back).
+    pub wall_contacts: usize,
     /// Whether the run should end here: every robot has halted (`stop_on_collision` only).
     pub terminated: bool,
 }
@@ -83,10 +85,11 @@ impl Swarm {
             (low, high)
         });
         let n = starts.len();
-        let mut robots = vec![first; n];
-        for (i, world) in robots.iter_mut().enumerate().skip(1) {
-            *world = World::new(config, &key.for_robot(i as u64));
-        }
+        // Each robot built afresh: a clone's edge buffer has only the capacity of its length
+        // then, and would grow (allocate) in a later step.
+        let mut robots = Vec::with_capacity(n);
+        robots.push(first);
+        robots.extend((1..n).map(|i| World::new(config, &key.for_robot(i as u64))));
         let mut swarm = Self {
             robots,
             discs: vec![Disc::default(); n],
@@ -146,10 +149,13 @@ impl Swarm {
         self.grid.rebuild(&self.discs);
         let robot_contacts = self.find_contacts();
         let mut collided = 0;
+        let mut wall_contacts = 0;
         for i in 0..self.robots.len() {
             if self.halted[i] {
                 continue;
             }
+            // Only the survey of the edges has set it so far.
+            wall_contacts += usize::from(self.robots[i].collided());
             if self.touching[i] {
                 self.robots[i].mark_collided();
             }
@@ -166,6 +172,7 @@ impl Swarm {
         SwarmOutcome {
             collided,
             robot_contacts,
+            wall_contacts,
             terminated: self.stop_on_collision && self.halted.iter().all(|&h| h),
         }
     }
@@ -180,14 +187,19 @@ impl Swarm {
         }
         let me = self.discs[i].centre;
         self.nearby.clear();
-        for j in self.grid.around(me) {
-            let d = self.discs[j as usize];
-            let within = reach + d.radius;
-            if j as usize != i && (d.centre - me).norm_sq() <= within * within {
-                self.nearby.push((j, d));
+        for run in self.grid.around_runs(me) {
+            for &j in run {
+                let d = self.discs[j as usize];
+                let within = reach + d.radius;
+                if j as usize != i && (d.centre - me).norm_sq() <= within * within {
+                    self.nearby.push((j, d));
+                }
             }
         }
-        self.nearby.sort_unstable_by_key(|&(j, _)| j);
+        // Most robots see no other, or one: nothing to sort then.
+        if self.nearby.len() > 1 {
+            self.nearby.sort_unstable_by_key(|&(j, _)| j);
+        }
         self.others.extend(self.nearby.iter().map(|&(_, d)| d));
     }
 
@@ -203,12 +215,14 @@ impl Swarm {
         let mut pairs = 0;
         for i in 0..self.discs.len() {
             let a = self.discs[i];
-            for j in self.grid.around(a.centre) {
-                let j = j as usize;
-                if j > i && a.overlaps(&self.discs[j]) {
-                    self.touching[i] = true;
-                    self.touching[j] = true;
-                    pairs += 1;
+            for run in self.grid.around_runs(a.centre) {
+                for &j in run {
+                    let j = j as usize;
+                    if j > i && a.overlaps(&self.discs[j]) {
+                        self.touching[i] = true;
+                        self.touching[j] = true;
+                        pairs += 1;
+                    }
                 }
             }
         }
@@ -230,19 +244,22 @@ impl Swarm {
                 }
             }
             self.grid.rebuild(&self.discs);
-            // Only robots sent back in earlier passes count, so the order of this pass does not.
+            // Every robot not yet touching that meets one sent back joins them. Only robots sent
+            // back in earlier passes count, so the order of this pass does not; and the few sent
+            // back look for the robots they meet (the grid's 3 x 3 cells are symmetric), rather
+            // than every robot looking for one sent back.
             let mut added = 0;
-            for i in 0..self.robots.len() {
-                let a = self.discs[i];
-                let meets_one_sent_back = !self.touching[i]
-                    && self.grid.around(a.centre).any(|j| {
-                        let j = j as usize;
-                        j != i && sent[j] && a.overlaps(&self.discs[j])
-                    });
-                if meets_one_sent_back {
-                    self.touching[i] = true;
-                    self.robots[i].mark_collided();
-                    added += 1;
+            for (j, _) in sent.iter().enumerate().filter(|&(_, &was_sent)| was_sent) {
+                let b = self.discs[j];
+                for run in self.grid.around_runs(b.centre) {
+                    for &i in run {
+                        let i = i as usize;
+                        if i != j && !self.touching[i] && self.discs[i].overlaps(&b) {
+                            self.touching[i] = true;
+                            self.robots[i].mark_collided();
+                            added += 1;
+                        }
+                    }
                 }
             }
             if added == 0 {
