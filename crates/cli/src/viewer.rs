@@ -286,6 +286,7 @@ mod tests {
             recorded: None,
             record,
             world,
+            others: Vec::new(),
         }
     }
 
