@@ -284,24 +284,26 @@ fn spread(s: &Spread, percent: bool) -> String {
 /// The printed summary: groups, pairwise tests, the baseline.
 fn table(c: &Comparison, threads: usize, seconds: f64) -> String {
     let mut t = format!(
-        "{} fresh trials per champion at its evolved noise, trials seed {}, {threads} threads, {seconds:.2} s\n{:<16} {:>3}  {:<28} {:<28} {}\n",
+        "{} fresh trials per champion at its evolved noise, trials seed {}, {threads} threads, {seconds:.2} s\n{:<16} {:>3}  {:<28} {:<28} {:<28} {}\n",
         c.trials,
         c.trials_seed,
         "group",
         "n",
         "fitness median [IQR]",
         "collided % median [IQR]",
-        "success median [IQR]"
+        "success median [IQR]",
+        "complete % median [IQR]"
     );
     for g in &c.groups {
         let _ = writeln!(
             t,
-            "{:<16} {:>3}  {:<28} {:<28} {}",
+            "{:<16} {:>3}  {:<28} {:<28} {:<28} {}",
             g.name,
             g.n,
             spread(&g.fitness, false),
             spread(&g.collision_rate, true),
-            spread(&g.success, false)
+            spread(&g.success, false),
+            spread(&g.complete, true)
         );
     }
     for p in &c.pairs {

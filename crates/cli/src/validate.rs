@@ -170,7 +170,7 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
         (plot.clone(), crate::plot::validation_svg(&v)?),
     ])?;
     let mut table = format!(
-        "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8}\n",
+        "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8} {:>9}\n",
         loaded.path.display(),
         args.trials,
         "level",
@@ -180,7 +180,8 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
         "min",
         "max",
         "collided",
-        "success"
+        "success",
+        "complete"
     );
     for l in &v.levels {
         let m = &l.summary;
@@ -191,7 +192,7 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
         };
         let _ = writeln!(
             table,
-            "{label:<28} {:>8.4} {:>8.4} [{:>7.4}, {:>7.4}] {:>7.4} {:>7.4} {:>8.1}% {:>8.3}",
+            "{label:<28} {:>8.4} {:>8.4} [{:>7.4}, {:>7.4}] {:>7.4} {:>7.4} {:>8.1}% {:>8.3} {:>8.1}%",
             m.mean,
             m.std,
             m.ci95[0],
@@ -199,7 +200,8 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
             m.min,
             m.max,
             100.0 * m.collision_rate,
-            m.success
+            m.success,
+            100.0 * m.complete
         );
     }
     let _ = writeln!(table, "wrote {} and {}", out.display(), plot.display());

@@ -85,6 +85,10 @@ pub struct GroupReport {
     pub collision_rate: Spread,
     /// Median and quartiles of the runs' fresh success.
     pub success: Spread,
+    /// Median and quartiles of the runs' shares of completely successful fresh trials
+    /// ([`crate::Summary::complete`]).
+    #[serde(default)]
+    pub complete: Spread,
     /// The runs, in order.
     pub runs: Vec<RunReport>,
 }
@@ -208,6 +212,7 @@ pub fn group_report(
         fitness: spread(&of(|s| s.mean), "fitness", name)?,
         collision_rate: spread(&of(|s| s.collision_rate), "collision rate", name)?,
         success: spread(&of(|s| s.success), "success", name)?,
+        complete: spread(&of(|s| s.complete), "complete", name)?,
         runs,
     })
 }
@@ -339,6 +344,7 @@ mod tests {
                 max: mean,
                 collision_rate,
                 success: 1.0 - collision_rate,
+                complete: 1.0 - collision_rate,
             },
         }
     }

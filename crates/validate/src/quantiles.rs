@@ -28,7 +28,7 @@ pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
 }
 
 /// The median and the quartiles of a sample.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
     /// The median (the 0.5-quantile).
     pub median: f64,

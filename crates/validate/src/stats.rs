@@ -22,6 +22,11 @@ pub struct Summary {
     pub collision_rate: f64,
     /// Mean of the task's own success measure.
     pub success: f64,
+    /// Share of trials whose success measure is 1: a complete success (for aggregation, the
+    /// whole team in one cluster; for obstacle avoidance, a trial without a collision).
+    /// Files written before it existed read as 0.
+    #[serde(default)]
+    pub complete: f64,
 }
 
 /// The two-sided 97.5% quantile of Student's t with `df` degrees of freedom.
@@ -77,6 +82,7 @@ impl Summary {
                 .fold(f64::NEG_INFINITY, f64::max),
             collision_rate: outcomes.iter().filter(|o| o.collided).count() as f64 / nf,
             success: outcomes.iter().map(|o| o.success).sum::<f64>() / nf,
+            complete: outcomes.iter().filter(|o| o.success >= 1.0).count() as f64 / nf,
         }
     }
 }
@@ -104,5 +110,11 @@ mod tests {
         assert_eq!((s.min, s.max), (1.0, 3.0));
         assert!((s.collision_rate - 1.0 / 3.0).abs() < 1e-15);
         assert!((s.success - 2.0 / 3.0).abs() < 1e-15);
+        assert!((s.complete - 2.0 / 3.0).abs() < 1e-15);
+        let partial = TrialOutcome {
+            success: 0.9,
+            ..trial(1.0, false)
+        };
+        assert_eq!(Summary::of(&[partial, trial(1.0, false)]).complete, 0.5);
     }
 }

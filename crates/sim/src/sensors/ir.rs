@@ -180,7 +180,14 @@ impl IrSensor {
                 }
             }
         }
+        // Robots are listed out to the farthest-seeing sensor's reach; a body beyond this
+        // sensor's range (with a margin for rounding) could only give hits that read 0.
+        let range = self.config.range * (1.0 + 1e-9);
         for disc in robots {
+            let beyond = range + disc.radius;
+            if (disc.centre - origin).norm_sq() > beyond * beyond {
+                continue;
+            }
             for (b, &dir) in best.iter_mut().zip(&dirs) {
                 if let Some(t) = disc.cast_ray(origin, dir)
                     && t < *b
