@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Remakes every shipped result with the commands results/README.md lists (about 15 minutes on
+# Remakes every shipped result with the commands results/README.md lists (about 25 minutes on
 # the 2-core development machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
