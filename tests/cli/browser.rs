@@ -349,3 +349,84 @@ fn replay_page_plays_draws_and_counts_errors_in_chromium() {
     assert_eq!(attribute(&body, "data-playing"), "false", "{body:?}");
     assert_eq!(attribute(&body, "data-step"), "0", "{body:?}");
 }
+
+/// A tiny team experiment (4 robots gathering) whose trial runs to its end.
+fn team_experiment(output: &Path) -> String {
+    format!(
+        "name = \"browser-team\"\nseed = 7\noutput = '{}'\n\n[simulation]\nsteps = {STEPS}\n\
+         stop_on_collision = false\n\n[brain]\nhidden = [2]\n\n[task]\nkind = \"aggregation\"\n\
+         collision = \"forfeit-rest\"\ntrials = 1\n\n[team]\nsize = 4\nspacing = 0.1\n\n\
+         [optimizer]\nkind = \"ga\"\npopulation = 8\ngenerations = 2\n",
+        output.display()
+    )
+}
+
+#[test]
+fn team_replay_page_plays_every_robot_in_chromium() {
+    let Some(chromium) = chromium() else {
+        return;
+    };
+    let dir = TempDir::new("browser-team");
+    let file = dir.write("team.toml", &team_experiment(&dir.join("results")));
+    let run = dir.join("run");
+    ares_ok([
+        "evolve".as_ref(),
+        file.as_os_str(),
+        "--out".as_ref(),
+        run.as_os_str(),
+        "--quiet".as_ref(),
+    ]);
+    let (page, csv_file) = (dir.join("page.html"), dir.join("trial.csv"));
+    ares_ok([
+        "replay".as_ref(),
+        run.as_os_str(),
+        "--html".as_ref(),
+        page.as_os_str(),
+        "--csv".as_ref(),
+        csv_file.as_os_str(),
+    ]);
+    let csv = Csv::parse(&read(&csv_file));
+    assert_eq!(csv.rows.len(), 4 * (STEPS + 1), "every robot, every step");
+
+    // Played for 4 s: still playing, every robot drawn, robot 0 where the trace has it.
+    let (dom, _) = run_chromium(
+        chromium,
+        &dir.join("profile-play"),
+        &["--virtual-time-budget=4000", "--dump-dom"],
+        &file_url(&page, "?autoplay"),
+    );
+    let body = body_attributes(&dom);
+    assert_eq!(
+        attribute(&body, "data-errors"),
+        "0",
+        "the page met errors; the last: {:?}",
+        body.get("data-last-error")
+    );
+    assert_eq!(attribute(&body, "data-playing"), "true", "{body:?}");
+    assert_eq!(attribute(&body, "data-robots"), "4", "{body:?}");
+    let step: usize = attribute(&body, "data-step").parse().expect("a step");
+    assert!((1..STEPS).contains(&step), "at step {step}");
+    let x: f64 = attribute(&body, "data-robot-x").parse().expect("a number");
+    let y: f64 = attribute(&body, "data-robot-y").parse().expect("a number");
+    // Rows are step-major: robot 0 of step k is row 4 k.
+    assert_eq!(csv.num(4 * step, "robot"), 0.0);
+    assert_eq!((x, y), (csv.num(4 * step, "x"), csv.num(4 * step, "y")));
+
+    // A screenshot: the robots' palette colours are all on the page.
+    let shot = dir.join("shot.png");
+    run_chromium(
+        chromium,
+        &dir.join("profile-shot"),
+        &[
+            &format!("--screenshot={}", shot.display()),
+            "--window-size=1200,800",
+            "--virtual-time-budget=2000",
+        ],
+        &file_url(&page, "?autoplay"),
+    );
+    let (_, _, pixels) = png_pixels(&shot);
+    for (robot, colour) in [(0, 0x1f77b4), (1, 0xff7f0e), (2, 0x2ca02c), (3, 0xd62728)] {
+        let n = count_near(&pixels, colour, 24);
+        assert!(n > 30, "{n} pixels of robot {robot}'s colour {colour:06x}");
+    }
+}
