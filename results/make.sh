@@ -45,8 +45,8 @@ done
 $ares validate --matrix results/reality-gap/zero results/reality-gap/half \
   results/reality-gap/real results/reality-gap/double --out results/reality-gap/matrix.json --quiet
 
-# Swarms: aggregation with and without the range-and-bearing board, 5 replicates each, compared
-# on common fresh trials; dispersion, one run.
+# Swarms: aggregation and dispersion with and without the range-and-bearing board, 5 replicates
+# each, compared on common fresh trials.
 for v in aggregation aggregation-ir; do
   rm -rf "results/aggregation/$v"
   $ares evolve "experiments/$v.toml" --replicates 5 --seed 1 --out "results/aggregation/$v" --quiet
@@ -54,7 +54,10 @@ done
 $ares compare --group range-and-bearing=results/aggregation/aggregation \
   --group ir-only=results/aggregation/aggregation-ir --out results/aggregation --quiet
 $ares replay results/aggregation/aggregation/seed-1 --html results/aggregation/replay.html
-rm -rf results/dispersion
-$ares evolve experiments/dispersion.toml --out results/dispersion --quiet
-$ares validate results/dispersion --quiet
-$ares plot results/dispersion
+for v in dispersion dispersion-ir; do
+  rm -rf "results/dispersion/$v"
+  $ares evolve "experiments/$v.toml" --replicates 5 --seed 1 --out "results/dispersion/$v" --quiet
+done
+$ares compare --group range-and-bearing=results/dispersion/dispersion \
+  --group ir-only=results/dispersion/dispersion-ir --out results/dispersion --quiet
+$ares replay results/dispersion/dispersion/seed-1 --html results/dispersion/replay.html

@@ -121,15 +121,33 @@ impl IrSensor {
         near: &[Edge],
         robots: &[Disc],
     ) -> f64 {
-        if near.is_empty() && robots.is_empty() {
+        // Two copies of the ray loop: a lone robot's (most runs) carries nothing for robots.
+        if robots.is_empty() {
+            self.read_among::<false>(centre, cos_h, sin_h, near, robots)
+        } else {
+            self.read_among::<true>(centre, cos_h, sin_h, near, robots)
+        }
+    }
+
+    /// [`IrSensor::read`], among other robots if `ROBOTS`.
+    #[inline]
+    fn read_among<const ROBOTS: bool>(
+        &self,
+        centre: Vec2,
+        cos_h: f64,
+        sin_h: f64,
+        near: &[Edge],
+        robots: &[Disc],
+    ) -> f64 {
+        if near.is_empty() && !ROBOTS {
             return 0.0; // every ray reads 0, and so does their mean
         }
         let origin = self.position(centre, cos_h, sin_h);
         let sum = match self.rays.len() {
-            1 => self.fan_sum::<1>(origin, cos_h, sin_h, near, robots),
-            2 => self.fan_sum::<2>(origin, cos_h, sin_h, near, robots),
-            3 => self.fan_sum::<3>(origin, cos_h, sin_h, near, robots),
-            4 => self.fan_sum::<4>(origin, cos_h, sin_h, near, robots),
+            1 => self.fan_sum::<1, ROBOTS>(origin, cos_h, sin_h, near, robots),
+            2 => self.fan_sum::<2, ROBOTS>(origin, cos_h, sin_h, near, robots),
+            3 => self.fan_sum::<3, ROBOTS>(origin, cos_h, sin_h, near, robots),
+            4 => self.fan_sum::<4, ROBOTS>(origin, cos_h, sin_h, near, robots),
             _ => None,
         };
         let sum = sum.unwrap_or_else(|| {
@@ -158,7 +176,7 @@ impl IrSensor {
     /// by edge so that the rays share what depends only on the edge and the origin; the same
     /// hits, in the same order, as casting ray by ray.
     #[inline]
-    fn fan_sum<const N: usize>(
+    fn fan_sum<const N: usize, const ROBOTS: bool>(
         &self,
         origin: Vec2,
         cos_h: f64,
@@ -180,19 +198,21 @@ impl IrSensor {
                 }
             }
         }
-        // Robots are listed out to the farthest-seeing sensor's reach; a body beyond this
-        // sensor's range (with a margin for rounding) could only give hits that read 0.
-        let range = self.config.range * (1.0 + 1e-9);
-        for disc in robots {
-            let beyond = range + disc.radius;
-            if (disc.centre - origin).norm_sq() > beyond * beyond {
-                continue;
-            }
-            for (b, &dir) in best.iter_mut().zip(&dirs) {
-                if let Some(t) = disc.cast_ray(origin, dir)
-                    && t < *b
-                {
-                    *b = t;
+        if ROBOTS {
+            // Robots are listed out to the farthest-seeing sensor's reach; a body beyond this
+            // sensor's range (with a margin for rounding) could only give hits that read 0.
+            let range = self.config.range * (1.0 + 1e-9);
+            for disc in robots {
+                let beyond = range + disc.radius;
+                if (disc.centre - origin).norm_sq() > beyond * beyond {
+                    continue;
+                }
+                for (b, &dir) in best.iter_mut().zip(&dirs) {
+                    if let Some(t) = disc.cast_ray(origin, dir)
+                        && t < *b
+                    {
+                        *b = t;
+                    }
                 }
             }
         }
