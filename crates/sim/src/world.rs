@@ -432,11 +432,6 @@ impl World {
         self.robot_reach
     }
 
-    /// Whether a collision ends the run.
-    pub fn stops_on_collision(&self) -> bool {
-        self.stop_on_collision
-    }
-
     /// How many edges lie within the sensors' reach of the robot at the current pose.
     pub fn edges_in_reach(&self) -> usize {
         self.near.len()
