@@ -280,7 +280,7 @@ impl Optimizer for CmaEs {
         for &k in &order[..mu] {
             samples[k] = self.draw(&s, generation, k);
             debug_assert!(
-                self.genome_of(&Self::genotype(&s, &samples[k].1)) == genomes[k],
+                bits(&self.genome_of(&Self::genotype(&s, &samples[k].1))) == bits(&genomes[k]),
                 "cmaes: genome {k} of generation {generation} is not the one asked for"
             );
         }
@@ -478,3 +478,8 @@ impl Optimizer for CmaEs {
 
 #[cfg(test)]
 mod tests;
+
+/// A genome's genes as bits, so that a genome holding NaN still equals itself.
+fn bits(genome: &[f64]) -> Vec<u64> {
+    genome.iter().map(|g| g.to_bits()).collect()
+}

@@ -9,6 +9,9 @@ use crate::EvoError;
 /// more genomes than a run can sensibly evaluate.
 pub const MAX_POPULATION: usize = 1_000_000;
 
+/// The largest initial step size, in ranges of a gene.
+pub const MAX_SIGMA: f64 = 100.0;
+
 /// CMA-ES parameters as written in an experiment file's `[optimizer]` table (next to
 /// `kind = "cmaes"` or `kind = "sep-cmaes"`, which the experiment crate reads).
 ///
@@ -111,11 +114,15 @@ impl CmaesParams {
                 format!("must be from 2 to {MAX_POPULATION}"),
             ));
         }
-        if !(self.sigma.is_finite() && self.sigma > 0.0) {
+        // Beyond a hundred ranges every sample lands on a bound, and far beyond, the samples
+        // overflow: no search is left to do.
+        if !(self.sigma > 0.0 && self.sigma <= MAX_SIGMA) {
             return Err(invalid(
                 "optimizer.sigma",
                 self.sigma,
-                "must be a finite number above 0 (a fraction of each gene's range)",
+                format!(
+                    "must be above 0 and at most {MAX_SIGMA} (a fraction of each gene's range)"
+                ),
             ));
         }
         if !(self.population_factor.is_finite() && self.population_factor >= 1.0) {
@@ -227,7 +234,7 @@ mod tests {
             );
             assert!(m.contains("from 2 to 1000000"), "{m}");
         }
-        for bad in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        for bad in [0.0, -0.1, f64::NAN, f64::INFINITY, 100.5, 1e300] {
             refused(CmaesParams { sigma: bad, ..d() }, "optimizer.sigma");
         }
         for bad in [0.99, -2.0, f64::NAN, f64::INFINITY] {
