@@ -194,13 +194,10 @@ fn count_near(pixels: &[[u8; 3]], hex: u32, tolerance: u8) -> usize {
         .count()
 }
 
-#[test]
-fn replay_page_plays_draws_and_counts_errors_in_chromium() {
-    let Some(chromium) = chromium() else {
-        return;
-    };
-    let dir = TempDir::new("browser");
-    let file = dir.write("browser.toml", &experiment(&dir.join("results")));
+/// Evolves the experiment `text` in `dir` and replays its champion's trial 0 as a viewer page
+/// with its CSV: the page's path, the CSV and what replay printed.
+fn evolved_page(dir: &TempDir, text: &str) -> (std::path::PathBuf, Csv, String) {
+    let file = dir.write("experiment.toml", text);
     let run = dir.join("run");
     ares_ok([
         "evolve".as_ref(),
@@ -218,8 +215,18 @@ fn replay_page_plays_draws_and_counts_errors_in_chromium() {
         "--csv".as_ref(),
         csv_file.as_os_str(),
     ]);
-    let html = read(&page);
     let csv = Csv::parse(&read(&csv_file));
+    (page, csv, printed)
+}
+
+#[test]
+fn replay_page_plays_draws_and_counts_errors_in_chromium() {
+    let Some(chromium) = chromium() else {
+        return;
+    };
+    let dir = TempDir::new("browser");
+    let (page, csv, printed) = evolved_page(&dir, &experiment(&dir.join("results")));
+    let html = read(&page);
     assert_eq!(csv.rows.len(), STEPS + 1, "the trial ran to its end");
     assert!(
         html.len() < 2_000_000,
@@ -367,25 +374,7 @@ fn team_replay_page_plays_every_robot_in_chromium() {
         return;
     };
     let dir = TempDir::new("browser-team");
-    let file = dir.write("team.toml", &team_experiment(&dir.join("results")));
-    let run = dir.join("run");
-    ares_ok([
-        "evolve".as_ref(),
-        file.as_os_str(),
-        "--out".as_ref(),
-        run.as_os_str(),
-        "--quiet".as_ref(),
-    ]);
-    let (page, csv_file) = (dir.join("page.html"), dir.join("trial.csv"));
-    ares_ok([
-        "replay".as_ref(),
-        run.as_os_str(),
-        "--html".as_ref(),
-        page.as_os_str(),
-        "--csv".as_ref(),
-        csv_file.as_os_str(),
-    ]);
-    let csv = Csv::parse(&read(&csv_file));
+    let (page, csv, _) = evolved_page(&dir, &team_experiment(&dir.join("results")));
     assert_eq!(csv.rows.len(), 4 * (STEPS + 1), "every robot, every step");
 
     // Played for 4 s: still playing, every robot drawn, robot 0 where the trace has it.
