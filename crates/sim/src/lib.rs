@@ -47,6 +47,7 @@ pub mod run;
 pub mod run_team;
 pub mod scenario;
 pub mod sensors;
+pub mod sight;
 pub mod swarm;
 pub mod swarm_benchmark;
 pub mod timing;

@@ -5,7 +5,7 @@ use crate::arena::Arena;
 use crate::body::Body;
 use crate::brain::Brain;
 use crate::edge_grid::EdgeGrid;
-use crate::geometry::{Disc, Edge, Pose, Vec2};
+use crate::geometry::{BodyEdge, Disc, Edge, Pose, Vec2};
 use crate::motor::DcMotor;
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseStreams;
@@ -14,6 +14,7 @@ use crate::rng::RngKey;
 use crate::robot::RobotConfig;
 use crate::sensors::schedule::whole_steps;
 use crate::sensors::{Odometer, Sensor, SensorTiming, Surroundings, UpdateSchedule};
+use crate::sight::Sights;
 use std::sync::Arc;
 
 /// Everything a world is built from (already checked, see [`crate::scenario`]).
@@ -57,6 +58,8 @@ struct Timed {
     schedule: UpdateSchedule,
     /// How many consecutive slots of the readings it fills ([`Sensor::inputs`], kept so the step need not ask).
     inputs: usize,
+    /// Its bit in [`Sights`] (0 if it sees every edge within reach).
+    sight_bit: u64,
 }
 
 /// What one step did.
@@ -94,6 +97,12 @@ pub struct World {
     /// The edges within reach of the sensors at the current pose, copied out contiguously for
     /// the ray loops.
     near: Vec<Edge>,
+    /// For each `near` edge, the bits of the sensors that may see it.
+    near_sight: Vec<u64>,
+    /// The bits of the sensors with an edge in sight.
+    in_sight: u64,
+    /// The sensors' sight discs.
+    sights: Sights,
     reach_sq: f64,
     /// How far from the centre another robot's rim can matter to a sensor (m).
     robot_reach: f64,
@@ -155,6 +164,7 @@ impl World {
         let reach = reach(&fitted, robot.body.radius);
         let robot_reach = robot_reach(&fitted, robot.body.radius);
         let mut slots = 0;
+        let mut sights = Sights::default();
         let sensors: Vec<Timed> = fitted
             .into_iter()
             .map(|sensor| {
@@ -163,6 +173,7 @@ impl World {
                 slots += inputs;
                 Timed {
                     schedule: schedule(sensor.timing(), dt),
+                    sight_bit: sights.add(sensor.sight()),
                     sensor,
                     inputs,
                 }
@@ -190,6 +201,9 @@ impl World {
             odometer_reading: start,
             readings: vec![0.0; inputs],
             near: Vec::with_capacity(grid.longest_list()),
+            near_sight: Vec::with_capacity(grid.longest_list()),
+            in_sight: 0,
+            sights,
             grid,
             reach_sq: reach * reach,
             robot_reach,
@@ -268,13 +282,16 @@ impl World {
     fn read_sensors(&mut self, robots: &[Disc]) {
         let k = self.steps;
         let st = self.state;
-        let at = Surroundings {
+        let mut at = Surroundings {
             centre: Vec2::new(st.pose.x, st.pose.y),
             cos_h: st.cos_h,
             sin_h: st.sin_h,
             heading: st.pose.heading,
             body_radius: self.body.radius,
             near: &self.near,
+            near_sight: &self.near_sight,
+            in_sight: self.in_sight,
+            sight_bit: 0,
             arena: &self.arena,
             robots,
         };
@@ -284,6 +301,7 @@ impl World {
             let (out, tail) = std::mem::take(&mut rest).split_at_mut(t.inputs);
             rest = tail;
             if t.schedule.is_due(k) {
+                at.sight_bit = t.sight_bit;
                 t.sensor.read(&at, &mut self.streams, out);
             }
         }
@@ -369,13 +387,16 @@ impl World {
     }
 
     /// Step 7: checks the body (circle) against the edges the grid lists around it, and keeps
-    /// those close enough to matter to the sensors at this pose (in arena order). Returns
-    /// whether an edge is closer than the radius.
+    /// those close enough to matter to the sensors at this pose (in arena order), also in the
+    /// body frame. Returns whether an edge is closer than the radius.
     fn survey(&mut self) -> bool {
         let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
+        let (cos_h, sin_h) = (self.state.cos_h, self.state.sin_h);
         let r_sq = self.body.radius * self.body.radius;
         let mut collided = false;
         self.near.clear();
+        self.near_sight.clear();
+        let mut in_sight = 0;
         let edges = self.arena.edges();
         for &i in self.grid.near(centre) {
             let edge = edges[i as usize];
@@ -383,8 +404,14 @@ impl World {
             collided |= d_sq < r_sq;
             if d_sq <= self.reach_sq {
                 self.near.push(edge);
+                let mask = self
+                    .sights
+                    .mask(&BodyEdge::new(&edge, centre, cos_h, sin_h));
+                self.near_sight.push(mask);
+                in_sight |= mask;
             }
         }
+        self.in_sight = in_sight;
         collided
     }
 

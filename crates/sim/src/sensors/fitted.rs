@@ -73,6 +73,13 @@ macro_rules! registered_sensors {
                 }
             }
 
+            /// Its sight disc in the body frame, if it declares one.
+            pub fn sight(&self) -> Option<crate::geometry::Disc> {
+                match self {
+                    $(Sensor::$variant(s) => <$kind as SensorKind>::sight(s),)*
+                }
+            }
+
             /// Builds what it needs from `arena` ahead of the first step.
             pub fn prepare(&self, arena: &Arena) {
                 match self {

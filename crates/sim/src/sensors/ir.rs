@@ -60,6 +60,18 @@ impl Default for IrSensorConfig {
     }
 }
 
+/// What a reading looks at: the pose, the edges within reach with the bits of the sensors that
+/// may see each, the sensor's own bit (0: cast against every edge) and the other robots' bodies.
+struct View<'a> {
+    centre: Vec2,
+    cos_h: f64,
+    sin_h: f64,
+    near: &'a [Edge],
+    near_sight: &'a [u64],
+    sight_bit: u64,
+    robots: &'a [Disc],
+}
+
 /// One ray of an IR sensor, precomputed in the body frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct IrRay {
@@ -76,6 +88,30 @@ pub struct IrSensor {
     /// Mounting point in the body frame (m).
     mount: Vec2,
     rays: Vec<IrRay>,
+    /// A disc in the body frame holding every point a ray can meet nearer than the range:
+    /// edges and bodies clear of it read 0, so the rays skip them.
+    sight: Disc,
+}
+
+/// Margin on the sight disc's radius, relative and absolute (m): far above rounding, so that
+/// skipping what lies outside never changes a reading.
+const SIGHT_MARGIN: (f64, f64) = (1e-9, 1e-9);
+
+/// The smallest disc holding the sector of radius `range` and opening `opening` (rad) with
+/// apex `mount` and axis `axis`: up to an opening of 2 pi / 3 the circle through the apex and
+/// the arc's two ends, beyond it the range's circle about the apex.
+fn sight_disc(mount: Vec2, axis: Vec2, opening: f64, range: f64) -> Disc {
+    let cos_half = (opening / 2.0).clamp(0.0, std::f64::consts::PI).cos();
+    let (centre, radius) = if cos_half > 0.5 {
+        let circum = range / (2.0 * cos_half);
+        (mount + axis * circum, circum)
+    } else {
+        (mount, range)
+    };
+    Disc {
+        centre,
+        radius: radius * (1.0 + SIGHT_MARGIN.0) + SIGHT_MARGIN.1,
+    }
 }
 
 impl IrSensor {
@@ -87,10 +123,13 @@ impl IrSensor {
                 cos_kappa: kappa.cos(),
             })
             .collect();
+        let axis = Vec2::from_angle(config.angle);
+        let mount = axis * body_radius;
         Self {
             config,
-            mount: Vec2::from_angle(config.angle) * body_radius,
+            mount,
             rays,
+            sight: sight_disc(mount, axis, config.opening, config.range),
         }
     }
 
@@ -112,7 +151,8 @@ impl IrSensor {
 
     /// The noise-free reading s of eq. 1.52 (the mean of the rays' rho_i, eq. 1.50), from the
     /// edges within reach of the robot and the other robots' bodies (discs) within reach.
-    #[inline]
+    /// Every ray is cast against every edge: the reference that the world's reading, which
+    /// skips what lies out of sight, equals bit for bit.
     pub fn read(
         &self,
         centre: Vec2,
@@ -121,39 +161,48 @@ impl IrSensor {
         near: &[Edge],
         robots: &[Disc],
     ) -> f64 {
+        let view = View {
+            centre,
+            cos_h,
+            sin_h,
+            near,
+            near_sight: &[],
+            sight_bit: 0,
+            robots,
+        };
+        self.read_in(&view)
+    }
+
+    /// [`IrSensor::read`] skipping the edges and the robots that lie out of sight.
+    #[inline(always)]
+    fn read_in(&self, view: &View<'_>) -> f64 {
         // Two copies of the ray loop: a lone robot's (most runs) carries nothing for robots.
-        if robots.is_empty() {
-            self.read_among::<false>(centre, cos_h, sin_h, near, robots)
+        if view.robots.is_empty() {
+            self.read_among::<false>(view)
         } else {
-            self.read_among::<true>(centre, cos_h, sin_h, near, robots)
+            self.read_among::<true>(view)
         }
     }
 
-    /// [`IrSensor::read`], among other robots if `ROBOTS`.
+    /// [`IrSensor::read_in`], among other robots if `ROBOTS`.
     #[inline]
-    fn read_among<const ROBOTS: bool>(
-        &self,
-        centre: Vec2,
-        cos_h: f64,
-        sin_h: f64,
-        near: &[Edge],
-        robots: &[Disc],
-    ) -> f64 {
-        if near.is_empty() && !ROBOTS {
+    fn read_among<const ROBOTS: bool>(&self, view: &View<'_>) -> f64 {
+        if view.near.is_empty() && !ROBOTS {
             return 0.0; // every ray reads 0, and so does their mean
         }
-        let origin = self.position(centre, cos_h, sin_h);
         let sum = match self.rays.len() {
-            1 => self.fan_sum::<1, ROBOTS>(origin, cos_h, sin_h, near, robots),
-            2 => self.fan_sum::<2, ROBOTS>(origin, cos_h, sin_h, near, robots),
-            3 => self.fan_sum::<3, ROBOTS>(origin, cos_h, sin_h, near, robots),
-            4 => self.fan_sum::<4, ROBOTS>(origin, cos_h, sin_h, near, robots),
+            1 => self.fan_sum::<1, ROBOTS>(view),
+            2 => self.fan_sum::<2, ROBOTS>(view),
+            3 => self.fan_sum::<3, ROBOTS>(view),
+            4 => self.fan_sum::<4, ROBOTS>(view),
             _ => None,
         };
         let sum = sum.unwrap_or_else(|| {
+            let origin = self.position(view.centre, view.cos_h, view.sin_h);
             self.rays.iter().fold(0.0, |sum, ray| {
-                let dir = rotate(ray.dir, cos_h, sin_h);
-                sum + self.rho(ray, nearest_hit_with_robots(origin, dir, near, robots))
+                let dir = rotate(ray.dir, view.cos_h, view.sin_h);
+                let d = nearest_hit_with_robots(origin, dir, view.near, view.robots);
+                sum + self.rho(ray, d)
             })
         });
         sum / self.rays.len() as f64
@@ -172,49 +221,75 @@ impl IrSensor {
         }
     }
 
+    /// The ray origin and the world-frame ray directions at the view's pose.
+    #[inline(always)]
+    fn fan<const N: usize>(&self, rays: &[IrRay; N], view: &View<'_>) -> (Vec2, [Vec2; N]) {
+        let (cos_h, sin_h) = (view.cos_h, view.sin_h);
+        (
+            self.position(view.centre, cos_h, sin_h),
+            rays.map(|r| rotate(r.dir, cos_h, sin_h)),
+        )
+    }
+
+    /// Shortens each ray's nearest hit to `edge` where it meets it nearer.
+    #[inline(always)]
+    fn cast_edge<const N: usize>(edge: &Edge, fan: &(Vec2, [Vec2; N]), best: &mut [f64; N]) {
+        let w = edge.start - fan.0;
+        let tn = w.cross(edge.dir);
+        for (b, &dir) in best.iter_mut().zip(&fan.1) {
+            if let Some(t) = edge.cast_ray_from(w, tn, dir)
+                && t < *b
+            {
+                *b = t;
+            }
+        }
+    }
+
     /// The sum of the rho_i of a fan of N rays (None if the sensor has another number), edge
     /// by edge so that the rays share what depends only on the edge and the origin; the same
-    /// hits, in the same order, as casting ray by ray.
+    /// hits, in the same order, as casting ray by ray. What is out of sight is skipped, and
+    /// the rays are turned into the world frame only once something is in it.
     #[inline]
-    fn fan_sum<const N: usize, const ROBOTS: bool>(
-        &self,
-        origin: Vec2,
-        cos_h: f64,
-        sin_h: f64,
-        near: &[Edge],
-        robots: &[Disc],
-    ) -> Option<f64> {
+    fn fan_sum<const N: usize, const ROBOTS: bool>(&self, view: &View<'_>) -> Option<f64> {
         let rays: &[IrRay; N] = self.rays.as_slice().try_into().ok()?;
-        let dirs = rays.map(|r| rotate(r.dir, cos_h, sin_h));
         let mut best = [f64::INFINITY; N];
-        for edge in near {
-            let w = edge.start - origin;
-            let tn = w.cross(edge.dir);
-            for (b, &dir) in best.iter_mut().zip(&dirs) {
-                if let Some(t) = edge.cast_ray_from(w, tn, dir)
-                    && t < *b
-                {
-                    *b = t;
+        let mut fan: Option<(Vec2, [Vec2; N])> = None;
+        if view.sight_bit == 0 {
+            for edge in view.near {
+                Self::cast_edge(
+                    edge,
+                    fan.get_or_insert_with(|| self.fan(rays, view)),
+                    &mut best,
+                );
+            }
+        } else {
+            for (edge, &mask) in view.near.iter().zip(view.near_sight) {
+                if mask & view.sight_bit != 0 {
+                    let f = fan.get_or_insert_with(|| self.fan(rays, view));
+                    Self::cast_edge(edge, f, &mut best);
                 }
             }
         }
         if ROBOTS {
-            // Robots are listed out to the farthest-seeing sensor's reach; a body beyond this
-            // sensor's range (with a margin for rounding) could only give hits that read 0.
-            let range = self.config.range * (1.0 + 1e-9);
-            for disc in robots {
-                let beyond = range + disc.radius;
-                if (disc.centre - origin).norm_sq() > beyond * beyond {
+            // Robots are listed out to the farthest-seeing sensor's reach.
+            let sight = view.centre + rotate(self.sight.centre, view.cos_h, view.sin_h);
+            for disc in view.robots {
+                let apart = self.sight.radius + disc.radius;
+                if (disc.centre - sight).norm_sq() > apart * apart {
                     continue;
                 }
-                for (b, &dir) in best.iter_mut().zip(&dirs) {
-                    if let Some(t) = disc.cast_ray(origin, dir)
+                let (origin, dirs) = fan.get_or_insert_with(|| self.fan(rays, view));
+                for (b, &dir) in best.iter_mut().zip(dirs.iter()) {
+                    if let Some(t) = disc.cast_ray(*origin, dir)
                         && t < *b
                     {
                         *b = t;
                     }
                 }
             }
+        }
+        if fan.is_none() {
+            return Some(0.0); // nothing in sight: every ray reads 0
         }
         Some(
             rays.iter()
@@ -257,9 +332,28 @@ impl SensorKind for IrSensor {
         body_radius + self.config.range
     }
 
+    fn sight(&self) -> Option<Disc> {
+        Some(self.sight)
+    }
+
     #[inline]
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
-        let mut r = IrSensor::read(self, at.centre, at.cos_h, at.sin_h, at.near, at.robots);
+        let view = View {
+            centre: at.centre,
+            cos_h: at.cos_h,
+            sin_h: at.sin_h,
+            near: at.near,
+            near_sight: at.near_sight,
+            sight_bit: at.sight_bit,
+            robots: at.robots,
+        };
+        // Nothing in sight, and no robots to see: every ray reads 0.
+        let mut r = if at.in_sight & at.sight_bit == 0 && at.sight_bit != 0 && at.robots.is_empty()
+        {
+            0.0
+        } else {
+            self.read_in(&view)
+        };
         if self.config.noise > 0.0 {
             r = self.add_noise(r, noise.normal());
         }

@@ -23,6 +23,13 @@ pub struct Surroundings<'a> {
     pub body_radius: f64,
     /// The edges within every sensor's reach of the centre (see [`SensorKind::reach`]).
     pub near: &'a [Edge],
+    /// For each of the `near` edges, the bits of the sensors whose sight it meets (see
+    /// [`crate::sight`]).
+    pub near_sight: &'a [u64],
+    /// The bits of every sensor that has an edge in sight.
+    pub in_sight: u64,
+    /// The bit of the sensor being read (0 if it declares no sight: then it sees every edge).
+    pub sight_bit: u64,
     /// The whole arena, for sensors that see beyond that reach (lights).
     pub arena: &'a Arena,
     /// The bodies of the other robots of the team whose rims come within the sensors' reach
@@ -62,6 +69,13 @@ pub trait SensorKind: Sized {
     /// default the same as for edges. The world lists the robots within the largest.
     fn robot_reach(&self, body_radius: f64) -> f64 {
         self.reach(body_radius)
+    }
+
+    /// A disc in the body frame holding every point where an edge can change its reading, if
+    /// it is small enough to be worth telling: the world then marks which edges meet it
+    /// ([`Surroundings::near_sight`]). None (the default) shows it every edge within reach.
+    fn sight(&self) -> Option<Disc> {
+        None
     }
 
     /// Builds whatever it needs from the arena once, before any step, so that no step
