@@ -209,41 +209,6 @@ impl Edge {
     }
 }
 
-/// An edge seen from a robot: in its body frame (centre at the origin, heading along +x),
-/// with its line in normal form, so that a sensor can tell from its own constants whether the
-/// edge may come into its sight.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BodyEdge {
-    /// The edge in the body frame.
-    pub edge: Edge,
-    /// Unit normal of the edge's line (body frame).
-    pub normal: Vec2,
-    /// The line is the points p with `normal . p = offset`.
-    pub offset: f64,
-}
-
-impl BodyEdge {
-    /// `edge` (world frame) seen from a robot at `centre` whose heading has cosine `cos_h`
-    /// and sine `sin_h`.
-    #[inline]
-    pub fn new(edge: &Edge, centre: Vec2, cos_h: f64, sin_h: f64) -> Self {
-        let to_body = |v: Vec2| Vec2::new(v.x * cos_h + v.y * sin_h, v.y * cos_h - v.x * sin_h);
-        let start = to_body(edge.start - centre);
-        let dir = to_body(edge.dir);
-        let inv_len = edge.inv_len_sq.sqrt();
-        let normal = Vec2::new(-dir.y * inv_len, dir.x * inv_len);
-        Self {
-            edge: Edge {
-                start,
-                dir,
-                inv_len_sq: edge.inv_len_sq,
-            },
-            normal,
-            offset: normal.dot(start),
-        }
-    }
-}
-
 /// Whether `p` lies inside the closed polygon `vertices` (even-odd rule).
 pub fn point_in_polygon(p: Vec2, vertices: &[Vec2]) -> bool {
     let mut inside = false;

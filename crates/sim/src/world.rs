@@ -5,7 +5,7 @@ use crate::arena::Arena;
 use crate::body::Body;
 use crate::brain::Brain;
 use crate::edge_grid::EdgeGrid;
-use crate::geometry::{BodyEdge, Disc, Edge, Pose, Vec2};
+use crate::geometry::{Disc, Edge, Pose, Vec2};
 use crate::motor::DcMotor;
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseStreams;
@@ -14,7 +14,7 @@ use crate::rng::RngKey;
 use crate::robot::RobotConfig;
 use crate::sensors::schedule::whole_steps;
 use crate::sensors::{Odometer, Sensor, SensorTiming, Surroundings, UpdateSchedule};
-use crate::sight::Sights;
+use crate::sight::{BodyEdge, Sights};
 use std::sync::Arc;
 
 /// Everything a world is built from (already checked, see [`crate::scenario`]).

@@ -173,6 +173,17 @@ impl IrSensor {
         self.read_in(&view)
     }
 
+    /// [`IrSensor::read_in`] given `in_sight`, the bits of every sensor with an edge in sight.
+    #[inline(always)]
+    fn read_sighted(&self, view: &View<'_>, in_sight: u64) -> f64 {
+        // Nothing in sight, and no robots to see: every ray reads 0.
+        if in_sight & view.sight_bit == 0 && view.sight_bit != 0 && view.robots.is_empty() {
+            0.0
+        } else {
+            self.read_in(view)
+        }
+    }
+
     /// [`IrSensor::read`] skipping the edges and the robots that lie out of sight.
     #[inline(always)]
     fn read_in(&self, view: &View<'_>) -> f64 {
@@ -212,13 +223,11 @@ impl IrSensor {
     #[inline]
     fn rho(&self, ray: &IrRay, d: f64) -> f64 {
         let c = &self.config;
-        if d <= 0.0 {
-            1.0
-        } else if d < c.range {
-            (ray.cos_kappa * (c.a / (d * d) + c.b)).min(1.0)
-        } else {
-            0.0
-        }
+        // Computed whether or not the ray is in range, and chosen without a branch: which rays
+        // see a wall changes from step to step, and guessing it wrong costs more than this.
+        let seen = (ray.cos_kappa * (c.a / (d * d) + c.b)).min(1.0);
+        let in_range = if d < c.range { seen } else { 0.0 };
+        if d <= 0.0 { 1.0 } else { in_range }
     }
 
     /// The ray origin and the world-frame ray directions at the view's pose.
@@ -347,13 +356,7 @@ impl SensorKind for IrSensor {
             sight_bit: at.sight_bit,
             robots: at.robots,
         };
-        // Nothing in sight, and no robots to see: every ray reads 0.
-        let mut r = if at.in_sight & at.sight_bit == 0 && at.sight_bit != 0 && at.robots.is_empty()
-        {
-            0.0
-        } else {
-            self.read_in(&view)
-        };
+        let mut r = self.read_sighted(&view, at.in_sight);
         if self.config.noise > 0.0 {
             r = self.add_noise(r, noise.normal());
         }
@@ -364,6 +367,65 @@ impl SensorKind for IrSensor {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sight::{BodyEdge, Sights};
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Skipping what lies out of sight changes no reading, bit for bit: random sensors
+        /// (openings up to pi, so both shapes of sight disc), random edges around a robot at a
+        /// random pose, near ones and grazing ones, with and without other robots.
+        #[test]
+        fn sighted_reading_equals_casting_every_ray(
+            angle in -3.2f64..3.2,
+            rays in 1u32..7,
+            opening in 0.0f64..std::f64::consts::PI,
+            range in 0.01f64..0.5,
+            radius in 0.01f64..0.2,
+            heading in -3.2f64..3.2,
+            centre in (-1.0f64..1.0, -1.0f64..1.0),
+            ends in prop::collection::vec((-1.5f64..1.5, -1.5f64..1.5, -1.5f64..1.5, -1.5f64..1.5), 1..12),
+            robots in prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 0..3),
+        ) {
+            let config = IrSensorConfig { angle, rays, opening, range, ..IrSensorConfig::default() };
+            let sensor = IrSensor::new(config, radius);
+            let mut sights = Sights::default();
+            let bit = sights.add(SensorKind::sight(&sensor));
+            let centre = Vec2::new(centre.0, centre.1);
+            let (sin_h, cos_h) = heading.sin_cos();
+            // Half the edges pass close by the sensor, so that many are in sight.
+            let near: Vec<Edge> = ends
+                .iter()
+                .enumerate()
+                .map(|(i, &(ax, ay, bx, by))| {
+                    let k = if i % 2 == 0 { 0.2 } else { 1.0 };
+                    Edge::new(centre + Vec2::new(ax, ay) * k, centre + Vec2::new(bx, by) * k)
+                })
+                .collect();
+            let masks: Vec<u64> = near
+                .iter()
+                .map(|e| sights.mask(&BodyEdge::new(e, centre, cos_h, sin_h)))
+                .collect();
+            let in_sight = masks.iter().fold(0, |a, m| a | m);
+            let discs: Vec<Disc> = robots
+                .iter()
+                .map(|&(x, y)| Disc { centre: centre + Vec2::new(x, y) * 0.3, radius: 0.03 })
+                .collect();
+            for others in [&[][..], &discs[..]] {
+                let reference = sensor.read(centre, cos_h, sin_h, &near, others);
+                let view = View {
+                    centre,
+                    cos_h,
+                    sin_h,
+                    near: &near,
+                    near_sight: &masks,
+                    sight_bit: bit,
+                    robots: others,
+                };
+                let sighted = sensor.read_sighted(&view, in_sight);
+                prop_assert_eq!(sighted.to_bits(), reference.to_bits(), "{} vs {}", sighted, reference);
+            }
+        }
+    }
 
     fn wall_at(x: f64) -> Vec<Edge> {
         vec![Edge::new(Vec2::new(x, -5.0), Vec2::new(x, 5.0))]
