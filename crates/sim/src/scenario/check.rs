@@ -1,16 +1,14 @@
 //! Validation of a scenario: every number in range, every part consistent with the others.
 
 use super::polygon::{check_coordinate, check_polygons};
-use super::quote::number;
+use super::values::{Check, count, finite, non_negative, positive, problem, within};
 use super::{MAX_STEPS, Scenario, ScenarioConfig};
 use crate::brains::BrainConfig;
 use crate::geometry::Vec2;
-use crate::sensors::range_bearing::MAX_SECTORS;
 use crate::sensors::schedule::whole_steps;
 use crate::sensors::{SensorTiming, UpdateSchedule};
 use crate::timing::{TimedEvent, busiest_step};
 use crate::world::WorldConfig;
-use std::f64::consts::PI;
 
 /// The first thing wrong with a scenario: the key path and what is allowed there.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,77 +19,6 @@ pub struct Problem {
     pub message: String,
     /// A key to point at instead when `key` is not written in the file.
     pub fallback: Option<String>,
-}
-
-type Check = Result<(), Problem>;
-
-fn problem(key: impl Into<String>, message: impl Into<String>) -> Problem {
-    Problem {
-        key: key.into(),
-        message: message.into(),
-        fallback: None,
-    }
-}
-
-fn finite(key: &str, v: f64) -> Check {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(problem(
-            key,
-            format!("{} is not allowed: give a finite number", number(v)),
-        ))
-    }
-}
-
-fn positive(key: &str, v: f64) -> Check {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(problem(
-            key,
-            format!(
-                "{} is out of range: allowed are finite numbers > 0",
-                number(v)
-            ),
-        ))
-    }
-}
-
-fn non_negative(key: &str, v: f64) -> Check {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(problem(
-            key,
-            format!(
-                "{} is out of range: allowed are finite numbers >= 0",
-                number(v)
-            ),
-        ))
-    }
-}
-
-fn within(key: &str, v: f64, lo: f64, hi: f64, allowed: &str) -> Check {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(problem(
-            key,
-            format!("{} is out of range: allowed are {allowed}", number(v)),
-        ))
-    }
-}
-
-fn count(key: &str, n: u64, lo: u64, hi: u64) -> Check {
-    if (lo..=hi).contains(&n) {
-        Ok(())
-    } else {
-        Err(problem(
-            key,
-            format!("{n} is out of range: allowed are whole numbers from {lo} to {hi}"),
-        ))
-    }
 }
 
 /// Two finite numbers, one per motor (left, right).
@@ -266,80 +193,43 @@ impl ScenarioConfig {
                 schedule: Some(schedule),
             });
         };
+        // Each kind checks its own values (beside its reading, in its own file); the timing
+        // of every read is checked here, against dt and the step's budget.
         for (i, s) in r.ir_sensors.iter().enumerate() {
             let key = format!("robot.ir_sensors[{i}]");
-            finite(&format!("{key}.angle"), s.angle)?;
-            count(&format!("{key}.rays"), u64::from(s.rays), 1, 1000)?;
-            within(
-                &format!("{key}.opening"),
-                s.opening,
-                0.0,
-                PI,
-                "numbers from 0 to pi (rad)",
-            )?;
-            positive(&format!("{key}.range"), s.range)?;
-            non_negative(&format!("{key}.a"), s.a)?;
-            non_negative(&format!("{key}.b"), s.b)?;
-            non_negative(&format!("{key}.noise"), s.noise)?;
+            s.check(&key)?;
             let sched = timing(&key, &s.timing, dt)?;
             event(format!("ir{} read", i + 1), &key, &s.timing, sched);
         }
         for (i, s) in r.light_sensors.iter().enumerate() {
             let key = format!("robot.light_sensors[{i}]");
-            finite(&format!("{key}.angle"), s.angle)?;
-            non_negative(&format!("{key}.noise"), s.noise)?;
-            positive(&format!("{key}.max_reading"), s.max_reading)?;
+            s.check(&key)?;
             let sched = timing(&key, &s.timing, dt)?;
             event(format!("light{} read", i + 1), &key, &s.timing, sched);
         }
         if let Some(l) = &r.laser {
-            finite("robot.laser.angle", l.angle)?;
-            count("robot.laser.rays", u64::from(l.rays), 1, 10_000)?;
-            within(
-                "robot.laser.opening",
-                l.opening,
-                0.0,
-                2.0 * PI,
-                "numbers from 0 to 2 pi (rad)",
-            )?;
-            positive("robot.laser.range", l.range)?;
-            non_negative("robot.laser.noise", l.noise)?;
+            l.check("robot.laser")?;
             let sched = timing("robot.laser", &l.timing, dt)?;
             event("laser read".into(), "robot.laser", &l.timing, sched);
         }
         if let Some(c) = &r.compass {
-            non_negative("robot.compass.noise", c.noise)?;
+            c.check("robot.compass")?;
             let sched = timing("robot.compass", &c.timing, dt)?;
             event("compass read".into(), "robot.compass", &c.timing, sched);
         }
         for (i, s) in r.bumpers.iter().enumerate() {
             let key = format!("robot.bumpers[{i}]");
-            finite(&format!("{key}.angle"), s.angle)?;
-            within(
-                &format!("{key}.width"),
-                s.width,
-                f64::MIN_POSITIVE,
-                2.0 * PI,
-                "numbers > 0 and <= 2 pi (rad)",
-            )?;
-            non_negative(&format!("{key}.margin"), s.margin)?;
+            s.check(&key)?;
             let sched = timing(&key, &s.timing, dt)?;
             event(format!("bumper{} read", i + 1), &key, &s.timing, sched);
         }
         if let Some(s) = &r.range_and_bearing {
             let key = "robot.range_and_bearing";
-            count(
-                &format!("{key}.sectors"),
-                u64::from(s.sectors),
-                1,
-                u64::from(MAX_SECTORS),
-            )?;
-            positive(&format!("{key}.range"), s.range)?;
-            non_negative(&format!("{key}.noise"), s.noise)?;
+            s.check(key)?;
             let sched = timing(key, &s.timing, dt)?;
             event("range and bearing read".into(), key, &s.timing, sched);
         }
-        non_negative("robot.odometer.noise", r.odometer.noise)?;
+        r.odometer.check("robot.odometer")?;
         let sched = timing("robot.odometer", &r.odometer.timing, dt)?;
         event(
             "odometer read".into(),

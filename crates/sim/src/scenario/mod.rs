@@ -12,6 +12,7 @@ pub mod polygon;
 pub mod quote;
 mod read;
 pub mod team;
+pub(crate) mod values;
 mod written;
 
 pub use arity::check_lengths;

@@ -7,7 +7,9 @@ use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
+use crate::scenario::values::{Check, finite, non_negative, within};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 /// A bumper as declared in a scenario file.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -98,6 +100,22 @@ impl SensorKind for BumperConfig {
     #[inline]
     fn read(&self, at: &Surroundings<'_>, _noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
         out[0] = self.read_with_robots(at.centre, at.heading, at.body_radius, at.near, at.robots);
+    }
+}
+
+impl BumperConfig {
+    /// Checks its values; `key` is its key path in the scenario file (its timing is checked
+    /// with the others', against dt).
+    pub(crate) fn check(&self, key: &str) -> Check {
+        finite(&format!("{key}.angle"), self.angle)?;
+        within(
+            &format!("{key}.width"),
+            self.width,
+            f64::MIN_POSITIVE,
+            2.0 * PI,
+            "numbers > 0 and <= 2 pi (rad)",
+        )?;
+        non_negative(&format!("{key}.margin"), self.margin)
     }
 }
 

@@ -6,6 +6,7 @@ use crate::angle::wrap_once;
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
+use crate::scenario::values::{Check, non_negative};
 use serde::{Deserialize, Serialize};
 
 /// The compass as declared in a scenario file (not fitted unless declared).
@@ -49,5 +50,12 @@ impl SensorKind for CompassConfig {
             0.0
         };
         out[0] = CompassConfig::read(self, at.heading, n);
+    }
+}
+impl CompassConfig {
+    /// Checks its values; `key` is its key path in the scenario file (its timing is checked
+    /// with the others', against dt).
+    pub(crate) fn check(&self, key: &str) -> Check {
+        non_negative(&format!("{key}.noise"), self.noise)
     }
 }

@@ -7,7 +7,9 @@ use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
+use crate::scenario::values::{Check, count, finite, non_negative, positive, within};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 /// How noise enters an IR reading.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -361,6 +363,26 @@ impl SensorKind for IrSensor {
             r = self.add_noise(r, noise.normal());
         }
         out[0] = r;
+    }
+}
+
+impl IrSensorConfig {
+    /// Checks its values; `key` is its key path in the scenario file (its timing is checked
+    /// with the others', against dt).
+    pub(crate) fn check(&self, key: &str) -> Check {
+        finite(&format!("{key}.angle"), self.angle)?;
+        count(&format!("{key}.rays"), u64::from(self.rays), 1, 1000)?;
+        within(
+            &format!("{key}.opening"),
+            self.opening,
+            0.0,
+            PI,
+            "numbers from 0 to pi (rad)",
+        )?;
+        positive(&format!("{key}.range"), self.range)?;
+        non_negative(&format!("{key}.a"), self.a)?;
+        non_negative(&format!("{key}.b"), self.b)?;
+        non_negative(&format!("{key}.noise"), self.noise)
     }
 }
 

@@ -7,7 +7,9 @@ use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
+use crate::scenario::values::{Check, count, finite, non_negative, positive, within};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 /// A laser range finder as declared in a scenario file.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -128,6 +130,24 @@ impl SensorKind for Laser {
                 *d = self.add_noise(*d, noise.normal());
             }
         }
+    }
+}
+
+impl LaserConfig {
+    /// Checks its values; `key` is its key path in the scenario file (its timing is checked
+    /// with the others', against dt).
+    pub(crate) fn check(&self, key: &str) -> Check {
+        finite(&format!("{key}.angle"), self.angle)?;
+        count(&format!("{key}.rays"), u64::from(self.rays), 1, 10_000)?;
+        within(
+            &format!("{key}.opening"),
+            self.opening,
+            0.0,
+            2.0 * PI,
+            "numbers from 0 to 2 pi (rad)",
+        )?;
+        positive(&format!("{key}.range"), self.range)?;
+        non_negative(&format!("{key}.noise"), self.noise)
     }
 }
 

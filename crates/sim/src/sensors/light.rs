@@ -10,6 +10,7 @@ use crate::geometry::{Edge, Vec2};
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
+use crate::scenario::values::{Check, finite, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
 /// A light sensor as declared in a scenario file.
@@ -150,6 +151,16 @@ impl SensorKind for LightSensor {
             r = self.add_noise(r, noise.normal());
         }
         out[0] = r;
+    }
+}
+
+impl LightSensorConfig {
+    /// Checks its values; `key` is its key path in the scenario file (its timing is checked
+    /// with the others', against dt).
+    pub(crate) fn check(&self, key: &str) -> Check {
+        finite(&format!("{key}.angle"), self.angle)?;
+        non_negative(&format!("{key}.noise"), self.noise)?;
+        positive(&format!("{key}.max_reading"), self.max_reading)
     }
 }
 

@@ -15,9 +15,11 @@
 //! [`range_bearing`], has an edge reach of 0 and a robot reach of its range), and their
 //! reading. Then add one line to the registration list in [`fitted`], where its inputs are to
 //! come among the others (a new kind goes last, so that robots without it keep every input's
-//! slot and every recorded trace). Beside that the kind needs its field on
-//! [`crate::RobotConfig`] and its checks in `scenario/check.rs` (values in range, its timing
-//! event, its timing in `resolved`). A sensor with noise adds its [`crate::NoiseSource`]
+//! slot and every recorded trace). Its configuration checks its own values
+//! (`fn check(&self, key)`, beside the rest of the sensor, with the helpers of
+//! `scenario/values.rs`). Beside that the kind needs its field on [`crate::RobotConfig`] and
+//! one entry in `scenario/check.rs`'s list of sensors (its `check`, its timing event) and in
+//! `resolved` (its timing). A sensor with noise adds its [`crate::NoiseSource`]
 //! variant too, with a new [`crate::Purpose`] (the next free number: never renumber one),
 //! which gives it its own noise stream; then its field in the experiment's `[noise]` table
 //! (`NoiseConfig`, whose `SOURCES` list the checks, grids and reports go through) and its

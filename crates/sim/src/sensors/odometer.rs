@@ -3,6 +3,7 @@
 use super::schedule::SensorTiming;
 use crate::angle::wrap_once;
 use crate::geometry::Pose;
+use crate::scenario::values::{Check, non_negative};
 use serde::{Deserialize, Serialize};
 
 /// The odometer as declared in a scenario file. Every robot has one, as in ARSim.
@@ -66,6 +67,14 @@ impl Odometer {
         e.heading = wrap_once(e.heading + dphi);
         e.x += ds * e.heading.cos();
         e.y += ds * e.heading.sin();
+    }
+}
+
+impl OdometerConfig {
+    /// Checks its values; `key` is its key path in the scenario file (its timing is checked
+    /// with the others', against dt).
+    pub(crate) fn check(&self, key: &str) -> Check {
+        non_negative(&format!("{key}.noise"), self.noise)
     }
 }
 

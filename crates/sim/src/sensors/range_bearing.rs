@@ -15,6 +15,7 @@ use super::schedule::SensorTiming;
 use crate::noise_source::NoiseSource;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
+use crate::scenario::values::{Check, count, non_negative, positive};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
@@ -156,6 +157,21 @@ impl SensorKind for RangeAndBearing {
                 *r = self.add_noise(*r, noise.normal());
             }
         }
+    }
+}
+
+impl RangeAndBearingConfig {
+    /// Checks its values; `key` is its key path in the scenario file (its timing is checked
+    /// with the others', against dt).
+    pub(crate) fn check(&self, key: &str) -> Check {
+        count(
+            &format!("{key}.sectors"),
+            u64::from(self.sectors),
+            1,
+            u64::from(MAX_SECTORS),
+        )?;
+        positive(&format!("{key}.range"), self.range)?;
+        non_negative(&format!("{key}.noise"), self.noise)
     }
 }
 
