@@ -2,7 +2,7 @@
 
 use crate::brain::Brain;
 
-/// signal_m = clamp(bias_m + sum_i w[m][i] input_i, -1, 1) for m = left, right.
+/// `signal_m = clamp(bias_m + sum_i w[m][i] input_i, -1, 1)` for m = left, right.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearBrain {
     bias: [f64; 2],

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum BrainConfig {
-    /// `kind = "linear"`: signal_m = clamp(bias_m + sum_i weights[m][i] input_i, -1, 1).
+    /// `kind = "linear"`: `signal_m = clamp(bias_m + sum_i weights[m][i] input_i, -1, 1)`.
     Linear(LinearBrainConfig),
     /// `kind = "random-walk"`: ARSim's default brain.
     RandomWalk(RandomWalkConfig),
