@@ -82,6 +82,11 @@ impl Sights {
         }
     }
 
+    /// Whether no sensor has a bit.
+    pub fn is_empty(&self) -> bool {
+        self.xs.is_empty() && !self.shared
+    }
+
     /// The bits of the sensors that may see `edge`.
     #[inline]
     pub fn mask(&self, edge: &BodyEdge) -> u64 {

@@ -126,6 +126,12 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
     }
 }
 
+/// Fewest sensors with a sight disc for which the survey marks the edges each may see. With
+/// fewer, the test's set-up for each edge costs more than the casts it saves: `arsim-default`
+/// (2 IR sensors of 1 m range, some 25 edges within reach) paid 2,435 instructions per step
+/// with the marks and 2,175 without, the e-puck (8 sensors) 3,166 with and 3,614 without.
+const MIN_SIGHTED: usize = 4;
+
 /// How far from the robot's centre an edge can matter: to the body or to any sensor.
 fn reach(sensors: &[Sensor], radius: f64) -> f64 {
     sensors
@@ -164,6 +170,9 @@ impl World {
         let reach = reach(&fitted, robot.body.radius);
         let robot_reach = robot_reach(&fitted, robot.body.radius);
         let mut slots = 0;
+        // Sight tests pay for themselves only with enough sensors to share each edge's set-up.
+        let sighted = fitted.iter().filter(|s| s.sight().is_some()).count();
+        let cull = sighted >= MIN_SIGHTED;
         let mut sights = Sights::default();
         let sensors: Vec<Timed> = fitted
             .into_iter()
@@ -173,7 +182,7 @@ impl World {
                 slots += inputs;
                 Timed {
                     schedule: schedule(sensor.timing(), dt),
-                    sight_bit: sights.add(sensor.sight()),
+                    sight_bit: sights.add(sensor.sight().filter(|_| cull)),
                     sensor,
                     inputs,
                 }
@@ -391,12 +400,9 @@ impl World {
     /// body frame. Returns whether an edge is closer than the radius.
     fn survey(&mut self) -> bool {
         let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
-        let (cos_h, sin_h) = (self.state.cos_h, self.state.sin_h);
         let r_sq = self.body.radius * self.body.radius;
         let mut collided = false;
         self.near.clear();
-        self.near_sight.clear();
-        let mut in_sight = 0;
         let edges = self.arena.edges();
         for &i in self.grid.near(centre) {
             let edge = edges[i as usize];
@@ -404,15 +410,25 @@ impl World {
             collided |= d_sq < r_sq;
             if d_sq <= self.reach_sq {
                 self.near.push(edge);
-                let mask = self
-                    .sights
-                    .mask(&BodyEdge::new(&edge, centre, cos_h, sin_h));
-                self.near_sight.push(mask);
-                in_sight |= mask;
             }
         }
-        self.in_sight = in_sight;
+        if !self.sights.is_empty() {
+            self.mark_sights(centre);
+        }
         collided
+    }
+
+    /// Marks each edge within reach with the bits of the sensors that may see it.
+    fn mark_sights(&mut self, centre: Vec2) {
+        let (cos_h, sin_h) = (self.state.cos_h, self.state.sin_h);
+        self.near_sight.clear();
+        let mut in_sight = 0;
+        for edge in &self.near {
+            let mask = self.sights.mask(&BodyEdge::new(edge, centre, cos_h, sin_h));
+            self.near_sight.push(mask);
+            in_sight |= mask;
+        }
+        self.in_sight = in_sight;
     }
 
     /// The true state of the robot.

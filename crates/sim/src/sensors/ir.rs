@@ -225,11 +225,13 @@ impl IrSensor {
     #[inline]
     fn rho(&self, ray: &IrRay, d: f64) -> f64 {
         let c = &self.config;
-        // Computed whether or not the ray is in range, and chosen without a branch: which rays
-        // see a wall changes from step to step, and guessing it wrong costs more than this.
-        let seen = (ray.cos_kappa * (c.a / (d * d) + c.b)).min(1.0);
-        let in_range = if d < c.range { seen } else { 0.0 };
-        if d <= 0.0 { 1.0 } else { in_range }
+        if d <= 0.0 {
+            1.0
+        } else if d < c.range {
+            (ray.cos_kappa * (c.a / (d * d) + c.b)).min(1.0)
+        } else {
+            0.0
+        }
     }
 
     /// The ray origin and the world-frame ray directions at the view's pose.
