@@ -126,10 +126,11 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
     }
 }
 
-/// Fewest sensors with a sight disc for which the survey marks the edges each may see. With
-/// fewer, the test's set-up for each edge costs more than the casts it saves: `arsim-default`
-/// (2 IR sensors of 1 m range, some 25 edges within reach) paid 2,435 instructions per step
-/// with the marks and 2,175 without, the e-puck (8 sensors) 3,166 with and 3,614 without.
+/// Fewest sensors with a sight disc for which the survey marks the edges each may see; with
+/// fewer, each sensor tests the edges against its own disc as it reads. Marks share each edge's
+/// set-up among the sensors and pay only when there are enough of them: `arsim-default` (2 IR
+/// sensors of 1 m range, some 25 edges within reach) costs 2,435 instructions per step with
+/// marks and 2,024 with its sensors' own tests, the noisy e-puck (8 sensors) 3,119 with marks.
 const MIN_SIGHTED: usize = 4;
 
 /// How far from the robot's centre an edge can matter: to the body or to any sensor.

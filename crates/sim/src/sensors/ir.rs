@@ -63,7 +63,8 @@ impl Default for IrSensorConfig {
 }
 
 /// What a reading looks at: the pose, the edges within reach with the bits of the sensors that
-/// may see each, the sensor's own bit (0: cast against every edge) and the other robots' bodies.
+/// may see each, the sensor's own bit (0: no marks) and the other robots' bodies.
+#[derive(Clone, Copy)]
 struct View<'a> {
     centre: Vec2,
     cos_h: f64,
@@ -71,6 +72,9 @@ struct View<'a> {
     near: &'a [Edge],
     near_sight: &'a [u64],
     sight_bit: u64,
+    /// Whether to skip edges clear of the sight disc when there are no marks (not for the
+    /// reference reading, which casts every ray against every edge).
+    cull: bool,
     robots: &'a [Disc],
 }
 
@@ -170,6 +174,7 @@ impl IrSensor {
             near,
             near_sight: &[],
             sight_bit: 0,
+            cull: false,
             robots,
         };
         self.read_in(&view)
@@ -267,13 +272,23 @@ impl IrSensor {
         let rays: &[IrRay; N] = self.rays.as_slice().try_into().ok()?;
         let mut best = [f64::INFINITY; N];
         let mut fan: Option<(Vec2, [Vec2; N])> = None;
-        if view.sight_bit == 0 {
+        if view.sight_bit == 0 && !view.cull {
             for edge in view.near {
                 Self::cast_edge(
                     edge,
                     fan.get_or_insert_with(|| self.fan(rays, view)),
                     &mut best,
                 );
+            }
+        } else if view.sight_bit == 0 {
+            // No marks (too few sensors for them to pay): the sight disc, placed here.
+            let sight = view.centre + rotate(self.sight.centre, view.cos_h, view.sin_h);
+            let r_sq = self.sight.radius * self.sight.radius;
+            for edge in view.near {
+                if edge.distance_sq(sight) <= r_sq {
+                    let f = fan.get_or_insert_with(|| self.fan(rays, view));
+                    Self::cast_edge(edge, f, &mut best);
+                }
             }
         } else {
             for (edge, &mask) in view.near.iter().zip(view.near_sight) {
@@ -358,6 +373,7 @@ impl SensorKind for IrSensor {
             near: at.near,
             near_sight: at.near_sight,
             sight_bit: at.sight_bit,
+            cull: true,
             robots: at.robots,
         };
         let mut r = self.read_sighted(&view, at.in_sight);
@@ -436,17 +452,21 @@ mod tests {
                 .collect();
             for others in [&[][..], &discs[..]] {
                 let reference = sensor.read(centre, cos_h, sin_h, &near, others);
-                let view = View {
+                let marked = View {
                     centre,
                     cos_h,
                     sin_h,
                     near: &near,
                     near_sight: &masks,
                     sight_bit: bit,
+                    cull: true,
                     robots: others,
                 };
-                let sighted = sensor.read_sighted(&view, in_sight);
-                prop_assert_eq!(sighted.to_bits(), reference.to_bits(), "{} vs {}", sighted, reference);
+                let unmarked = View { near_sight: &[], sight_bit: 0, ..marked };
+                for (view, seen) in [(&marked, in_sight), (&unmarked, 0)] {
+                    let sighted = sensor.read_sighted(view, seen);
+                    prop_assert_eq!(sighted.to_bits(), reference.to_bits(), "{} vs {}", sighted, reference);
+                }
             }
         }
     }
