@@ -128,10 +128,12 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
 
 /// Fewest sensors with a sight disc for which the survey marks the edges each may see; with
 /// fewer, each sensor tests the edges against its own disc as it reads. Marks share each edge's
-/// set-up among the sensors and pay only when there are enough of them: `arsim-default` (2 IR
-/// sensors of 1 m range, some 25 edges within reach) costs 2,435 instructions per step with
-/// marks and 2,024 with its sensors' own tests, the noisy e-puck (8 sensors) 3,119 with marks.
-const MIN_SIGHTED: usize = 4;
+/// set-up among the sensors and pay only when there are enough of them. Measured (callgrind):
+/// `arsim-default` (2 IR sensors of 1 m, some 25 edges within reach) 2,435 instructions per
+/// step with marks, 2,024 with the sensors' own tests; the obstacle-avoidance evolution (4 such
+/// sensors) 1.227e9 and 1.164e9 for 3 generations; the noisy e-puck (8 sensors of 0.12 m)
+/// 3,119 and 3,224. The smallest count measured to favour marks is 8.
+const MIN_SIGHTED: usize = 8;
 
 /// How far from the robot's centre an edge can matter: to the body or to any sensor.
 fn reach(sensors: &[Sensor], radius: f64) -> f64 {
