@@ -368,7 +368,9 @@ impl Optimizer for CmaEs {
         // Cumulative step-size adaptation.
         let sigma0 = self.params.sigma;
         s.sigma *= ((cs / st.d_sigma) * (norm_sigma / st.chi_n - 1.0)).exp();
-        s.sigma = s.sigma.clamp(MIN_SIGMA, MAX_SIGMA_FACTOR * sigma0);
+        // The cap never falls below the floor, however small the starting sigma.
+        let cap = (MAX_SIGMA_FACTOR * sigma0).max(MIN_SIGMA);
+        s.sigma = s.sigma.clamp(MIN_SIGMA, cap);
 
         s.generations_since_restart += 1;
         let window = self.history_len(lambda);

@@ -371,6 +371,20 @@ fn without_restarts_nothing_degenerates() {
     }
 }
 
+/// A starting sigma so small that a thousand times it is below the floor (1e-300, allowed
+/// by the checks) runs without the step-size clamp panicking (found by the fuzz test).
+#[test]
+fn a_tiny_starting_sigma_runs() {
+    let params = CmaesParams {
+        sigma: 1e-300,
+        ..CmaesParams::default()
+    };
+    let cmaes = CmaEs::new(params, vec![(-5.0, 5.0); 3], 2).unwrap();
+    let (end, _) = run(&cmaes, neg_sphere, cmaes.init(), 0, 50, |_, _| {});
+    cmaes.check_state(&end).unwrap();
+    assert!(end.sigma >= MIN_SIGMA, "{}", end.sigma);
+}
+
 #[test]
 fn corrupt_states_are_refused_with_a_reason() {
     let cmaes = CmaEs::new(CmaesParams::default(), vec![(0.0, 1.0); 3], 1).unwrap();
