@@ -103,11 +103,11 @@ pub struct IrSensor {
 /// skipping what lies outside never changes a reading.
 const SIGHT_MARGIN: (f64, f64) = (1e-9, 1e-9);
 
-/// The smallest disc holding the sector of radius `range` and opening `opening` (rad) with
-/// apex `mount` and axis `axis`: up to an opening of 2 pi / 3 the circle through the apex and
-/// the arc's two ends, beyond it the range's circle about the apex.
+/// A disc holding the sector of radius `range` and opening `opening` (rad) with apex `mount`
+/// and axis `axis`: up to an opening of 2 pi / 3 the circle through the apex and the arc's two
+/// ends (the smallest such disc up to pi / 2), beyond it the range's circle about the apex.
 fn sight_disc(mount: Vec2, axis: Vec2, opening: f64, range: f64) -> Disc {
-    let cos_half = (opening / 2.0).clamp(0.0, std::f64::consts::PI).cos();
+    let cos_half = (opening / 2.0).clamp(0.0, PI).cos();
     let (centre, radius) = if cos_half > 0.5 {
         let circum = range / (2.0 * cos_half);
         (mount + axis * circum, circum)
