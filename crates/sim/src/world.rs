@@ -399,8 +399,9 @@ impl World {
     }
 
     /// Step 7: checks the body (circle) against the edges the grid lists around it, and keeps
-    /// those close enough to matter to the sensors at this pose (in arena order), also in the
-    /// body frame. Returns whether an edge is closer than the radius.
+    /// those close enough to matter to the sensors at this pose (in arena order), marked with
+    /// the sensors that may see each if the robot has marks. Returns whether an edge is closer
+    /// than the radius.
     fn survey(&mut self) -> bool {
         let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
         let r_sq = self.body.radius * self.body.radius;

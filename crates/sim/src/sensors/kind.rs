@@ -28,7 +28,8 @@ pub struct Surroundings<'a> {
     pub near_sight: &'a [u64],
     /// The bits of every sensor that has an edge in sight.
     pub in_sight: u64,
-    /// The bit of the sensor being read (0 if it declares no sight: then it sees every edge).
+    /// The bit of the sensor being read (0 if it has none: no marks for it, every edge within
+    /// reach is shown to it).
     pub sight_bit: u64,
     /// The whole arena, for sensors that see beyond that reach (lights).
     pub arena: &'a Arena,
@@ -72,8 +73,9 @@ pub trait SensorKind: Sized {
     }
 
     /// A disc in the body frame holding every point where an edge can change its reading, if
-    /// it is small enough to be worth telling: the world then marks which edges meet it
-    /// ([`Surroundings::near_sight`]). None (the default) shows it every edge within reach.
+    /// it is small enough to be worth telling. When enough of a robot's sensors declare one,
+    /// the world marks which edges meet each ([`Surroundings::near_sight`]); otherwise the
+    /// sensor may test the edges against it itself. None (the default): no disc.
     fn sight(&self) -> Option<Disc> {
         None
     }
