@@ -101,8 +101,19 @@ pub struct World {
     near_sight: Vec<u64>,
     /// The bits of the sensors with an edge in sight.
     in_sight: u64,
-    /// The sensors' sight discs.
+    /// The sensors' sight discs, each widened by the skin.
     sights: Sights,
+    /// How far the lists may drift before they are made anew (m): see [`World::survey`].
+    skin: f64,
+    /// The farthest sight disc's centre from the body's centre (m): how far a turn swings it.
+    sight_arm: f64,
+    /// The pose at which `near` and `near_sight` were made (NaN: make them at the next survey).
+    listed: Pose,
+    /// The square of how far the centre may move from `listed` before an edge can touch the
+    /// body (0: test the edges at every step).
+    touch_clear_sq: f64,
+    /// The square of how far from the centre an edge is listed: the reach plus the skin.
+    list_sq: f64,
     reach_sq: f64,
     /// How far from the centre another robot's rim can matter to a sensor (m).
     robot_reach: f64,
@@ -135,6 +146,11 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
 /// 3,119 and 3,224. The smallest count measured to favour marks is 8.
 const MIN_SIGHTED: usize = 8;
 
+/// The survey's skin as a share of the reach: the edges are listed out to the reach plus the
+/// skin, and the sight discs widened by it, so that the lists hold until the robot has moved
+/// (or a disc swung) that far.
+const SKIN_PER_REACH: f64 = 0.06;
+
 /// How far from the robot's centre an edge can matter: to the body or to any sensor.
 fn reach(sensors: &[Sensor], radius: f64) -> f64 {
     sensors
@@ -151,18 +167,27 @@ fn robot_reach(sensors: &[Sensor], radius: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// A pose no survey has listed the edges at.
+fn unlisted() -> Pose {
+    Pose {
+        x: f64::NAN,
+        y: f64::NAN,
+        heading: f64::NAN,
+    }
+}
+
 impl World {
     /// Builds the world at its start pose with noise streams from `key`.
     pub fn new(config: &WorldConfig, key: &RngKey) -> Self {
         let sensors = Sensor::fitted(&config.robot);
-        let grid = config
-            .arena
-            .near_grid(reach(&sensors, config.robot.body.radius));
+        let reach = reach(&sensors, config.robot.body.radius);
+        let grid = config.arena.near_grid(reach * (1.0 + SKIN_PER_REACH));
         Self::build(config, key, grid, sensors)
     }
 
     /// [`World::new`] with the edges looked up in `grid`, which must list, around any point,
-    /// every edge within the robot's reach of it (as [`Arena::near_grid`] does).
+    /// every edge within the robot's reach of it, plus the survey's skin (as
+    /// [`Arena::near_grid`] of that distance does).
     pub fn with_grid(config: &WorldConfig, key: &RngKey, grid: Arc<EdgeGrid>) -> Self {
         Self::build(config, key, grid, Sensor::fitted(&config.robot))
     }
@@ -176,16 +201,25 @@ impl World {
         // Sight tests pay for themselves only with enough sensors to share each edge's set-up.
         let sighted = fitted.iter().filter(|s| s.sight().is_some()).count();
         let cull = sighted >= MIN_SIGHTED;
+        let skin = SKIN_PER_REACH * reach;
         let mut sights = Sights::default();
+        let mut sight_arm: f64 = 0.0;
         let sensors: Vec<Timed> = fitted
             .into_iter()
             .map(|sensor| {
                 sensor.prepare(&config.arena); // so that no step allocates
                 let inputs = sensor.inputs();
                 slots += inputs;
+                let sight = sensor.sight().filter(|_| cull).map(|d| {
+                    sight_arm = sight_arm.max(d.centre.norm_sq().sqrt());
+                    Disc {
+                        radius: d.radius + skin,
+                        ..d
+                    }
+                });
                 Timed {
                     schedule: schedule(sensor.timing(), dt),
-                    sight_bit: sights.add(sensor.sight().filter(|_| cull)),
+                    sight_bit: sights.add(sight),
                     sensor,
                     inputs,
                 }
@@ -216,6 +250,11 @@ impl World {
             near_sight: Vec::with_capacity(grid.longest_list()),
             in_sight: 0,
             sights,
+            skin,
+            sight_arm,
+            listed: unlisted(),
+            touch_clear_sq: 0.0,
+            list_sq: (reach + skin) * (reach + skin) * (1.0 + 1e-9),
             grid,
             reach_sq: reach * reach,
             robot_reach,
@@ -248,6 +287,7 @@ impl World {
         self.steps = 0;
         self.signals = [0.0; 2];
         self.torques = [0.0; 2];
+        self.listed = unlisted();
         self.collided = self.survey();
     }
 
@@ -398,31 +438,61 @@ impl World {
         self.survey();
     }
 
-    /// Step 7: checks the body (circle) against the edges the grid lists around it, and keeps
-    /// those close enough to matter to the sensors at this pose (in arena order), marked with
-    /// the sensors that may see each if the robot has marks. Returns whether an edge is closer
-    /// than the radius.
+    /// Step 7: checks the body (circle) against the edges within reach, which the survey
+    /// lists, with the bits of the sensors that may see each if the robot has marks. Returns
+    /// whether an edge is closer than the radius.
+    ///
+    /// The lists hold for a while: they take the edges out to the reach plus a skin, and the
+    /// marks use sight discs widened by it, so they stay supersets of what the step needs
+    /// until the centre has moved, or a disc swung with a turn, as far as the skin. Only then
+    /// are they made anew. Supersets change no reading: what they add lies beyond every
+    /// sensor's range. Collisions are tested against the list only when the centre has come
+    /// near enough to the nearest edge.
     fn survey(&mut self) -> bool {
-        let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
+        let st = &self.state;
+        let centre = Vec2::new(st.pose.x, st.pose.y);
+        let at = Vec2::new(self.listed.x, self.listed.y);
+        let mut moved_sq = (centre - at).norm_sq();
+        // Each sight disc's centre moves by at most the centre's move plus its arm times the
+        // turn (NaN, as after a reset, fails the test).
+        let left = self.skin - self.sight_arm * (st.pose.heading - self.listed.heading).abs();
+        if !(left >= 0.0 && moved_sq <= left * left) {
+            self.list_edges(centre);
+            moved_sq = 0.0;
+        }
+        if moved_sq < self.touch_clear_sq {
+            return false;
+        }
         let r_sq = self.body.radius * self.body.radius;
-        let mut collided = false;
+        self.near.iter().any(|e| e.distance_sq(centre) < r_sq)
+    }
+
+    /// Lists the edges the grid gives around `centre` that lie within the reach plus the skin
+    /// (in arena order), marks them if the robot has marks, and notes how far the centre may
+    /// move before one can touch the body.
+    fn list_edges(&mut self, centre: Vec2) {
         self.near.clear();
         let edges = self.arena.edges();
+        let mut nearest_sq = f64::INFINITY;
         for &i in self.grid.near(centre) {
             let edge = edges[i as usize];
             let d_sq = edge.distance_sq(centre);
-            collided |= d_sq < r_sq;
-            if d_sq <= self.reach_sq {
+            if d_sq <= self.list_sq {
                 self.near.push(edge);
+                nearest_sq = nearest_sq.min(d_sq);
             }
         }
+        // Edges beyond the list are farther than the skin from touching; rounding is covered
+        // by taking a little off.
+        let clear = (nearest_sq.sqrt() - self.body.radius).min(self.skin) * (1.0 - 1e-9);
+        self.touch_clear_sq = if clear > 0.0 { clear * clear } else { 0.0 };
+        self.listed = self.state.pose;
         if !self.sights.is_empty() {
             self.mark_sights(centre);
         }
-        collided
     }
 
-    /// Marks each edge within reach with the bits of the sensors that may see it.
+    /// Marks each listed edge with the bits of the sensors that may see it.
     fn mark_sights(&mut self, centre: Vec2) {
         let (cos_h, sin_h) = (self.state.cos_h, self.state.sin_h);
         self.near_sight.clear();
@@ -481,7 +551,11 @@ impl World {
 
     /// How many edges lie within the sensors' reach of the robot at the current pose.
     pub fn edges_in_reach(&self) -> usize {
-        self.near.len()
+        let centre = Vec2::new(self.state.pose.x, self.state.pose.y);
+        self.near
+            .iter()
+            .filter(|e| e.distance_sq(centre) <= self.reach_sq)
+            .count()
     }
 
     /// Steps taken since the last reset.
