@@ -1,8 +1,9 @@
-//! Which sensors may see which edge: on a robot with enough sensors that declare a sight disc
-//! (a disc in the body frame holding every point where an edge can change its reading, see
-//! [`crate::sensors::SensorKind::sight`]), each gets one bit, and the world's survey marks each
-//! edge within reach with the bits of the sensors whose disc it meets. A sensor then casts only
-//! against its own edges, and one that sees none skips its geometry altogether.
+//! Which sensors may see which edge: each sensor that declares a sight disc (a disc in the body
+//! frame holding every point where an edge can change its reading, see
+//! [`crate::sensors::SensorKind::sight`]) gets one bit, and the world's survey marks each listed
+//! edge with the bits of the sensors whose disc (widened by the survey's skin) it meets. A
+//! sensor then casts only against its own edges, and one that sees none skips its geometry
+//! altogether.
 //!
 //! The test, in the body frame, is whether the disc meets the edge's line and its shadow on
 //! that line overlaps the edge: a superset of the discs the edge meets, and each disc is

@@ -137,15 +137,6 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
     }
 }
 
-/// Fewest sensors with a sight disc for which the survey marks the edges each may see; with
-/// fewer, each sensor tests the edges against its own disc as it reads. Marks share each edge's
-/// set-up among the sensors and pay only when there are enough of them. Measured (callgrind):
-/// `arsim-default` (2 IR sensors of 1 m, some 25 edges within reach) 2,435 instructions per
-/// step with marks, 2,024 with the sensors' own tests; the obstacle-avoidance evolution (4 such
-/// sensors) 1.227e9 and 1.164e9 for 3 generations; the noisy e-puck (8 sensors of 0.12 m)
-/// 3,119 and 3,224. The smallest count measured to favour marks is 8.
-const MIN_SIGHTED: usize = 8;
-
 /// The survey's skin as a share of the reach: the edges are listed out to the reach plus the
 /// skin, and the sight discs widened by it, so that the lists hold until the robot has moved
 /// (or a disc swung) that far.
@@ -198,9 +189,6 @@ impl World {
         let reach = reach(&fitted, robot.body.radius);
         let robot_reach = robot_reach(&fitted, robot.body.radius);
         let mut slots = 0;
-        // Sight tests pay for themselves only with enough sensors to share each edge's set-up.
-        let sighted = fitted.iter().filter(|s| s.sight().is_some()).count();
-        let cull = sighted >= MIN_SIGHTED;
         let skin = SKIN_PER_REACH * reach;
         let mut sights = Sights::default();
         let mut sight_arm: f64 = 0.0;
@@ -210,7 +198,7 @@ impl World {
                 sensor.prepare(&config.arena); // so that no step allocates
                 let inputs = sensor.inputs();
                 slots += inputs;
-                let sight = sensor.sight().filter(|_| cull).map(|d| {
+                let sight = sensor.sight().map(|d| {
                     sight_arm = sight_arm.max(d.centre.norm_sq().sqrt());
                     Disc {
                         radius: d.radius + skin,
@@ -439,7 +427,7 @@ impl World {
     }
 
     /// Step 7: checks the body (circle) against the edges within reach, which the survey
-    /// lists, with the bits of the sensors that may see each if the robot has marks. Returns
+    /// lists, with the bits of the sensors that may see each (see [`crate::sight`]). Returns
     /// whether an edge is closer than the radius.
     ///
     /// The lists hold for a while: they take the edges out to the reach plus a skin, and the
@@ -468,7 +456,7 @@ impl World {
     }
 
     /// Lists the edges the grid gives around `centre` that lie within the reach plus the skin
-    /// (in arena order), marks them if the robot has marks, and notes how far the centre may
+    /// (in arena order), marks them with the sensors that may see each, and notes how far the centre may
     /// move before one can touch the body.
     fn list_edges(&mut self, centre: Vec2) {
         self.near.clear();

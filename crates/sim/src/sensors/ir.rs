@@ -72,9 +72,6 @@ struct View<'a> {
     near: &'a [Edge],
     near_sight: &'a [u64],
     sight_bit: u64,
-    /// Whether to skip edges clear of the sight disc when there are no marks (not for the
-    /// reference reading, which casts every ray against every edge).
-    cull: bool,
     robots: &'a [Disc],
 }
 
@@ -174,7 +171,6 @@ impl IrSensor {
             near,
             near_sight: &[],
             sight_bit: 0,
-            cull: false,
             robots,
         };
         self.read_in(&view)
@@ -272,23 +268,14 @@ impl IrSensor {
         let rays: &[IrRay; N] = self.rays.as_slice().try_into().ok()?;
         let mut best = [f64::INFINITY; N];
         let mut fan: Option<(Vec2, [Vec2; N])> = None;
-        if view.sight_bit == 0 && !view.cull {
+        if view.sight_bit == 0 {
+            // No marks: every edge within reach.
             for edge in view.near {
                 Self::cast_edge(
                     edge,
                     fan.get_or_insert_with(|| self.fan(rays, view)),
                     &mut best,
                 );
-            }
-        } else if view.sight_bit == 0 {
-            // No marks (too few sensors for them to pay): the sight disc, placed here.
-            let sight = view.centre + rotate(self.sight.centre, view.cos_h, view.sin_h);
-            let r_sq = self.sight.radius * self.sight.radius;
-            for edge in view.near {
-                if edge.distance_sq(sight) <= r_sq {
-                    let f = fan.get_or_insert_with(|| self.fan(rays, view));
-                    Self::cast_edge(edge, f, &mut best);
-                }
             }
         } else {
             for (edge, &mask) in view.near.iter().zip(view.near_sight) {
@@ -373,7 +360,6 @@ impl SensorKind for IrSensor {
             near: at.near,
             near_sight: at.near_sight,
             sight_bit: at.sight_bit,
-            cull: true,
             robots: at.robots,
         };
         let mut r = self.read_sighted(&view, at.in_sight);
@@ -459,14 +445,10 @@ mod tests {
                     near: &near,
                     near_sight: &masks,
                     sight_bit: bit,
-                    cull: true,
                     robots: others,
                 };
-                let unmarked = View { near_sight: &[], sight_bit: 0, ..marked };
-                for (view, seen) in [(&marked, in_sight), (&unmarked, 0)] {
-                    let sighted = sensor.read_sighted(view, seen);
-                    prop_assert_eq!(sighted.to_bits(), reference.to_bits(), "{} vs {}", sighted, reference);
-                }
+                let sighted = sensor.read_sighted(&marked, in_sight);
+                prop_assert_eq!(sighted.to_bits(), reference.to_bits(), "{} vs {}", sighted, reference);
             }
         }
     }

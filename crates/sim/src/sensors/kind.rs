@@ -21,7 +21,9 @@ pub struct Surroundings<'a> {
     pub heading: f64,
     /// The body's radius (m).
     pub body_radius: f64,
-    /// The edges within every sensor's reach of the centre (see [`SensorKind::reach`]).
+    /// Every edge within every sensor's reach of the centre (see [`SensorKind::reach`]), and
+    /// maybe some beyond it: the survey keeps its list for a few steps (see
+    /// [`crate::World`]'s step 7), so a reading must not change for an edge out of its reach.
     pub near: &'a [Edge],
     /// For each of the `near` edges, the bits of the sensors whose sight it meets (see
     /// [`crate::sight`]).
@@ -73,9 +75,9 @@ pub trait SensorKind: Sized {
     }
 
     /// A disc in the body frame holding every point where an edge can change its reading, if
-    /// it is small enough to be worth telling. When enough of a robot's sensors declare one,
-    /// the world marks which edges meet each ([`Surroundings::near_sight`]); otherwise the
-    /// sensor may test the edges against it itself. None (the default): no disc.
+    /// it is small enough to be worth telling. The world's survey then marks which edges meet
+    /// it ([`Surroundings::near_sight`], [`Surroundings::sight_bit`]). None (the default): no
+    /// disc, and the sensor is shown every edge within reach.
     fn sight(&self) -> Option<Disc> {
         None
     }
