@@ -92,10 +92,10 @@ pub struct World {
     state: RobotState,
     /// Brain inputs in [`RobotConfig::input_names`] order; held between sensor updates.
     readings: Vec<f64>,
-    /// The arena's edges around any point, for this robot's reach.
+    /// The arena's edges around any point, for this robot's reach plus the skin.
     grid: Arc<EdgeGrid>,
-    /// The edges within reach of the sensors at the current pose, copied out contiguously for
-    /// the ray loops.
+    /// The edges within the reach plus the skin of where the survey last listed them (`listed`):
+    /// a superset of those within reach now, copied out contiguously for the ray loops.
     near: Vec<Edge>,
     /// For each `near` edge, the bits of the sensors that may see it.
     near_sight: Vec<u64>,
