@@ -112,7 +112,8 @@ pub struct World {
     /// The square of how far the centre may move from `listed` before an edge can touch the
     /// body (0: test the edges at every step).
     touch_clear_sq: f64,
-    /// The square of how far from the centre an edge is listed: the reach plus the skin.
+    /// The square of how far from the centre an edge is listed: the reach plus the skin (and
+    /// its slack).
     list_sq: f64,
     reach_sq: f64,
     /// How far from the centre another robot's rim can matter to a sensor (m).
@@ -141,6 +142,10 @@ fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
 /// skin, and the sight discs widened by it, so that the lists hold until the robot has moved
 /// (or a disc swung) that far.
 const SKIN_PER_REACH: f64 = 0.06;
+
+/// The share of the skin by which the lists, the widened discs and the collision clearance
+/// err on the safe side, so that rounding in the tests of the skin never matters.
+const SKIN_SLACK: f64 = 0.01;
 
 /// How far from the robot's centre an edge can matter: to the body or to any sensor.
 fn reach(sensors: &[Sensor], radius: f64) -> f64 {
@@ -172,7 +177,9 @@ impl World {
     pub fn new(config: &WorldConfig, key: &RngKey) -> Self {
         let sensors = Sensor::fitted(&config.robot);
         let reach = reach(&sensors, config.robot.body.radius);
-        let grid = config.arena.near_grid(reach * (1.0 + SKIN_PER_REACH));
+        let grid = config
+            .arena
+            .near_grid(reach * (1.0 + SKIN_PER_REACH * (1.0 + SKIN_SLACK)));
         Self::build(config, key, grid, sensors)
     }
 
@@ -201,7 +208,7 @@ impl World {
                 let sight = sensor.sight().map(|d| {
                     sight_arm = sight_arm.max(d.centre.norm_sq().sqrt());
                     Disc {
-                        radius: d.radius + skin,
+                        radius: d.radius + skin * (1.0 + SKIN_SLACK),
                         ..d
                     }
                 });
@@ -242,7 +249,7 @@ impl World {
             sight_arm,
             listed: unlisted(),
             touch_clear_sq: 0.0,
-            list_sq: (reach + skin) * (reach + skin) * (1.0 + 1e-9),
+            list_sq: (reach + skin * (1.0 + SKIN_SLACK)).powi(2),
             grid,
             reach_sq: reach * reach,
             robot_reach,
@@ -470,9 +477,8 @@ impl World {
                 nearest_sq = nearest_sq.min(d_sq);
             }
         }
-        // Edges beyond the list are farther than the skin from touching; rounding is covered
-        // by taking a little off.
-        let clear = (nearest_sq.sqrt() - self.body.radius).min(self.skin) * (1.0 - 1e-9);
+        // Edges beyond the list are farther than the skin from touching.
+        let clear = (nearest_sq.sqrt() - self.body.radius).min(self.skin) - self.skin * SKIN_SLACK;
         self.touch_clear_sq = if clear > 0.0 { clear * clear } else { 0.0 };
         self.listed = self.state.pose;
         if !self.sights.is_empty() {
