@@ -147,6 +147,12 @@ const SKIN_PER_REACH: f64 = 0.06;
 /// err on the safe side, so that rounding in the tests of the skin never matters.
 const SKIN_SLACK: f64 = 0.01;
 
+/// How far from the centre the survey lists edges, for a robot of `reach`: the reach plus the
+/// skin and its slack (the grid is built for the same distance).
+fn list_reach(reach: f64) -> f64 {
+    reach * (1.0 + SKIN_PER_REACH * (1.0 + SKIN_SLACK))
+}
+
 /// How far from the robot's centre an edge can matter: to the body or to any sensor.
 fn reach(sensors: &[Sensor], radius: f64) -> f64 {
     sensors
@@ -177,9 +183,7 @@ impl World {
     pub fn new(config: &WorldConfig, key: &RngKey) -> Self {
         let sensors = Sensor::fitted(&config.robot);
         let reach = reach(&sensors, config.robot.body.radius);
-        let grid = config
-            .arena
-            .near_grid(reach * (1.0 + SKIN_PER_REACH * (1.0 + SKIN_SLACK)));
+        let grid = config.arena.near_grid(list_reach(reach));
         Self::build(config, key, grid, sensors)
     }
 
@@ -197,6 +201,7 @@ impl World {
         let robot_reach = robot_reach(&fitted, robot.body.radius);
         let mut slots = 0;
         let skin = SKIN_PER_REACH * reach;
+        let widening = skin * (1.0 + SKIN_SLACK);
         let mut sights = Sights::default();
         let mut sight_arm: f64 = 0.0;
         let sensors: Vec<Timed> = fitted
@@ -208,7 +213,7 @@ impl World {
                 let sight = sensor.sight().map(|d| {
                     sight_arm = sight_arm.max(d.centre.norm_sq().sqrt());
                     Disc {
-                        radius: d.radius + skin * (1.0 + SKIN_SLACK),
+                        radius: d.radius + widening,
                         ..d
                     }
                 });
@@ -249,7 +254,7 @@ impl World {
             sight_arm,
             listed: unlisted(),
             touch_clear_sq: 0.0,
-            list_sq: (reach + skin * (1.0 + SKIN_SLACK)).powi(2),
+            list_sq: list_reach(reach).powi(2),
             grid,
             reach_sq: reach * reach,
             robot_reach,

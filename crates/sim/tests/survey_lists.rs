@@ -60,14 +60,13 @@ fn check(
         ])
         .collect();
     let radius = if epuck { 0.037 } else { 0.2 };
-    let robot = RobotConfig {
+    let mut robot = RobotConfig {
         x: 0.0,
         y: 0.0,
         heading,
         ir_sensors: sensors(epuck),
         ..RobotConfig::default()
     };
-    let mut robot = robot;
     robot.body.radius = radius;
     let config = WorldConfig {
         dt: 0.01,
