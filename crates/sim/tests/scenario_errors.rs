@@ -125,8 +125,35 @@ fn time_step_must_be_positive() {
             ],
         );
     }
-    let src = "steps = 10\ndt = 1.0\n";
+    // dt = 1 s itself is allowed, for a body whose drag step it keeps stable.
+    let src = "steps = 10\ndt = 1.0\n[robot.body]\nalpha = 1.0\nbeta = 0.1\n";
     assert!(Scenario::from_toml(src, Path::new(FILE)).is_ok());
+}
+
+#[test]
+fn a_time_step_for_which_the_euler_step_grows_is_refused() {
+    // ARSim's body: V is multiplied by 1 - 15 dt / 3 each step, which grows in size beyond
+    // dt = 0.4 s (at dt = 1, by -4: too slowly to overflow within a 500-step probe, but a
+    // long trial gives NaN).
+    let src = "steps = 5000\ndt = 1.0\n";
+    refused(
+        src,
+        "dt =",
+        "dt",
+        &["dt = 1 s is not allowed", "by -4", "dt <= 0.4 s"],
+    );
+    assert!(Scenario::from_toml("steps = 5000\ndt = 0.4\n", Path::new(FILE)).is_ok());
+    // The turn has its own limit: 2 inertia / beta = 0.4 s here, below the speed's 6 s.
+    let turn = "steps = 10\ndt = 0.5\n[robot.body]\nalpha = 1.0\nbeta = 1.0\ninertia = 0.2\n";
+    refused(
+        turn,
+        "dt =",
+        "dt",
+        &[
+            "robot.body.beta / robot.body.inertia = 5 per s",
+            "dt <= 0.4 s",
+        ],
+    );
 }
 
 #[test]

@@ -1,6 +1,7 @@
-//! A short trial run at load time in open space, so that constants for which the motion is
-//! not finite (an inertia of 1e-300, a torque noise of 1e300) are refused with the parameters
-//! named, before any command relies on them (every fitness would be NaN).
+//! Whether the motion stays finite, checked at load time so that every command can rely on it
+//! (every fitness would be NaN otherwise): the drag terms' Euler step must not grow, and a short
+//! trial run in open space catches constants for which the motion is not finite (an inertia of
+//! 1e-300, a torque noise of 1e300), with the parameters named.
 
 use super::check::Problem;
 use super::quote::number;
@@ -19,6 +20,7 @@ const PROBES: [[f64; 2]; 3] = [[1.0, 1.0], [1.0, -1.0], [-1.0, -1.0]];
 /// without walls (its lights kept, for the light sensors) and refuses its constants if its
 /// state, its sensor readings or its motor torques stop being finite.
 pub fn check_dynamics(world: &WorldConfig, steps: u64) -> Result<(), Problem> {
+    check_drag_step(world)?;
     let open = WorldConfig {
         arena: Arena::new(Vec::new(), world.arena.lights().to_vec()),
         stop_on_collision: false,
@@ -45,6 +47,42 @@ pub fn check_dynamics(world: &WorldConfig, steps: u64) -> Result<(), Problem> {
             if !finite {
                 return Err(diverged(world, signals, step));
             }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a dt for which the explicit Euler step of the drag terms grows: V is multiplied by
+/// 1 - alpha dt / mass each step (and phi-dot by 1 - beta dt / inertia), which grows without
+/// bound once it falls below -1, however the torques are clamped. A probe of a few hundred
+/// steps can miss that (a factor of -4 overflows only after 512), a long trial does not.
+fn check_drag_step(world: &WorldConfig) -> Result<(), Problem> {
+    let b = &world.robot.body;
+    let limits = [
+        ("robot.body.alpha / robot.body.mass", b.alpha, b.mass),
+        ("robot.body.beta / robot.body.inertia", b.beta, b.inertia),
+    ];
+    for (rate, drag, mass) in limits {
+        if drag * world.dt > 2.0 * mass {
+            let most = limits
+                .iter()
+                .filter(|l| l.1 > 0.0)
+                .map(|l| 2.0 * l.2 / l.1)
+                .fold(f64::INFINITY, f64::min);
+            return Err(Problem {
+                key: "dt".into(),
+                message: format!(
+                    "dt = {} s is not allowed for this robot: with {rate} = {} per s the Euler \
+                     step multiplies the motion by {} each step and it grows without bound; \
+                     allowed are dt <= {} s for this body (2 mass / alpha, and 2 inertia / beta \
+                     for the turn), or a body with less drag or more mass or inertia",
+                    number(world.dt),
+                    number(drag / mass),
+                    number(1.0 - drag * world.dt / mass),
+                    number(most)
+                ),
+                fallback: Some("robot.body".into()),
+            });
         }
     }
     Ok(())
