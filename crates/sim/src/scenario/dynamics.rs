@@ -18,9 +18,9 @@ const PROBES: [[f64; 2]; 3] = [[1.0, 1.0], [1.0, -1.0], [-1.0, -1.0]];
 
 /// Runs the robot of `world` with each of [`PROBES`] for up to `steps` steps in an arena
 /// without walls (its lights kept, for the light sensors) and refuses its constants if its
-/// state, its sensor readings or its motor torques stop being finite.
+/// state, its sensor readings or its motor torques stop being finite; then refuses a dt for which
+/// the drag terms' Euler step grows.
 pub fn check_dynamics(world: &WorldConfig, steps: u64) -> Result<(), Problem> {
-    check_drag_step(world)?;
     let open = WorldConfig {
         arena: Arena::new(Vec::new(), world.arena.lights().to_vec()),
         stop_on_collision: false,
@@ -49,7 +49,8 @@ pub fn check_dynamics(world: &WorldConfig, steps: u64) -> Result<(), Problem> {
             }
         }
     }
-    Ok(())
+    // After the probes, so that constants far off (an inertia of 1e-300) are named as such.
+    check_drag_step(world)
 }
 
 /// Refuses a dt for which the explicit Euler step of the drag terms grows: V is multiplied by
