@@ -13,7 +13,7 @@ use crate::profile::PhysicsProfile;
 use crate::rng::RngKey;
 use crate::robot::RobotConfig;
 use crate::sensors::schedule::whole_steps;
-use crate::sensors::{Odometer, Sensor, SensorTiming, Surroundings, UpdateSchedule};
+use crate::sensors::{IrBank, Odometer, Sensor, SensorTiming, Surroundings, UpdateSchedule};
 use crate::sight::{BodyEdge, Sights};
 use std::sync::Arc;
 
@@ -86,6 +86,9 @@ pub struct World {
     motor: DcMotor,
     /// Every fitted sensor but the odometer, in brain-input order.
     sensors: Vec<Timed>,
+    /// The leading IR sensors read in one pass (see [`IrBank`]), if they qualify; the step
+    /// then reads `sensors` from the first after them.
+    ir_bank: Option<IrBank>,
     odometer: Odometer,
     odometer_schedule: UpdateSchedule,
     odometer_reading: Pose,
@@ -123,6 +126,22 @@ pub struct World {
     collided: bool,
     signals: [f64; 2],
     torques: [f64; 2],
+}
+
+/// The bank of the IR sensors that lead `sensors`, each updating every step with its own
+/// sight bit (the i-th 1 << i), if there are enough of them.
+fn ir_bank(sensors: &[Timed]) -> Option<IrBank> {
+    let leading = sensors
+        .iter()
+        .enumerate()
+        .map_while(|(i, t)| match &t.sensor {
+            Sensor::Ir(ir) if t.schedule.period_steps == 1 && t.sight_bit == 1 << i => {
+                Some(ir.clone())
+            }
+            _ => None,
+        })
+        .collect();
+    IrBank::new(leading)
 }
 
 fn schedule(timing: &SensorTiming, dt: f64) -> UpdateSchedule {
@@ -225,6 +244,7 @@ impl World {
                 }
             })
             .collect();
+        let ir_bank = ir_bank(&sensors);
         let inputs = slots + if robot.odometer.brain_input { 3 } else { 0 };
         debug_assert_eq!(inputs, robot.input_names().len());
         let start = Pose {
@@ -242,6 +262,7 @@ impl World {
             coeff_b: robot.body.b(),
             motor: robot.motors,
             sensors,
+            ir_bank,
             odometer: Odometer::new(robot.odometer, start),
             odometer_schedule: schedule(&robot.odometer.timing, dt),
             odometer_reading: start,
@@ -268,6 +289,20 @@ impl World {
         };
         world.reset(start, key);
         world
+    }
+
+    /// The same world reading its IR sensors one by one, as any other sensor (for the bank's
+    /// tests).
+    #[cfg(test)]
+    pub(crate) fn without_ir_bank(mut self) -> Self {
+        self.ir_bank = None;
+        self
+    }
+
+    /// Whether it reads its leading IR sensors in one pass.
+    #[cfg(test)]
+    pub(crate) fn has_ir_bank(&self) -> bool {
+        self.ir_bank.is_some()
     }
 
     /// Puts the robot at rest at `start`, clears every reading and restarts the noise streams
@@ -349,7 +384,14 @@ impl World {
         };
         // The sensors' slots are consecutive: split them off in turn (one bounds check each).
         let mut rest = &mut self.readings[..];
-        for t in &self.sensors {
+        let mut sensors = &self.sensors[..];
+        if let Some(bank) = &self.ir_bank {
+            let (out, tail) = std::mem::take(&mut rest).split_at_mut(bank.len());
+            rest = tail;
+            sensors = &sensors[bank.len()..];
+            bank.read(&at, &mut self.streams.draws(Some(NoiseSource::Ir)), out);
+        }
+        for t in sensors {
             let (out, tail) = std::mem::take(&mut rest).split_at_mut(t.inputs);
             rest = tail;
             if t.schedule.is_due(k) {

@@ -176,6 +176,21 @@ impl IrSensor {
         self.read_in(&view)
     }
 
+    /// The noise-free reading at `at` for the sensor with sight bit `sight_bit`.
+    #[inline(always)]
+    pub(crate) fn clean_reading(&self, at: &Surroundings<'_>, sight_bit: u64) -> f64 {
+        let view = View {
+            centre: at.centre,
+            cos_h: at.cos_h,
+            sin_h: at.sin_h,
+            near: at.near,
+            near_sight: at.near_sight,
+            sight_bit,
+            robots: at.robots,
+        };
+        self.read_sighted(&view, at.in_sight)
+    }
+
     /// [`IrSensor::read_in`] given `in_sight`, the bits of every sensor with an edge in sight.
     #[inline(always)]
     fn read_sighted(&self, view: &View<'_>, in_sight: u64) -> f64 {
@@ -353,16 +368,7 @@ impl SensorKind for IrSensor {
 
     #[inline]
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
-        let view = View {
-            centre: at.centre,
-            cos_h: at.cos_h,
-            sin_h: at.sin_h,
-            near: at.near,
-            near_sight: at.near_sight,
-            sight_bit: at.sight_bit,
-            robots: at.robots,
-        };
-        let mut r = self.read_sighted(&view, at.in_sight);
+        let mut r = self.clean_reading(at, at.sight_bit);
         if self.config.noise > 0.0 {
             r = self.add_noise(r, noise.normal());
         }
