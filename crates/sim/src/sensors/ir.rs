@@ -191,6 +191,43 @@ impl IrSensor {
         self.read_sighted(&view, at.in_sight)
     }
 
+    /// [`IrSensor::clean_reading`] of a lone robot's sensor that has an edge in sight (its bit
+    /// `sight_bit` is among `at.in_sight`): the fan is turned into the world frame at once,
+    /// with none of the tests the general reading makes first. The same reading, bit for bit.
+    #[inline]
+    pub(crate) fn reading_in_sight(&self, at: &Surroundings<'_>, sight_bit: u64) -> f64 {
+        match self.rays.len() {
+            1 => self.fan_in_sight::<1>(at, sight_bit),
+            2 => self.fan_in_sight::<2>(at, sight_bit),
+            3 => self.fan_in_sight::<3>(at, sight_bit),
+            4 => self.fan_in_sight::<4>(at, sight_bit),
+            _ => None,
+        }
+        .unwrap_or_else(|| self.clean_reading(at, sight_bit))
+    }
+
+    /// [`IrSensor::reading_in_sight`] for a fan of N rays (None if it has another number).
+    #[inline(always)]
+    fn fan_in_sight<const N: usize>(&self, at: &Surroundings<'_>, sight_bit: u64) -> Option<f64> {
+        let rays: &[IrRay; N] = self.rays.as_slice().try_into().ok()?;
+        let (cos_h, sin_h) = (at.cos_h, at.sin_h);
+        let fan = (
+            self.position(at.centre, cos_h, sin_h),
+            rays.map(|r| rotate(r.dir, cos_h, sin_h)),
+        );
+        let mut best = [f64::INFINITY; N];
+        for (edge, &mask) in at.near.iter().zip(at.near_sight) {
+            if mask & sight_bit != 0 {
+                Self::cast_edge(edge, &fan, &mut best);
+            }
+        }
+        let sum = rays
+            .iter()
+            .zip(best)
+            .fold(0.0, |sum, (ray, d)| sum + self.rho(ray, d));
+        Some(sum / N as f64)
+    }
+
     /// [`IrSensor::read_in`] given `in_sight`, the bits of every sensor with an edge in sight.
     #[inline(always)]
     fn read_sighted(&self, view: &View<'_>, in_sight: u64) -> f64 {

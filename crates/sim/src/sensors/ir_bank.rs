@@ -56,7 +56,7 @@ impl IrBank {
             while seen != 0 {
                 let i = seen.trailing_zeros() as usize;
                 seen &= seen - 1;
-                out[i] = self.sensors[i].clean_reading(at, 1 << i);
+                out[i] = self.sensors[i].reading_in_sight(at, 1 << i);
             }
         } else {
             for (i, (o, s)) in out.iter_mut().zip(&self.sensors).enumerate() {
