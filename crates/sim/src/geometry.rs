@@ -182,13 +182,16 @@ impl Edge {
         // when sn's does or |sn| exceeds |denom| by more than rounding could hide. (Flipping
         // signs is exact; only quotients that would underflow to -0 are judged differently.)
         let flip = 1f64.copysign(denom);
-        let (tn_s, sn_s) = (tn * flip, sn * flip);
-        if tn_s < 0.0 || sn_s < 0.0 || sn_s > denom * flip * (1.0 + 1e-12) {
+        let (tn_s, sn_s, denom_s) = (tn * flip, sn * flip, denom * flip);
+        if tn_s < 0.0 || sn_s < 0.0 || sn_s > denom_s * (1.0 + 1e-12) {
             return None;
         }
         let t = tn / denom;
-        let s = sn / denom;
-        (t >= 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
+        // s = sn / denom is in [0, 1] whenever 0 <= sn_s <= |denom|: so it is in reals, and
+        // rounding, monotonic, cannot carry a quotient past 0 or 1. Only the narrow band
+        // above |denom| (and NaN) needs the quotient itself.
+        let on_edge = sn_s <= denom_s || (0.0..=1.0).contains(&(sn / denom));
+        (t >= 0.0 && on_edge).then_some(t)
     }
 
     /// Whether the closed segment from `a` to `b` crosses this edge.
