@@ -365,7 +365,9 @@ impl World {
     }
 
     /// Step 1 of the flow: every sensor that is due takes a reading at the current pose, and
-    /// the odometer integrates the step's wheel displacements.
+    /// the odometer integrates the step's wheel displacements. The leading IR sensors are read
+    /// in one pass when they qualify (see [`IrBank`]), with the readings and noise draws of
+    /// reading them one by one.
     fn read_sensors(&mut self, robots: &[Disc]) {
         let k = self.steps;
         let st = self.state;

@@ -4,7 +4,9 @@
 //! The world reads them all through one enum, [`Sensor`], whose registration list in
 //! [`fitted`] fixes the order of the brain inputs (and of [`crate::RobotConfig::input_names`]).
 //! The odometer stands apart: it integrates every step, and its estimate is the last three
-//! inputs when it is a brain input.
+//! inputs when it is a brain input. One shortcut sits beside the enum: a robot's leading IR
+//! sensors, when each updates every step, are read in one pass (`ir_bank`), with the same
+//! readings and draws (tested), so that the e-puck's eight pay the dispatch once.
 //!
 //! # Adding a sensor
 //!
