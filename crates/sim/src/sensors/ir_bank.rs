@@ -12,7 +12,9 @@ use crate::noise_streams::NoiseDraws;
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct IrBank {
     sensors: Vec<IrSensor>,
-    /// Each sensor's noise standard deviation (0: none).
+    /// Each sensor's noise standard deviation (0: none), copied out of the configurations so
+    /// that the noise loop reads them side by side (through `IrSensor::add_noise` the noisy
+    /// e-puck costs 58 Ir more per step).
     sigmas: Vec<f64>,
     /// Every sensor has additive noise of a positive sigma: the noise loop needs no tests.
     all_additive: bool,
