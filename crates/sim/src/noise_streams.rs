@@ -89,8 +89,10 @@ pub(crate) const NORMALS: usize = 64;
 #[derive(Clone, Debug)]
 pub struct Stream {
     words: Words,
+    /// The draws made and not yet taken are `normals[next..end]`, in order.
     normals: [f64; NORMALS],
     next: usize,
+    end: usize,
 }
 
 impl Stream {
@@ -99,15 +101,16 @@ impl Stream {
         Self {
             words: Words::new(rng),
             normals: [0.0; NORMALS],
-            next: NORMALS,
+            next: 0,
+            end: 0,
         }
     }
 
     /// The next standard normal draw.
     #[inline(always)]
     fn normal(&mut self) -> f64 {
-        if self.next == NORMALS {
-            self.make(0);
+        if self.next == self.end {
+            self.make(0, NORMALS);
         }
         let n = self.normals[self.next];
         self.next += 1;
@@ -117,19 +120,28 @@ impl Stream {
     /// The next `n` draws (at most [`NORMALS`]), in order.
     #[inline(always)]
     fn batch(&mut self, n: usize) -> &[f64] {
-        if NORMALS - self.next < n {
-            // Keep the draws in hand at the front, and make the rest after them.
-            let kept = NORMALS - self.next;
-            self.normals.copy_within(self.next.., 0);
-            self.make(kept);
-        }
+        self.ready(n, NORMALS);
         let from = self.next;
         self.next += n;
         &self.normals[from..from + n]
     }
 
-    /// Makes the draws after the first `kept` anew, from the generator, and starts from the
-    /// first.
+    /// Makes sure that the next `n` draws (at most [`NORMALS`]) are made: if fewer are in
+    /// hand, keeps those at the front and makes draws after them until `fill` (at least `n`)
+    /// are in hand.
+    #[inline(always)]
+    fn ready(&mut self, n: usize, fill: usize) {
+        if self.end - self.next < n {
+            let kept = self.end - self.next;
+            if kept > 0 {
+                self.normals.copy_within(self.next..self.end, 0);
+            }
+            self.make(kept, fill);
+        }
+    }
+
+    /// Makes `normals[kept..fill]` anew, from the generator, after the `kept` draws in hand at
+    /// the front, and starts from the first.
     ///
     /// Each draw tries the ziggurat's common case here, with the word index in a register:
     /// one word, one product, one comparison, as the sampler's own first step (the layers'
@@ -137,10 +149,10 @@ impl Stream {
     /// back and the sampler draws from it, so the draws are its own, word for word.
     #[cold]
     #[inline(never)]
-    fn make(&mut self, kept: usize) {
+    fn make(&mut self, kept: usize, fill: usize) {
         let edges = layer_edges();
         let mut next = self.words.next;
-        for n in &mut self.normals[kept..] {
+        for n in &mut self.normals[kept..fill] {
             if next == WORDS {
                 self.words.refill();
                 next = 0;
@@ -159,6 +171,7 @@ impl Stream {
         }
         self.words.next = next;
         self.next = 0;
+        self.end = fill;
     }
 }
 
@@ -215,6 +228,14 @@ impl NoiseStreams {
     /// Fresh streams for `key`, one per source (each from its own [`crate::Purpose`]).
     pub(crate) fn new(key: &RngKey) -> Self {
         Self(NoiseSource::ALL.map(|s| Stream::new(key.stream(s.purpose()))))
+    }
+
+    /// Makes the next `n` draws of `source` (at most [`NORMALS`]) now, if they are not made
+    /// yet, and no more. The step calls this while it waits on a long computation, so that it
+    /// then finds its draws made: the draws stay the same, only the time they are made moves.
+    #[inline]
+    pub(crate) fn make_ahead(&mut self, source: NoiseSource, n: usize) {
+        self.0[source.index()].ready(n, n);
     }
 
     /// A standard normal draw from `source`'s stream.
@@ -306,13 +327,21 @@ mod tests {
     }
 
     #[test]
-    fn a_stream_draws_what_the_bare_generator_draws_one_by_one_or_in_batches() {
+    fn a_stream_draws_what_the_bare_generator_draws_one_by_one_in_batches_or_made_ahead() {
         // Enough normals to cross many refills and to reach the ziggurat's rare tail paths;
-        // batches of every size, so that some straddle the end of what is in hand.
+        // batches of every size, so that some straddle the end of what is in hand, some after
+        // draws made ahead.
         let mut reference = ChaCha8Rng::seed_from_u64(7);
         let mut stream = Stream::new(ChaCha8Rng::seed_from_u64(7));
         let mut drawn = 0;
-        for size in (0..=NORMALS).cycle().take(6000) {
+        for (i, size) in (0..=NORMALS).cycle().take(6000).enumerate() {
+            // Some draws made ahead first: as many as the batch asks, or fewer or more.
+            match i % 4 {
+                1 => stream.ready(size, size),
+                2 => stream.ready(size / 2, size / 2),
+                3 => stream.ready((size * 7) % (NORMALS + 1), (size * 7) % (NORMALS + 1)),
+                _ => {}
+            }
             let draws: Vec<f64> = if size % 3 == 0 {
                 (0..size).map(|_| stream.normal()).collect()
             } else {

@@ -8,7 +8,7 @@ use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Disc, Edge, Pose, Vec2};
 use crate::motor::DcMotor;
 use crate::noise_source::NoiseSource;
-use crate::noise_streams::NoiseStreams;
+use crate::noise_streams::{NORMALS, NoiseStreams};
 use crate::profile::PhysicsProfile;
 use crate::rng::RngKey;
 use crate::robot::RobotConfig;
@@ -122,6 +122,9 @@ pub struct World {
     /// How far from the centre another robot's rim can matter to a sensor (m).
     robot_reach: f64,
     streams: NoiseStreams,
+    /// The draws that every step takes from a source, made ahead while the move waits on the
+    /// heading's `sincos` (see [`World::advance`]).
+    draws_per_step: Vec<(NoiseSource, usize)>,
     steps: u64,
     collided: bool,
     signals: [f64; 2],
@@ -245,6 +248,21 @@ impl World {
             })
             .collect();
         let ir_bank = ir_bank(&sensors);
+        let draws_per_step = [
+            (NoiseSource::Ir, ir_bank.as_ref().map_or(0, IrBank::draws)),
+            (
+                NoiseSource::Motor,
+                2 * usize::from(robot.motors.torque_noise > 0.0),
+            ),
+            (
+                NoiseSource::Odometer,
+                2 * usize::from(robot.odometer.noise > 0.0),
+            ),
+        ]
+        .into_iter()
+        .filter(|&(_, n)| n > 0)
+        .map(|(source, n)| (source, n.min(NORMALS)))
+        .collect();
         let inputs = slots + if robot.odometer.brain_input { 3 } else { 0 };
         debug_assert_eq!(inputs, robot.input_names().len());
         let start = Pose {
@@ -282,6 +300,7 @@ impl World {
             robot,
             state: RobotState::default(),
             streams: NoiseStreams::new(key),
+            draws_per_step,
             steps: 0,
             collided: false,
             signals: [0.0; 2],
@@ -449,6 +468,12 @@ impl World {
         st.phidot += phi_ddot * dt;
         let heading = wrap_once(st.pose.heading + st.phidot * dt);
         let (sin_h, cos_h) = heading.sin_cos();
+        // Everything after waits on the sine and cosine: make the next step's draws meanwhile
+        // (a step is far longer than what the core holds in flight, so they cost time anywhere
+        // else). 5% of the noisy e-puck's time, and the same draws.
+        for &(source, n) in &self.draws_per_step {
+            self.streams.make_ahead(source, n);
+        }
         st.velocity = Vec2::new(st.v * cos_h, st.v * sin_h);
         st.pose = Pose {
             x: st.pose.x + st.velocity.x * dt,

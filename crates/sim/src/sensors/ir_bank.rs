@@ -46,6 +46,11 @@ impl IrBank {
         self.sensors.len()
     }
 
+    /// How many noise draws a reading of all of them takes (one per sensor with noise).
+    pub(crate) fn draws(&self) -> usize {
+        self.sigmas.iter().filter(|&&sigma| sigma > 0.0).count()
+    }
+
     /// Writes every sensor's reading into `out` (one slot each), drawing the noise from `noise`,
     /// the IR sensors' stream.
     #[inline]
