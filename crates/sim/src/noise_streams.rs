@@ -147,6 +147,10 @@ impl Stream {
     /// one word, one product, one comparison, as the sampler's own first step (the layers'
     /// edges read out of it by [`layer_edges`]). When that step would not accept, the word goes
     /// back and the sampler draws from it, so the draws are its own, word for word.
+    ///
+    /// Marked cold although [`NoiseStreams::make_ahead`] calls it every step: the calls from
+    /// [`Stream::normal`] and [`Stream::batch`] are the rare ones, and without the mark
+    /// `arsim-default` runs 17 more instructions per step in the same time.
     #[cold]
     #[inline(never)]
     fn make(&mut self, kept: usize, fill: usize) {
@@ -235,6 +239,7 @@ impl NoiseStreams {
     /// then finds its draws made: the draws stay the same, only the time they are made moves.
     #[inline]
     pub(crate) fn make_ahead(&mut self, source: NoiseSource, n: usize) {
+        debug_assert!(n <= NORMALS, "{n} draws made ahead");
         self.0[source.index()].ready(n, n);
     }
 

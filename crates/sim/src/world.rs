@@ -8,7 +8,7 @@ use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Disc, Edge, Pose, Vec2};
 use crate::motor::DcMotor;
 use crate::noise_source::NoiseSource;
-use crate::noise_streams::{NORMALS, NoiseStreams};
+use crate::noise_streams::NoiseStreams;
 use crate::profile::PhysicsProfile;
 use crate::rng::RngKey;
 use crate::robot::RobotConfig;
@@ -261,7 +261,6 @@ impl World {
         ]
         .into_iter()
         .filter(|&(_, n)| n > 0)
-        .map(|(source, n)| (source, n.min(NORMALS)))
         .collect();
         let inputs = slots + if robot.odometer.brain_input { 3 } else { 0 };
         debug_assert_eq!(inputs, robot.input_names().len());
