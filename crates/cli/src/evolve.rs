@@ -327,14 +327,8 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
             if let Some(g) = args.generations {
                 config.optimizer.set_generations(g);
             }
-            let experiment = Experiment::from_config(config).map_err(|p| {
-                Failure::bad_input(format!(
-                    "{}: key `{}`: {}",
-                    first.display(),
-                    p.key,
-                    p.message
-                ))
-            })?;
+            let experiment = Experiment::from_config(config)
+                .map_err(|p| Failure::bad_input(format!("{}: {p}", first.display())))?;
             let _lock = if node.writes() {
                 let _ = std::fs::remove_dir_all(&one);
                 Some(claim(&one)?)
@@ -461,10 +455,8 @@ fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure>
     }
     let experiment = Experiment::from_config(config).map_err(|p| {
         Failure::bad_input(format!(
-            "{}: the recorded experiment does not check: key `{}`: {}",
-            run_path.display(),
-            p.key,
-            p.message
+            "{}: the recorded experiment does not check: {p}",
+            run_path.display()
         ))
     })?;
     if experiment.fingerprint() != record.fingerprint {

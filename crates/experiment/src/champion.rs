@@ -3,6 +3,7 @@
 use crate::config::ExperimentConfig;
 use crate::error::ExperimentError;
 use crate::experiment::Experiment;
+use crate::task::TaskRegistry;
 use crate::tasks::TrialOutcome;
 use ares_brain::Network;
 use serde::{Deserialize, Serialize};
@@ -63,8 +64,10 @@ impl ChampionFile {
             file: path.to_path_buf(),
             source,
         })?;
-        let champion: ChampionFile = serde_json::from_str(&text)
+        let mut champion: ChampionFile = serde_json::from_str(&text)
             .map_err(|e| bad(format!("not an ares champion file: {e}")))?;
+        // Champion files written while `[task]` was one flat table hold every task's keys.
+        TaskRegistry::builtin().drop_foreign_keys(&mut champion.experiment.task);
         if champion.format != CHAMPION_FORMAT {
             return Err(bad(format!(
                 "format {:?} is not supported: this ares reads {CHAMPION_FORMAT:?}",
@@ -78,12 +81,8 @@ impl ChampionFile {
                 env!("CARGO_PKG_VERSION")
             )));
         }
-        let experiment = Experiment::from_config(champion.experiment.clone()).map_err(|p| {
-            bad(format!(
-                "the embedded experiment does not check: key `{}`: {}",
-                p.key, p.message
-            ))
-        })?;
+        let experiment = Experiment::from_config(champion.experiment.clone())
+            .map_err(|p| bad(format!("the embedded experiment does not check: {p}")))?;
         if champion.genome.len() != experiment.spec().genome_len() {
             return Err(bad(format!(
                 "the genome has {} genes but the embedded brain needs {}",

@@ -31,8 +31,11 @@ pub mod champion;
 mod champion_check;
 pub mod champion_writer;
 pub mod config;
+pub mod descriptor;
 pub mod error;
 pub mod experiment;
+mod experiment_check;
+mod fitness;
 pub mod own_keys;
 pub mod task;
 pub mod tasks;
@@ -40,12 +43,17 @@ pub mod team;
 mod team_check;
 mod team_start;
 mod team_trial;
+mod trial;
 
 pub use champion::{CHAMPION_FORMAT, ChampionFile};
 pub use champion_writer::ChampionWriter;
 pub use config::{ExperimentConfig, NoiseConfig, SimulationConfig};
+pub use descriptor::{Describer, DescriptorKind};
 pub use error::ExperimentError;
 pub use experiment::Experiment;
-pub use task::{CollisionCost, Combine, StartRegion, TaskConfig, TaskKind};
+pub use task::{
+    CollisionCost, Combine, StartRegion, Task, TaskConfig, TaskContext, TaskEntry, TaskKindConfig,
+    TaskRegistry,
+};
 pub use tasks::TrialOutcome;
 pub use team::TeamConfig;

@@ -1,17 +1,16 @@
-//! Keys written where they do nothing: the flat `[task]` table holds the keys of every task,
-//! and the GA's `[optimizer]` table those of every operator, so a key of another task or of an
-//! operator not chosen (a typo of `kind`, or a parameter left over) would be silently ignored.
-//! They are refused instead, from the file as written (defaults fill every key once read).
+//! Keys written where they do nothing: an `[optimizer]` table holds the keys of every operator
+//! of its kind, so a key of an operator not chosen (a parameter left over) would be silently
+//! ignored. It is refused instead, from the file as written (defaults fill every key once
+//! read). A `[task]` key of another kind is refused by [`crate::task::TaskRegistry::entry`].
 
 use crate::config::ExperimentConfig;
-use crate::task::TaskKind;
 use ares_evo::OptimizerConfig;
 use ares_evo::optimizers::cmaes::Restarts;
 use ares_evo::{MutationKind, Selection};
 use ares_sim::scenario::{Problem, Written, check_lengths};
 
-/// An experiment file is checked for arrays longer than read and for keys of another task or
-/// operator.
+/// An experiment file is checked for arrays longer than read and for keys of an operator not
+/// chosen.
 impl Written for ExperimentConfig {
     fn check_written(&self, src: &str) -> Result<(), Problem> {
         check_lengths(src, self)?;
@@ -19,42 +18,13 @@ impl Written for ExperimentConfig {
     }
 }
 
-/// The `[task]` keys that only one task reads.
-const TASK_KEYS: [(&str, TaskKind); 7] = [
-    ("light", TaskKind::Homing),
-    ("success_radius", TaskKind::Homing),
-    ("cell_size", TaskKind::Exploration),
-    ("sensor", TaskKind::WallFollowing),
-    ("target", TaskKind::WallFollowing),
-    ("cluster_gap", TaskKind::Aggregation),
-    ("target_gap", TaskKind::Dispersion),
-];
-
-/// Refuses a key of `src` that belongs to a task or a GA operator other than the one
-/// `config` (read from `src`) chose.
+/// Refuses a key of `src` that belongs to an optimiser operator other than the one `config`
+/// (read from `src`) chose.
 pub fn check_own_keys(src: &str, config: &ExperimentConfig) -> Result<(), Problem> {
     let Ok(written) = src.parse::<toml::Table>() else {
         return Ok(());
     };
     let table = |name: &str| written.get(name).and_then(|v| v.as_table());
-    if let Some(task) = table("task") {
-        let kind = config.task.kind;
-        for (key, owner) in TASK_KEYS {
-            if owner != kind && task.contains_key(key) {
-                return Err(Problem {
-                    key: format!("task.{key}"),
-                    message: format!(
-                        "`{key}` belongs to the {} task, and this experiment's task is {}: remove it, \
-                         or set task.kind = \"{}\"",
-                        owner.name(),
-                        kind.name(),
-                        owner.name()
-                    ),
-                    fallback: None,
-                });
-            }
-        }
-    }
     let Some(optimizer) = table("optimizer") else {
         return Ok(());
     };

@@ -3,11 +3,10 @@
 //! robot has halted, and a [`TeamScorer`] scores it (see [`crate::tasks`]).
 
 use crate::experiment::Experiment;
-use crate::task::TaskKind;
-use crate::tasks::{Aggregation, Dispersion, TeamScorer, TrialOutcome};
+use crate::task::TeamStart;
+use crate::tasks::{TeamScorer, TrialOutcome};
 use ares_rng::RngKey;
 use ares_sim::{Brain, MotionRecord, Pose, Swarm, Vec2};
-use std::sync::atomic::Ordering;
 
 impl Experiment {
     /// The team of the trial with this key, at its start poses, built from the trial's world
@@ -70,8 +69,7 @@ impl Experiment {
                 break;
             }
         }
-        self.robot_steps
-            .fetch_add(swarm.steps() * n as u64, Ordering::Relaxed);
+        self.count_robot_steps(swarm.steps() * n as u64);
         scorer.finish(
             swarm.robots(),
             full,
@@ -81,26 +79,16 @@ impl Experiment {
         )
     }
 
-    /// The scorer of a team standing at its start poses `starts`.
+    /// The scorer of a team standing at its start poses `starts`: the task's scorer of the
+    /// team as a whole, or one lone scorer per robot.
     fn team_scorer(&self, swarm: &Swarm, starts: &[Pose]) -> TeamScorer {
-        let t = &self.config.task;
-        let (low, high) = self.team_box(starts);
-        let radius = self.world.robot.body.radius;
-        match t.kind {
-            TaskKind::Aggregation => TeamScorer::Aggregation(Aggregation::new(
-                swarm.robots(),
-                low,
-                high,
-                t.cluster_gap.unwrap_or(2.0 * radius),
-            )),
-            TaskKind::Dispersion => TeamScorer::Dispersion(Dispersion::new(
-                swarm.len(),
-                radius,
-                low,
-                high,
-                t.target_gap.unwrap_or(4.0 * radius),
-            )),
-            _ => TeamScorer::EachRobot(starts.iter().map(|&s| self.scorer(s)).collect()),
+        let team = TeamStart {
+            robots: swarm.robots(),
+            bounds: self.team_box(starts),
+        };
+        match self.task.team_scorer(team) {
+            Some(whole) => TeamScorer::Whole(whole),
+            None => TeamScorer::EachRobot(starts.iter().map(|&s| self.task.scorer(s)).collect()),
         }
     }
 

@@ -2,7 +2,7 @@
 //! line and the key), the resolved configuration with every default filled in, and the four
 //! experiment files shipped in `experiments/`.
 
-use ares_experiment::{Combine, Experiment, ExperimentError, TaskKind};
+use ares_experiment::{Combine, Experiment, ExperimentError};
 use ares_sim::{ArenaPreset, ScenarioError};
 use std::path::{Path, PathBuf};
 
@@ -260,7 +260,7 @@ fn the_resolved_configuration_has_every_default_filled_in() {
     assert_eq!(c.brain.inputs, 2);
     assert_eq!(e.spec(), &c.brain);
     // The task.
-    assert_eq!(c.task.kind, TaskKind::ObstacleAvoidance);
+    assert_eq!(c.task.kind, "obstacle-avoidance");
     assert_eq!(c.task.trials, 3);
     assert_eq!(c.task.combine, Combine::Mean);
     let v_max = c.task.max_speed.expect("max_speed");
@@ -335,7 +335,10 @@ fn the_fingerprint_ignores_generations_only() {
         fp(&base.replace("generations = 5", "generations = 50"))
     );
     assert_ne!(fp(base), fp(&format!("seed = 2\n{base}")));
-    assert_eq!(fp(base).len(), 16);
+    // The version of the experiment's shape, a dash and 16 hex digits.
+    let version = format!("{}-", Experiment::FINGERPRINT_VERSION);
+    assert!(fp(base).starts_with(&version), "{}", fp(base));
+    assert_eq!(fp(base).len(), version.len() + 16);
 }
 
 fn shipped(name: &str) -> PathBuf {
@@ -346,17 +349,16 @@ fn shipped(name: &str) -> PathBuf {
 
 #[test]
 fn the_shipped_experiments_load_and_check() {
-    for (name, kind) in [
-        ("obstacle-avoidance", TaskKind::ObstacleAvoidance),
-        ("homing", TaskKind::Homing),
-        ("exploration", TaskKind::Exploration),
-        ("wall-following", TaskKind::WallFollowing),
+    for name in [
+        "obstacle-avoidance",
+        "homing",
+        "exploration",
+        "wall-following",
     ] {
         let e = Experiment::load(&shipped(name)).unwrap_or_else(|err| panic!("{err}"));
         let c = e.config();
         assert_eq!(c.name, name);
-        assert_eq!(c.task.kind, kind, "{name}");
-        assert_eq!(c.task.kind.name(), name);
+        assert_eq!(c.task.kind, name);
         assert_eq!(e.spec().inputs, e.world_config().robot.input_names().len());
         assert!(c.task.max_speed.is_some_and(|v| v > 0.0), "{name}");
         c.optimizer.check(0).unwrap();

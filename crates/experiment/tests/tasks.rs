@@ -450,7 +450,7 @@ fn wall_following_far_from_any_wall_scores_zero() {
             .replace("ir_sensors = []", "ir_sensors = [{ angle = -1.5708 }]")
             .replace("\"obstacle-avoidance\"", "\"wall-following\"\nsensor = 1"),
     );
-    assert_eq!(e.config().task.target, 0.3);
+    assert_eq!(e.config().task.own["target"].as_float(), Some(0.3));
     let (outcome, record) = recorded_trial(&e, [1.0, 1.0], 0);
     assert!(stepped(&record, "ir1").iter().all(|&r| r == 0.0));
     assert!(stepped(&record, "V").iter().all(|&v| v >= 0.0));

@@ -4,7 +4,8 @@
 //! own score; the swarm tasks score what they say; bad teams are refused at their key and line.
 
 use ares_evo::{EvalContext, FitnessFunction};
-use ares_experiment::tasks::{ObstacleAvoidance, Scorer};
+use ares_experiment::task::TrialScorer;
+use ares_experiment::tasks::{self, ObstacleAvoidance};
 use ares_experiment::{CollisionCost, Experiment, ExperimentError};
 use ares_sim::brains::ConstantBrain;
 use ares_sim::{MotionRecord, ScenarioError, World};
@@ -168,15 +169,14 @@ fn a_lone_robots_task_scores_the_team_by_the_mean_of_each_robots_own_score() {
         let robot_key = key.for_robot(i as u64);
         let mut world = World::new(e.world_config(), &robot_key);
         world.reset(start, &robot_key);
-        let mut scorer = Scorer::ObstacleAvoidance(ObstacleAvoidance::new(max_speed, 0));
+        let mut scorer = ObstacleAvoidance::new(max_speed, 0);
         let mut b = brain;
         for _ in 0..300 {
             world.step(&mut b);
             scorer.observe(&world);
         }
-        sum += scorer
-            .finish(300, 300, false, CollisionCost::ZeroTrial)
-            .fitness;
+        let score = TrialScorer::finish(&scorer, 300, 300, false);
+        sum += tasks::outcome(score, 300, 300, false, CollisionCost::ZeroTrial).fitness;
     }
     let expected = sum / 3.0;
     assert!(expected > 0.01, "the robots move: {expected}");
@@ -194,7 +194,11 @@ fn swarm_task(kind: &str, extra: &str) -> String {
 #[test]
 fn a_team_standing_still_aggregates_nothing() {
     let e = experiment(&swarm_task("aggregation", ""));
-    assert_eq!(e.config().task.cluster_gap, Some(0.4), "a body diameter");
+    assert_eq!(
+        e.config().task.own["cluster_gap"].as_float(),
+        Some(0.4),
+        "a body diameter"
+    );
     let outcome = e.run_trial(&mut ConstantBrain([0.0, 0.0]), &e.trial_key(0, 0), None);
     assert_eq!(outcome.fitness, 0.0);
     assert_eq!(outcome.steps, 50);
@@ -374,7 +378,7 @@ fn the_shipped_swarm_experiments_load_check_again_and_score_a_motionless_team_as
         let e = Experiment::load(&shipped(name)).unwrap_or_else(|err| panic!("{err}"));
         let c = e.config();
         assert_eq!(c.name, name);
-        assert_eq!(c.task.kind.name(), name);
+        assert_eq!(c.task.kind, name);
         assert_eq!(e.team_size(), 10, "{name}");
         assert_eq!(e.world_config().robot.ir_sensors.len(), 8, "{name}");
         assert!(!c.simulation.stop_on_collision, "{name}");

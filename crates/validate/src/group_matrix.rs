@@ -119,8 +119,8 @@ pub fn group_matrix(
                     g.champions
                         .iter()
                         .map(|c| {
-                            evaluate_level(&c.champion, noise, trials, trials_seed, evaluator, done)
-                                .map(|o| Summary::of(&o))
+                            let level = (noise, trials, trials_seed);
+                            evaluate_champion(c, level, evaluator, done).map(|o| Summary::of(&o))
                         })
                         .collect::<Result<Vec<_>, _>>()
                 })
@@ -174,4 +174,22 @@ pub fn group_matrix(
             .collect(),
         cells,
     })
+}
+
+/// [`evaluate_level`] of one loaded champion at `(noise, trials, trials_seed)`.
+fn evaluate_champion(
+    c: &crate::LoadedChampion,
+    (noise, trials, trials_seed): (&NoiseConfig, u64, u64),
+    evaluator: &impl Evaluator,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<ares_experiment::TrialOutcome>, ValidateError> {
+    evaluate_level(
+        &c.experiment,
+        &c.champion,
+        noise,
+        trials,
+        trials_seed,
+        evaluator,
+        done,
+    )
 }

@@ -6,10 +6,12 @@ use crate::keys::validation_key;
 use ares_evo::Evaluator;
 use ares_experiment::{ChampionFile, Experiment, NoiseConfig, TrialOutcome};
 
-/// The outcomes of validation trials 0..`trials` of `champion` with the noise `noise`, in
-/// order, their keys derived from `trials_seed`. `done` is called after each trial (for a
-/// progress bar).
+/// The outcomes of validation trials 0..`trials` of `champion` (of the checked experiment
+/// `experiment`) with the noise `noise`, in order, their keys derived from `trials_seed`.
+/// The experiment's derived data (task grid, top speed, start region) is shared, not rebuilt.
+/// `done` is called after each trial (for a progress bar).
 pub fn evaluate_level(
+    experiment: &Experiment,
     champion: &ChampionFile,
     noise: &NoiseConfig,
     trials: u64,
@@ -17,12 +19,9 @@ pub fn evaluate_level(
     evaluator: &impl Evaluator,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<TrialOutcome>, ValidateError> {
-    let mut config = champion.experiment.clone();
-    config.noise = *noise;
-    let experiment = Experiment::from_config(config).map_err(|p| {
+    let experiment = experiment.with_noise(noise).map_err(|p| {
         ValidateError::BadRequest(format!(
-            "the experiment does not check at this noise level: key `{}`: {}",
-            p.key, p.message
+            "the experiment does not check at this noise level: {p}"
         ))
     })?;
     let keys: Vec<_> = (0..trials)

@@ -72,6 +72,7 @@ pub fn reality_gap_matrix(
                 .iter()
                 .map(|noise| {
                     evaluate_level(
+                        &r.experiment,
                         &r.champion,
                         noise,
                         trials,

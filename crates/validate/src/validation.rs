@@ -78,6 +78,7 @@ pub fn validate(
         .iter()
         .map(|level| {
             let outcomes = evaluate_level(
+                &loaded.experiment,
                 &loaded.champion,
                 &level.noise,
                 trials,
@@ -99,7 +100,7 @@ pub fn validate(
         ares_version: env!("CARGO_PKG_VERSION").into(),
         champion: loaded.path.display().to_string(),
         experiment: config.name.clone(),
-        task: config.task.kind.name().into(),
+        task: config.task.kind.clone(),
         seed: loaded.champion.seed,
         trials_seed,
         trials,

@@ -19,8 +19,93 @@
 //! Success is the fraction of the robots in the largest cluster at the end, clusters by single
 //! linkage: two robots whose bodies are at most `cluster_gap` apart (rim to rim) are in one.
 
+use super::ObstacleAvoidance;
 use super::neighbours::Neighbours;
+use crate::task::{
+    Score, Task, TaskContext, TaskKindConfig, TeamStart, TeamTrialScorer, TrialScorer, own_keys,
+};
+use ares_sim::Pose;
+use ares_sim::scenario::Problem;
+use ares_sim::scenario::quote::number;
 use ares_sim::{Vec2, World};
+use serde::{Deserialize, Serialize};
+
+/// `kind = "aggregation"`: how near counts as one cluster.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AggregationConfig {
+    /// Two robots whose bodies are at most this far apart (rim to rim, m) are in one
+    /// cluster. Default: one body diameter; 0 to 1e6.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cluster_gap: Option<f64>,
+}
+
+impl TaskKindConfig for AggregationConfig {
+    const KIND: &'static str = "aggregation";
+    const KEYS: &'static [&'static str] = &["cluster_gap"];
+    const TEAM: bool = true;
+
+    fn check(mut self, context: &TaskContext<'_>) -> Result<Box<dyn Task>, Problem> {
+        if let Some(g) = self.cluster_gap
+            && !(g.is_finite() && (0.0..=1e6).contains(&g))
+        {
+            return Err(Problem::new(
+                "task.cluster_gap",
+                format!(
+                    "{} is out of range: allowed are finite numbers from 0 to 1e6 (m)",
+                    number(g)
+                ),
+            ));
+        }
+        let diameter = 2.0 * context.world.robot.body.radius;
+        self.cluster_gap.get_or_insert(diameter);
+        Ok(Box::new(AggregationTask {
+            config: self,
+            lone: ObstacleAvoidance::new(context.max_speed, context.world.robot.ir_sensors.len()),
+        }))
+    }
+}
+
+/// The checked aggregation task.
+#[derive(Clone, Debug)]
+pub struct AggregationTask {
+    config: AggregationConfig,
+    lone: ObstacleAvoidance,
+}
+
+impl Task for AggregationTask {
+    fn kind(&self) -> &'static str {
+        AggregationConfig::KIND
+    }
+
+    fn keys(&self) -> toml::Table {
+        own_keys(&self.config)
+    }
+
+    /// Never used: the check refuses a team task for a lone robot.
+    fn scorer(&self, _start: Pose) -> Box<dyn TrialScorer> {
+        Box::new(self.lone.clone())
+    }
+
+    fn team_scorer(&self, team: TeamStart<'_>) -> Option<Box<dyn TeamTrialScorer>> {
+        let (low, high) = team.bounds;
+        let gap = self.config.cluster_gap.unwrap_or(0.0);
+        Some(Box::new(Aggregation::new(team.robots, low, high, gap)))
+    }
+}
+
+impl TeamTrialScorer for Aggregation {
+    fn observe(&mut self, robots: &[World]) {
+        Aggregation::observe(self, robots);
+    }
+
+    fn finish(&mut self, robots: &[World]) -> Score {
+        Score {
+            total: self.total,
+            success: self.largest_cluster(robots),
+        }
+    }
+}
 
 /// Accumulates the aggregation fitness of a team.
 #[derive(Clone, Debug)]

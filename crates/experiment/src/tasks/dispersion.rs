@@ -11,8 +11,99 @@
 //! length. Success is the fraction of robots whose nearest neighbour is at least `G` away at
 //! the end.
 
+use super::ObstacleAvoidance;
 use super::neighbours::Neighbours;
+use crate::task::{
+    Score, Task, TaskContext, TaskKindConfig, TeamStart, TeamTrialScorer, TrialScorer, own_keys,
+};
+use ares_sim::Pose;
+use ares_sim::scenario::Problem;
+use ares_sim::scenario::quote::number;
 use ares_sim::{Vec2, World};
+use serde::{Deserialize, Serialize};
+
+/// `kind = "dispersion"`: the gap each robot should keep.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DispersionConfig {
+    /// The free space (rim to rim, m) each robot should keep to its nearest neighbour.
+    /// Default: the robots' sensing range (the longest IR range, or two body diameters
+    /// without IR sensors); above 0, at most 1e6.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_gap: Option<f64>,
+}
+
+impl TaskKindConfig for DispersionConfig {
+    const KIND: &'static str = "dispersion";
+    const KEYS: &'static [&'static str] = &["target_gap"];
+    const TEAM: bool = true;
+
+    fn check(mut self, context: &TaskContext<'_>) -> Result<Box<dyn Task>, Problem> {
+        if let Some(g) = self.target_gap
+            && !(g.is_finite() && g > 0.0 && g <= 1e6)
+        {
+            return Err(Problem::new(
+                "task.target_gap",
+                format!(
+                    "{} is out of range: allowed are finite numbers above 0 and at most 1e6 (m)",
+                    number(g)
+                ),
+            ));
+        }
+        let robot = &context.world.robot;
+        let diameter = 2.0 * robot.body.radius;
+        let ir = robot.ir_sensors.iter().map(|s| s.range).fold(0.0, f64::max);
+        self.target_gap
+            .get_or_insert(if ir > 0.0 { ir } else { 2.0 * diameter });
+        Ok(Box::new(DispersionTask {
+            config: self,
+            lone: ObstacleAvoidance::new(context.max_speed, robot.ir_sensors.len()),
+        }))
+    }
+}
+
+/// The checked dispersion task.
+#[derive(Clone, Debug)]
+pub struct DispersionTask {
+    config: DispersionConfig,
+    lone: ObstacleAvoidance,
+}
+
+impl Task for DispersionTask {
+    fn kind(&self) -> &'static str {
+        DispersionConfig::KIND
+    }
+
+    fn keys(&self) -> toml::Table {
+        own_keys(&self.config)
+    }
+
+    /// Never used: the check refuses a team task for a lone robot.
+    fn scorer(&self, _start: Pose) -> Box<dyn TrialScorer> {
+        Box::new(self.lone.clone())
+    }
+
+    fn team_scorer(&self, team: TeamStart<'_>) -> Option<Box<dyn TeamTrialScorer>> {
+        let (low, high) = team.bounds;
+        let radius = team.robots.first().map_or(0.0, |w| w.robot().body.radius);
+        let gap = self.config.target_gap.unwrap_or(1.0);
+        let scorer = Dispersion::new(team.robots.len(), radius, low, high, gap);
+        Some(Box::new(scorer))
+    }
+}
+
+impl TeamTrialScorer for Dispersion {
+    fn observe(&mut self, robots: &[World]) {
+        Dispersion::observe(self, robots);
+    }
+
+    fn finish(&mut self, robots: &[World]) -> Score {
+        Score {
+            total: self.total,
+            success: self.dispersed(robots),
+        }
+    }
+}
 
 /// Accumulates the dispersion fitness of a team.
 #[derive(Clone, Debug)]

@@ -4,7 +4,84 @@
 //! the light and `d0` that distance at the start; the fitness is its mean over the trial's full
 //! length. Success is 1 if the robot came within the success radius of the light, else 0.
 
-use ares_sim::{Vec2, World};
+use crate::task::{Score, Task, TaskContext, TaskKindConfig, TrialScorer, own_keys};
+use ares_sim::scenario::Problem;
+use ares_sim::scenario::quote::number;
+use ares_sim::{Pose, Vec2, World};
+use serde::{Deserialize, Serialize};
+
+/// `kind = "homing"`: which light, and how near counts as reaching it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HomingConfig {
+    /// Index of the light to approach (0-based, in `arena.lights`). Default 0.
+    pub light: usize,
+    /// A trial succeeds if the robot comes this close to the light (m). Default 0.2; > 0.
+    pub success_radius: f64,
+}
+
+impl Default for HomingConfig {
+    fn default() -> Self {
+        Self {
+            light: 0,
+            success_radius: 0.2,
+        }
+    }
+}
+
+impl TaskKindConfig for HomingConfig {
+    const KIND: &'static str = "homing";
+    const KEYS: &'static [&'static str] = &["light", "success_radius"];
+
+    fn check(self, context: &TaskContext<'_>) -> Result<Box<dyn Task>, Problem> {
+        let lights = context.world.arena.lights();
+        let Some(light) = lights.get(self.light) else {
+            return Err(Problem::new(
+                "task.light",
+                format!(
+                    "light {} does not exist: the arena has {} light(s) (arena.lights); homing needs one",
+                    self.light,
+                    lights.len()
+                ),
+            ));
+        };
+        if !(self.success_radius.is_finite() && self.success_radius > 0.0) {
+            return Err(Problem::new(
+                "task.success_radius",
+                format!(
+                    "{} is out of range: allowed are finite numbers > 0",
+                    number(self.success_radius)
+                ),
+            ));
+        }
+        Ok(Box::new(HomingTask {
+            config: self,
+            light: Vec2::new(light.x, light.y),
+        }))
+    }
+}
+
+/// The checked homing task.
+#[derive(Clone, Copy, Debug)]
+pub struct HomingTask {
+    config: HomingConfig,
+    light: Vec2,
+}
+
+impl Task for HomingTask {
+    fn kind(&self) -> &'static str {
+        HomingConfig::KIND
+    }
+
+    fn keys(&self) -> toml::Table {
+        own_keys(&self.config)
+    }
+
+    fn scorer(&self, start: Pose) -> Box<dyn TrialScorer> {
+        let start = Vec2::new(start.x, start.y);
+        Box::new(Homing::new(self.light, start, self.config.success_radius))
+    }
+}
 
 /// Accumulates the homing fitness.
 #[derive(Clone, Debug)]
@@ -44,6 +121,19 @@ impl Homing {
             1.0
         } else {
             0.0
+        }
+    }
+}
+
+impl TrialScorer for Homing {
+    fn observe(&mut self, world: &World) {
+        Homing::observe(self, world);
+    }
+
+    fn finish(&self, _full_steps: u64, _steps: u64, _collided: bool) -> Score {
+        Score {
+            total: self.total,
+            success: self.success(),
         }
     }
 }

@@ -1,5 +1,6 @@
-//! Scoring a trial, task by task. A [`Scorer`] watches the world after every step and gives the
-//! trial's fitness and the task's own success measure at the end.
+//! The tasks that ship with ares, one file each, registered in [`builtin`]. Each task's scorer
+//! ([`crate::task::TrialScorer`]) watches the world after every step and gives the trial's
+//! score and the task's own success measure at the end; [`outcome`] turns them into fitness.
 //!
 //! With `v_L = V - R phi-dot`, `v_R = V + R phi-dot` the wheel speeds (the chapter's kinematics)
 //! and `v_max` the task's `max_speed`:
@@ -11,7 +12,7 @@
 //! collision cost ([`CollisionCost::ZeroTrial`]) a trial with a collision scores 0 in all.
 //!
 //! A team's trial is scored by a [`TeamScorer`]: a lone robot's task as the mean over the
-//! robots of each robot's own score, a swarm task ([`Aggregation`], [`Dispersion`]) over the
+//! robots of each robot's own score, a team task ([`Aggregation`], [`Dispersion`]) over the
 //! team as a whole.
 
 pub mod aggregation;
@@ -24,18 +25,30 @@ mod obstacle_avoidance;
 mod team_scorer;
 mod wall_following;
 
-pub use aggregation::Aggregation;
-pub use dispersion::Dispersion;
-pub use exploration::Exploration;
-pub use homing::Homing;
+pub use aggregation::{Aggregation, AggregationConfig};
+pub use dispersion::{Dispersion, DispersionConfig};
+pub use exploration::{Exploration, ExplorationConfig};
+pub use homing::{Homing, HomingConfig};
 pub use neighbours::Neighbours;
-pub use obstacle_avoidance::ObstacleAvoidance;
+pub use obstacle_avoidance::{ObstacleAvoidance, ObstacleAvoidanceConfig};
 pub use team_scorer::TeamScorer;
-pub use wall_following::WallFollowing;
+pub use wall_following::{WallFollowing, WallFollowingConfig};
 
-use crate::task::CollisionCost;
+use crate::task::{CollisionCost, Score, TaskEntry};
 use ares_sim::World;
 use serde::{Deserialize, Serialize};
+
+/// The tasks that ship with ares, one line each; the first is the default.
+pub fn builtin() -> Vec<TaskEntry> {
+    vec![
+        TaskEntry::of::<ObstacleAvoidanceConfig>(),
+        TaskEntry::of::<HomingConfig>(),
+        TaskEntry::of::<ExplorationConfig>(),
+        TaskEntry::of::<WallFollowingConfig>(),
+        TaskEntry::of::<AggregationConfig>(),
+        TaskEntry::of::<DispersionConfig>(),
+    ]
+}
 
 /// The result of one trial.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -50,6 +63,32 @@ pub struct TrialOutcome {
     pub steps: u64,
 }
 
+/// The outcome of a trial of `full_steps` steps of which `steps` ran that scored `score`,
+/// a collision costing what `cost` says; a non-finite fitness becomes NaN.
+pub fn outcome(
+    score: Score,
+    full_steps: u64,
+    steps: u64,
+    collided: bool,
+    cost: CollisionCost,
+) -> TrialOutcome {
+    let n = full_steps.max(1) as f64;
+    let fitness = match cost {
+        CollisionCost::ZeroTrial if collided => 0.0,
+        _ => score.total / n,
+    };
+    TrialOutcome {
+        fitness: if fitness.is_finite() {
+            fitness
+        } else {
+            f64::NAN
+        },
+        success: score.success,
+        collided,
+        steps,
+    }
+}
+
 /// The speed and turning terms of the current step, both in [0, 1].
 pub fn speed_terms(world: &World, max_speed: f64) -> (f64, f64) {
     let st = world.state();
@@ -58,68 +97,4 @@ pub fn speed_terms(world: &World, max_speed: f64) -> (f64, f64) {
     let speed = ((vl + vr) / (2.0 * max_speed)).clamp(0.0, 1.0);
     let turning = ((vl - vr).abs() / (2.0 * max_speed)).clamp(0.0, 1.0);
     (speed, turning)
-}
-
-/// Scores one trial of a task.
-#[derive(Clone, Debug)]
-pub enum Scorer {
-    /// See [`ObstacleAvoidance`].
-    ObstacleAvoidance(ObstacleAvoidance),
-    /// See [`Homing`].
-    Homing(Homing),
-    /// See [`Exploration`].
-    Exploration(Exploration),
-    /// See [`WallFollowing`].
-    WallFollowing(WallFollowing),
-}
-
-impl Scorer {
-    /// Takes note of the world after a step.
-    pub fn observe(&mut self, world: &World) {
-        match self {
-            Scorer::ObstacleAvoidance(s) => s.observe(world),
-            Scorer::Homing(s) => s.observe(world),
-            Scorer::Exploration(s) => s.observe(world),
-            Scorer::WallFollowing(s) => s.observe(world),
-        }
-    }
-
-    /// The trial's fitness and success, for a trial of `full_steps` steps of which `steps` ran,
-    /// a collision costing what `cost` says.
-    pub fn finish(
-        &self,
-        full_steps: u64,
-        steps: u64,
-        collided: bool,
-        cost: CollisionCost,
-    ) -> TrialOutcome {
-        let n = full_steps.max(1) as f64;
-        let (total, success) = match self {
-            Scorer::ObstacleAvoidance(s) => (
-                s.total,
-                if collided || steps < full_steps {
-                    0.0
-                } else {
-                    1.0
-                },
-            ),
-            Scorer::Homing(s) => (s.total, s.success()),
-            Scorer::Exploration(s) => (s.coverage() * n, s.coverage()),
-            Scorer::WallFollowing(s) => (s.total, s.on_target as f64 / n),
-        };
-        let fitness = match cost {
-            CollisionCost::ZeroTrial if collided => 0.0,
-            _ => total / n,
-        };
-        TrialOutcome {
-            fitness: if fitness.is_finite() {
-                fitness
-            } else {
-                f64::NAN
-            },
-            success,
-            collided,
-            steps,
-        }
-    }
 }

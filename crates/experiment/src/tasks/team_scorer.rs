@@ -4,24 +4,21 @@
 //! each robot's per-step terms summed over the steps it ran and divided by the trial's full
 //! length, its collision costing it what `task.collision` says (with `zero-trial` a robot that
 //! collided scores 0, the others keep theirs); success is likewise the mean of each robot's.
-//! A swarm task ([`Aggregation`], [`Dispersion`]) scores the team as a whole, every step;
+//! A team task ([`Aggregation`], [`Dispersion`]) scores the team as a whole, every step;
 //! with `zero-trial` a trial in which any robot collided scores 0, so robots that touch as they
 //! gather need `collision = "forfeit-rest"` (and `stop_on_collision = false`, under which a
 //! collision costs a robot only its move).
 
-use super::{Aggregation, Dispersion, Scorer, TrialOutcome};
-use crate::task::CollisionCost;
+use super::{TrialOutcome, outcome};
+use crate::task::{CollisionCost, TeamTrialScorer, TrialScorer};
 use ares_sim::World;
 
 /// Scores one trial of a team.
-#[derive(Clone, Debug)]
 pub enum TeamScorer {
     /// A lone robot's task, one scorer per robot.
-    EachRobot(Vec<Scorer>),
-    /// See [`Aggregation`].
-    Aggregation(Aggregation),
-    /// See [`Dispersion`].
-    Dispersion(Dispersion),
+    EachRobot(Vec<Box<dyn TrialScorer>>),
+    /// A team task's scorer of the team as a whole.
+    Whole(Box<dyn TeamTrialScorer>),
 }
 
 impl TeamScorer {
@@ -36,8 +33,7 @@ impl TeamScorer {
                     }
                 }
             }
-            TeamScorer::Aggregation(s) => s.observe(robots),
-            TeamScorer::Dispersion(s) => s.observe(robots),
+            TeamScorer::Whole(s) => s.observe(robots),
         }
     }
 
@@ -52,43 +48,32 @@ impl TeamScorer {
         cost: CollisionCost,
     ) -> TrialOutcome {
         let any = collided.iter().any(|&c| c);
-        let n = full_steps.max(1) as f64;
-        let (total, success) = match self {
-            TeamScorer::EachRobot(scorers) => {
-                let mut fitness = 0.0;
-                let mut success = 0.0;
-                for ((s, w), &c) in scorers.iter().zip(robots).zip(collided) {
-                    let o = s.finish(full_steps, w.steps(), c, cost);
-                    fitness += o.fitness;
-                    success += o.success;
-                }
-                let k = scorers.len().max(1) as f64;
-                let fitness = fitness / k;
-                return TrialOutcome {
-                    fitness: if fitness.is_finite() {
-                        fitness
-                    } else {
-                        f64::NAN
-                    },
-                    success: success / k,
-                    collided: any,
-                    steps,
-                };
-            }
-            TeamScorer::Aggregation(s) => (s.total, s.largest_cluster(robots)),
-            TeamScorer::Dispersion(s) => (s.total, s.dispersed(robots)),
+        let scorers = match self {
+            TeamScorer::Whole(s) => return outcome(s.finish(robots), full_steps, steps, any, cost),
+            TeamScorer::EachRobot(scorers) => scorers,
         };
-        let fitness = match cost {
-            CollisionCost::ZeroTrial if any => 0.0,
-            _ => total / n,
-        };
+        let mut fitness = 0.0;
+        let mut success = 0.0;
+        for ((s, w), &c) in scorers.iter().zip(robots).zip(collided) {
+            let o = outcome(
+                s.finish(full_steps, w.steps(), c),
+                full_steps,
+                w.steps(),
+                c,
+                cost,
+            );
+            fitness += o.fitness;
+            success += o.success;
+        }
+        let k = scorers.len().max(1) as f64;
+        let fitness = fitness / k;
         TrialOutcome {
             fitness: if fitness.is_finite() {
                 fitness
             } else {
                 f64::NAN
             },
-            success,
+            success: success / k,
             collided: any,
             steps,
         }

@@ -7,7 +7,84 @@
 //! in which the reading was within 0.1 of the target.
 
 use super::speed_terms;
-use ares_sim::World;
+use crate::task::{Score, Task, TaskContext, TaskKindConfig, TrialScorer, own_keys};
+use ares_sim::scenario::Problem;
+use ares_sim::scenario::quote::number;
+use ares_sim::{Pose, World};
+use serde::{Deserialize, Serialize};
+
+/// `kind = "wall-following"`: which IR sensor watches the wall, and the reading to keep.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WallFollowingConfig {
+    /// The IR sensor (1-based, in declared order) that watches the wall. Default 2 (ARSim's
+    /// right-hand sensor).
+    pub sensor: usize,
+    /// The reading to keep on that sensor. Default 0.3; 0 to 1.
+    pub target: f64,
+}
+
+impl Default for WallFollowingConfig {
+    fn default() -> Self {
+        Self {
+            sensor: 2,
+            target: 0.3,
+        }
+    }
+}
+
+impl TaskKindConfig for WallFollowingConfig {
+    const KIND: &'static str = "wall-following";
+    const KEYS: &'static [&'static str] = &["sensor", "target"];
+
+    fn check(self, context: &TaskContext<'_>) -> Result<Box<dyn Task>, Problem> {
+        let ir_count = context.world.robot.ir_sensors.len();
+        if !(1..=ir_count).contains(&self.sensor) {
+            return Err(Problem::new(
+                "task.sensor",
+                format!(
+                    "{} is out of range: allowed are IR sensor numbers from 1 to {ir_count}",
+                    self.sensor
+                ),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.target) {
+            return Err(Problem::new(
+                "task.target",
+                format!(
+                    "{} is out of range: allowed are readings from 0 to 1",
+                    number(self.target)
+                ),
+            ));
+        }
+        Ok(Box::new(WallFollowingTask {
+            config: self,
+            max_speed: context.max_speed,
+        }))
+    }
+}
+
+/// The checked wall-following task.
+#[derive(Clone, Copy, Debug)]
+pub struct WallFollowingTask {
+    config: WallFollowingConfig,
+    max_speed: f64,
+}
+
+impl Task for WallFollowingTask {
+    fn kind(&self) -> &'static str {
+        WallFollowingConfig::KIND
+    }
+
+    fn keys(&self) -> toml::Table {
+        own_keys(&self.config)
+    }
+
+    fn scorer(&self, _start: Pose) -> Box<dyn TrialScorer> {
+        let c = self.config;
+        Box::new(WallFollowing::new(self.max_speed, c.sensor - 1, c.target))
+    }
+}
 
 /// Accumulates the wall-following fitness.
 #[derive(Clone, Debug)]
@@ -42,6 +119,19 @@ impl WallFollowing {
         self.total += speed * (1.0 - error / scale).max(0.0);
         if error <= 0.1 {
             self.on_target += 1;
+        }
+    }
+}
+
+impl TrialScorer for WallFollowing {
+    fn observe(&mut self, world: &World) {
+        WallFollowing::observe(self, world);
+    }
+
+    fn finish(&self, full_steps: u64, _steps: u64, _collided: bool) -> Score {
+        Score {
+            total: self.total,
+            success: self.on_target as f64 / full_steps.max(1) as f64,
         }
     }
 }

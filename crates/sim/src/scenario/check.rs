@@ -21,6 +21,24 @@ pub struct Problem {
     pub fallback: Option<String>,
 }
 
+impl Problem {
+    /// A problem at `key` with no fallback key.
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            key: key.into(),
+            message: message.into(),
+            fallback: None,
+        }
+    }
+}
+
+/// ``key `task.light`: light 1 does not exist ...``: how a problem reads without its file.
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "key `{}`: {}", self.key, self.message)
+    }
+}
+
 /// Two finite numbers, one per motor (left, right).
 fn pair(key: &str, values: &[f64]) -> Check {
     if values.len() != 2 {

@@ -1,0 +1,51 @@
+//! An experiment is the fitness function of its optimiser: an evaluation's parts are its
+//! trials, so that the evaluator spreads trials, not whole evaluations.
+
+use crate::experiment::Experiment;
+use ares_evo::{EvalContext, EvalPurpose, FitnessFunction};
+use ares_rng::RngKey;
+
+impl Experiment {
+    /// The key of trial `trial` of the evaluation `ctx`: its generation's trials, or the
+    /// selection set's.
+    fn evaluation_key(&self, ctx: &EvalContext, trial: u64) -> RngKey {
+        match ctx.purpose {
+            EvalPurpose::Evaluation => self.trial_key(ctx.generation, trial),
+            EvalPurpose::Selection => self.trial_key(Self::SELECTION_GENERATION, trial),
+        }
+    }
+}
+
+impl FitnessFunction for Experiment {
+    fn evaluate(&self, genome: &[f64], ctx: &EvalContext) -> f64 {
+        let values: Vec<f64> = (0..self.parts(ctx))
+            .map(|t| self.evaluate_part(genome, ctx, t))
+            .collect();
+        self.combine_parts(ctx, &values)
+    }
+
+    /// The evaluation's trials: `task.trials`, or `task.selection_trials` for a re-test.
+    fn parts(&self, ctx: &EvalContext) -> u64 {
+        match ctx.purpose {
+            EvalPurpose::Evaluation => self.config.task.trials,
+            EvalPurpose::Selection => self.config.task.selection_trials,
+        }
+        .max(1)
+    }
+
+    fn evaluate_part(&self, genome: &[f64], ctx: &EvalContext, part: u64) -> f64 {
+        match self.spec.decode(genome) {
+            Ok(mut network) => {
+                self.run_trial(&mut network, &self.evaluation_key(ctx, part), None)
+                    .fitness
+            }
+            Err(_) => f64::NAN,
+        }
+    }
+
+    /// Combines the trials' fitness as the task says (mean or min), in order: exactly
+    /// [`Experiment::combine`] of the outcomes.
+    fn combine_parts(&self, _ctx: &EvalContext, values: &[f64]) -> f64 {
+        self.combine_fitness(values)
+    }
+}
