@@ -128,4 +128,4 @@ pub use error::BrainError;
 pub use kind::NetworkKind;
 pub use layout::{GenomeSegment, SegmentShape};
 pub use network::Network;
-pub use spec::{MAX_GENES, NetworkSpec};
+pub use spec::{CheckedSpec, MAX_GENES, NetworkSpec};

@@ -92,12 +92,14 @@ fn weighted_sum(bias: f64, weights: &[f64], x: &[f64]) -> f64 {
 impl Network {
     /// A network of a checked `spec` with in-bounds, non-NaN `genes` of the right length.
     pub(crate) fn from_checked(spec: NetworkSpec, genes: Vec<f64>) -> Self {
-        let layout = spec.layout();
+        let starts: std::collections::HashMap<String, usize> = spec
+            .layout()
+            .into_iter()
+            .map(|s| (s.name, s.start))
+            .collect();
         let start = |name: &str| {
-            layout
-                .iter()
-                .find(|s| s.name == name)
-                .map(|s| s.start)
+            *starts
+                .get(name)
                 .expect("the layout has every block of its kind")
         };
         let (plan, neurons, state_len) = match spec.kind {
@@ -156,6 +158,17 @@ impl Network {
             spec,
             genes,
             plan,
+        };
+        network.clear();
+        network
+    }
+
+    /// This network's architecture and buffers with the parameters `genes` (in bounds, never
+    /// NaN, of the right length), freshly cleared.
+    pub(crate) fn with_genes(&self, genes: Vec<f64>) -> Self {
+        let mut network = Self {
+            genes,
+            ..self.clone()
         };
         network.clear();
         network

@@ -204,17 +204,51 @@ impl NetworkSpec {
     /// clamped into them; a genome of the wrong length, or with a NaN gene, is an error.
     /// Decoding preallocates every buffer the network needs to step.
     pub fn decode(&self, genome: &[f64]) -> Result<Network, BrainError> {
+        self.checked()?.decode(genome)
+    }
+
+    /// This architecture checked ([`NetworkSpec::check`]) with its genome layout worked out,
+    /// to decode many genomes without checking it again.
+    pub fn checked(&self) -> Result<CheckedSpec, BrainError> {
         self.check()?;
+        let layout = self.layout();
+        let len = layout.last().map_or(0, |s| s.range().end);
+        let template = Network::from_checked(self.clone(), vec![0.0; len]);
+        Ok(CheckedSpec { layout, template })
+    }
+}
+
+/// A network architecture that passed [`NetworkSpec::check`], with its genome layout and a
+/// network's plan and buffers made once: decoding a genome copies them and the genes.
+#[derive(Clone, Debug)]
+pub struct CheckedSpec {
+    layout: Vec<GenomeSegment>,
+    template: Network,
+}
+
+impl CheckedSpec {
+    /// The architecture.
+    pub fn spec(&self) -> &NetworkSpec {
+        self.template.spec()
+    }
+
+    /// Genes per genome.
+    pub fn genome_len(&self) -> usize {
+        self.template.genome().len()
+    }
+
+    /// [`NetworkSpec::decode`], without checking the architecture again.
+    pub fn decode(&self, genome: &[f64]) -> Result<Network, BrainError> {
         let expected = self.genome_len();
         if genome.len() != expected {
             return Err(BrainError::GenomeLength {
-                kind: self.kind.name(),
+                kind: self.spec().kind.name(),
                 expected,
                 found: genome.len(),
             });
         }
         let mut genes = Vec::with_capacity(expected);
-        for segment in self.layout() {
+        for segment in &self.layout {
             let (lo, hi) = segment.bounds;
             for (offset, &g) in genome[segment.range()].iter().enumerate() {
                 if g.is_nan() {
@@ -226,7 +260,7 @@ impl NetworkSpec {
                 genes.push(g.clamp(lo, hi));
             }
         }
-        Ok(Network::from_checked(self.clone(), genes))
+        Ok(self.template.with_genes(genes))
     }
 }
 

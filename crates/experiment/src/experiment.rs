@@ -5,7 +5,7 @@ use crate::descriptor::Describer;
 use crate::error::ExperimentError;
 use crate::task::{Combine, Task, TaskRegistry};
 use crate::tasks::TrialOutcome;
-use ares_brain::{Network, NetworkSpec};
+use ares_brain::{CheckedSpec, Network, NetworkSpec};
 use ares_evo::{ChampionPolicy, Evaluator};
 use ares_rng::{Purpose, RngKey};
 use ares_sim::scenario::{Problem, locate_problem, parse_toml, read_text};
@@ -23,7 +23,8 @@ pub(crate) const START_ATTEMPTS: usize = 10_000;
 pub struct Experiment {
     pub(crate) config: ExperimentConfig,
     pub(crate) world: WorldConfig,
-    pub(crate) spec: NetworkSpec,
+    /// The checked network spec, which decodes genomes without checking again.
+    pub(crate) spec: CheckedSpec,
     /// Start region after defaults: x range, y range, heading range.
     pub(crate) region: [[f64; 2]; 3],
     /// The checked task, with its derived data (shared by the experiment's noise variants).
@@ -138,6 +139,11 @@ impl Experiment {
 
     /// The network architecture (with its input count).
     pub fn spec(&self) -> &NetworkSpec {
+        self.spec.spec()
+    }
+
+    /// The network spec checked, to decode genomes without checking it again.
+    pub fn checked_spec(&self) -> &CheckedSpec {
         &self.spec
     }
 

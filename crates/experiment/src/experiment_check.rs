@@ -5,7 +5,7 @@
 use crate::config::{ExperimentConfig, NoiseConfig};
 use crate::descriptor::Describer;
 use crate::task::{Task, TaskConfig, TaskContext, TaskRegistry};
-use ares_brain::NetworkSpec;
+use ares_brain::CheckedSpec;
 use ares_sim::scenario::polygon::check_coordinate;
 use ares_sim::scenario::quote::{number, text};
 use ares_sim::scenario::{ArenaConfig, Problem, ScenarioConfig};
@@ -16,7 +16,7 @@ pub(crate) struct Checked {
     /// The configuration with every default filled in.
     pub resolved: ExperimentConfig,
     pub world: WorldConfig,
-    pub spec: NetworkSpec,
+    pub spec: CheckedSpec,
     pub region: [[f64; 2]; 3],
     pub task: Box<dyn Task>,
     pub team_task: bool,
@@ -41,7 +41,7 @@ pub(crate) fn check(c: &ExperimentConfig, tasks: &TaskRegistry) -> Result<Checke
     resolved.arena = arena;
     resolved.robot = robot;
     resolved.noise = NoiseConfig::of(&resolved.robot, &c.noise);
-    resolved.brain = spec.clone();
+    resolved.brain = spec.spec().clone();
     resolved.task.start.x = Some(region[0]);
     resolved.task.start.y = Some(region[1]);
     resolved.task.max_speed = Some(max_speed);
@@ -152,7 +152,7 @@ pub(crate) fn noisy_world(
 }
 
 /// The brain's spec, its inputs those of the robot's sensors.
-fn check_brain(c: &ExperimentConfig, world: &WorldConfig) -> Result<NetworkSpec, Problem> {
+fn check_brain(c: &ExperimentConfig, world: &WorldConfig) -> Result<CheckedSpec, Problem> {
     let inputs = world.robot.input_names();
     let mut spec = c.brain.clone();
     if spec.inputs == 0 {
@@ -168,14 +168,13 @@ fn check_brain(c: &ExperimentConfig, world: &WorldConfig) -> Result<NetworkSpec,
             ),
         ));
     }
-    spec.check().map_err(|e| match e {
+    spec.checked().map_err(|e| match e {
         ares_brain::BrainError::Invalid { key, message } => problem(&key, message),
         other => problem("brain", other.to_string()),
-    })?;
-    Ok(spec)
+    })
 }
 
-fn check_optimizer(c: &ExperimentConfig, spec: &NetworkSpec) -> Result<(), Problem> {
+fn check_optimizer(c: &ExperimentConfig, spec: &CheckedSpec) -> Result<(), Problem> {
     c.optimizer.check(spec.genome_len()).map_err(|e| match e {
         ares_evo::EvoError::InvalidParameter {
             key,
