@@ -584,3 +584,34 @@ fn range_and_bearing_inputs_come_last_before_the_odometer() {
     world.step(&mut *brain);
     assert_eq!(world.readings()[2..5], [0.0; 3]);
 }
+
+#[test]
+fn laser_angles_must_be_finite_and_as_many_as_the_rays() {
+    let src = "[robot.laser]\nrays = 3\nangles = [0.0, 1.0]\n";
+    refused(
+        src,
+        "rays = 3",
+        "robot.laser.rays",
+        &["with `angles`, `rays` must be their count, 2"],
+    );
+    let src = "[robot.laser]\nrays = 2\nangles = []\n";
+    refused(
+        src,
+        "angles",
+        "robot.laser.angles",
+        &["give 1 to 16 ray angles"],
+    );
+    let src = "[robot.laser]\nrays = 2\nangles = [0.0, inf]\n";
+    refused(
+        src,
+        "angles",
+        "robot.laser.angles[1]",
+        &["give a finite number"],
+    );
+    let ok = "[robot.laser]\nrays = 2\nangles = [0.5, -0.5]\n";
+    let s = Scenario::from_toml(ok, Path::new(FILE)).unwrap();
+    assert_eq!(
+        s.world.robot.laser.unwrap().angles.unwrap().as_slice(),
+        [0.5, -0.5]
+    );
+}

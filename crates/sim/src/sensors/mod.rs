@@ -46,7 +46,7 @@ pub use fitted::Sensor;
 pub use ir::{IrNoiseKind, IrSensor, IrSensorConfig};
 pub(crate) use ir_bank::IrBank;
 pub use kind::{SensorKind, Surroundings};
-pub use laser::{Laser, LaserConfig};
+pub use laser::{Laser, LaserConfig, RayAngles};
 pub use light::{LightSensor, LightSensorConfig};
 pub use odometer::{Odometer, OdometerConfig};
 pub use range_bearing::{RangeAndBearing, RangeAndBearingConfig};
