@@ -4,15 +4,16 @@ use crate::body::Body;
 use crate::motor::DcMotor;
 use crate::sensors::fitted::input_names;
 use crate::sensors::{
-    BumperConfig, CompassConfig, IrSensorConfig, LaserConfig, LightSensorConfig, OdometerConfig,
-    RangeAndBearingConfig, Sensor,
+    BumperConfig, CompassConfig, GoalRadarConfig, IrSensorConfig, LaserConfig, LightSensorConfig,
+    OdometerConfig, RangeAndBearingConfig, Sensor,
 };
 use serde::{Deserialize, Serialize};
 
 /// A robot as declared in a scenario file.
 ///
 /// The brain's inputs are, in this order: the IR sensors, the light sensors, the laser's rays,
-/// the compass, the bumpers, the range-and-bearing sectors (each in declared order; the order of
+/// the compass, the bumpers, the range-and-bearing sectors, the goal radar's four slices (each in
+/// declared order; the order of
 /// [`crate::sensors::fitted`]'s registration list), then the odometer's x, y and heading if
 /// `odometer.brain_input` is set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,6 +45,9 @@ pub struct RobotConfig {
     /// Default none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub range_and_bearing: Option<RangeAndBearingConfig>,
+    /// A goal radar (four slices, one lit where the goal lies), if fitted. Default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_radar: Option<GoalRadarConfig>,
     /// The odometer (always fitted).
     pub odometer: OdometerConfig,
 }
@@ -73,6 +77,7 @@ impl Default for RobotConfig {
             compass: None,
             bumpers: Vec::new(),
             range_and_bearing: None,
+            goal_radar: None,
             odometer: OdometerConfig::default(),
         }
     }
@@ -80,7 +85,7 @@ impl Default for RobotConfig {
 
 impl RobotConfig {
     /// Names of the brain's inputs, in order: those of the fitted sensors (ir1.., light1..,
-    /// laser1.., compass, bumper1.., rab1.., see [`crate::sensors::fitted`]), then odo_x, odo_y,
+    /// laser1.., compass, bumper1.., rab1.., radar1..radar4, see [`crate::sensors::fitted`]), then odo_x, odo_y,
     /// odo_heading when the odometer is a brain input.
     pub fn input_names(&self) -> Vec<String> {
         let mut names = input_names(&Sensor::fitted(self));

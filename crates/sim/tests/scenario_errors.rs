@@ -586,6 +586,54 @@ fn range_and_bearing_inputs_come_last_before_the_odometer() {
 }
 
 #[test]
+fn goal_radar_needs_a_goal_and_a_positive_range() {
+    let src = "[robot.goal_radar]\nrange = 1.0\n";
+    refused(
+        src,
+        "[robot.goal_radar]",
+        "robot.goal_radar",
+        &["missing field `goal`"],
+    );
+    for range in ["0.0", "-1.0", "nan"] {
+        let src = format!("[robot.goal_radar]\ngoal = [1.0, 0.5]\nrange = {range}\n");
+        refused(
+            &src,
+            "range =",
+            "robot.goal_radar.range",
+            &["allowed are finite numbers > 0"],
+        );
+    }
+    let src = "[robot.goal_radar]\ngoal = [1.0, 2e7]\n";
+    refused(
+        src,
+        "goal =",
+        "robot.goal_radar.goal[1]",
+        &["allowed are finite numbers from"],
+    );
+    let src = "[robot.goal_radar]\ngoal = [1.0, 0.5]\nslices = 8\n";
+    refused(
+        src,
+        "slices",
+        "robot.goal_radar.slices",
+        &["unknown field `slices`", "`goal`", "`range`", "`timing`"],
+    );
+    let src = "[robot.goal_radar]\ngoal = [1.0, 0.5, 3.0]\n";
+    refused(
+        src,
+        "goal =",
+        "robot.goal_radar.goal[2]",
+        &["give exactly 2"],
+    );
+    let src = "[robot.goal_radar]\ngoal = [1.0, 0.5]\ntiming = { period = 0.015 }\n";
+    refused(
+        src,
+        "timing =",
+        "robot.goal_radar.timing.period",
+        &["whole multiple of dt"],
+    );
+}
+
+#[test]
 fn laser_angles_must_be_finite_and_as_many_as_the_rays() {
     let src = "[robot.laser]\nrays = 3\nangles = [0.0, 1.0]\n";
     refused(

@@ -133,6 +133,7 @@ impl ScenarioConfig {
             .chain(r.compass.iter_mut().map(|s| &mut s.timing))
             .chain(r.bumpers.iter_mut().map(|s| &mut s.timing))
             .chain(r.range_and_bearing.iter_mut().map(|s| &mut s.timing))
+            .chain(r.goal_radar.iter_mut().map(|s| &mut s.timing))
             .chain([&mut r.odometer.timing]);
         for t in timings {
             t.period = t.period.or(dt);
@@ -228,6 +229,12 @@ impl ScenarioConfig {
             s.check(key)?;
             let sched = timing(key, &s.timing, dt)?;
             event("range and bearing read".into(), key, &s.timing, sched);
+        }
+        if let Some(s) = &r.goal_radar {
+            let key = "robot.goal_radar";
+            s.check(key)?;
+            let sched = timing(key, &s.timing, dt)?;
+            event("goal radar read".into(), key, &s.timing, sched);
         }
         r.odometer.check("robot.odometer")?;
         let sched = timing("robot.odometer", &r.odometer.timing, dt)?;

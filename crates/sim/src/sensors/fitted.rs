@@ -3,7 +3,8 @@
 
 use super::kind::{SensorKind, Surroundings};
 use super::{
-    BumperConfig, CompassConfig, IrSensor, Laser, LightSensor, RangeAndBearing, SensorTiming,
+    BumperConfig, CompassConfig, GoalRadarConfig, IrSensor, Laser, LightSensor, RangeAndBearing,
+    SensorTiming,
 };
 use crate::arena::Arena;
 use crate::noise_source::NoiseSource;
@@ -124,6 +125,8 @@ registered_sensors! {
     Bumper(BumperConfig),
     /// The range-and-bearing sensor (last, so that robots without it keep every input's slot).
     RangeAndBearing(RangeAndBearing),
+    /// The goal radar (after the others, so that robots without it keep every input's slot).
+    GoalRadar(GoalRadarConfig),
 }
 
 /// The names of the inputs of `sensors`, in order: each kind's sensors numbered from 1.
@@ -143,7 +146,7 @@ pub fn input_names(sensors: &[Sensor]) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sensors::{LaserConfig, LightSensorConfig, RangeAndBearingConfig};
+    use crate::sensors::{GoalRadarConfig, LaserConfig, LightSensorConfig, RangeAndBearingConfig};
 
     fn every_kind() -> RobotConfig {
         RobotConfig {
@@ -158,6 +161,7 @@ mod tests {
                 sectors: 2,
                 ..RangeAndBearingConfig::default()
             }),
+            goal_radar: Some(GoalRadarConfig::new([1.0, 0.0])),
             ..RobotConfig::default()
         }
     }
@@ -171,7 +175,7 @@ mod tests {
             names,
             [
                 "ir1", "ir2", "light1", "laser1", "laser2", "laser3", "compass", "bumper1",
-                "bumper2", "rab1", "rab2"
+                "bumper2", "rab1", "rab2", "radar1", "radar2", "radar3", "radar4"
             ]
         );
         assert_eq!(
@@ -191,7 +195,7 @@ mod tests {
         use NoiseSource::{Compass, Ir, Laser, Light, RangeAndBearing};
         let expected = [Ir, Ir, Light, Laser, Compass].map(Some);
         assert_eq!(sources[..5], expected);
-        assert_eq!(sources[5..], [None, None, Some(RangeAndBearing)]);
+        assert_eq!(sources[5..], [None, None, Some(RangeAndBearing), None]);
         for source in sources.into_iter().flatten() {
             assert!(source.fitted(&robot), "{source:?}");
         }

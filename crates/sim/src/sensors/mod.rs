@@ -30,6 +30,7 @@
 pub mod bumper;
 pub mod compass;
 pub mod fitted;
+pub mod goal_radar;
 pub mod ir;
 mod ir_bank;
 pub mod kind;
@@ -43,6 +44,7 @@ pub mod schedule;
 pub use bumper::BumperConfig;
 pub use compass::CompassConfig;
 pub use fitted::Sensor;
+pub use goal_radar::GoalRadarConfig;
 pub use ir::{IrNoiseKind, IrSensor, IrSensorConfig};
 pub(crate) use ir_bank::IrBank;
 pub use kind::{SensorKind, Surroundings};
