@@ -191,6 +191,15 @@ pub fn write_svg(
         draw_rays(&mut s, world, &[]);
         s.push_str("</g>\n");
     }
+    if let Some(radar) = &world.robot().goal_radar {
+        // The goal radar's goal, as a ring of the robot's radius around a dot.
+        let [gx, gy] = radar.goal;
+        let _ = writeln!(
+            s,
+            r##"<g id="goal" stroke="#c0392b"><circle cx="{gx}" cy="{gy}" r="{radius}" fill="none"/><circle cx="{gx}" cy="{gy}" r="{}" fill="#c0392b"/></g>"##,
+            radius / 4.0
+        );
+    }
     let pose = world.state().pose;
     let nose = Vec2::new(pose.x, pose.y) + Vec2::from_angle(pose.heading) * radius;
     let collided = if world.collided() {
