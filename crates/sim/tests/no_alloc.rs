@@ -152,6 +152,9 @@ fn stepping_and_resetting_allocate_nothing() {
         sectors = 8
         range = 0.6
         noise = 0.02
+        [robot.goal_radar]
+        goal = [1.0, -1.0]
+        range = 1.5
         [robot.odometer]
         noise = 0.001
         brain_input = true
@@ -175,6 +178,24 @@ fn stepping_and_resetting_allocate_nothing() {
     ];
     let n = allocations_while_stepping(&mut world, &mut *brain, &starts, 3000);
     assert_eq!(n, 0, "all sensors: {n} allocations");
+
+    // The deceptive maze: the laser's listed rays and the goal radar, in many walls.
+    let maze = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../experiments/scenarios/deceptive-maze.toml");
+    let scenario_maze = Scenario::load(&maze).unwrap();
+    let mut world_maze = scenario_maze.world();
+    let mut brain_maze = scenario_maze.brain();
+    // From the start, and from the goal heading -x.
+    let starts = [
+        scenario_maze.starts()[0],
+        Pose {
+            x: 0.775,
+            y: 4.625,
+            heading: std::f64::consts::PI,
+        },
+    ];
+    let n = allocations_while_stepping(&mut world_maze, &mut *brain_maze, &starts, 3000);
+    assert_eq!(n, 0, "the maze: {n} allocations");
 
     // The same robot in a team of six, seeing each other through every sensor.
     let team_starts: Vec<Pose> = (0..6)
