@@ -2,10 +2,11 @@
 
 use crate::body::Body;
 use crate::motor::DcMotor;
+use crate::scenario::values::Check;
 use crate::sensors::fitted::input_names;
 use crate::sensors::{
     BumperConfig, CompassConfig, GoalRadarConfig, IrSensorConfig, LaserConfig, LightSensorConfig,
-    OdometerConfig, RangeAndBearingConfig, Sensor,
+    OdometerConfig, RangeAndBearingConfig, Sensor, SensorTiming,
 };
 use serde::{Deserialize, Serialize};
 
@@ -93,5 +94,95 @@ impl RobotConfig {
             names.extend(["odo_x", "odo_y", "odo_heading"].map(String::from));
         }
         names
+    }
+}
+
+/// One sensor's table as declared in `[robot]`, as [`RobotConfig::declared_sensors`] hands it
+/// over.
+pub(crate) struct Declared<'a> {
+    /// Its key path, e.g. `robot.ir_sensors[1]`.
+    pub key: String,
+    /// The name of its read in timing reports, e.g. `ir2 read`.
+    pub event: String,
+    /// The outcome of its own value checks (beside its reading, in its own file).
+    pub check: Check,
+    /// Its timing, checked against dt by the caller (and filled in by `resolved`).
+    pub timing: &'a mut SensorTiming,
+}
+
+impl RobotConfig {
+    /// Hands every declared sensor's table to `f`, in the order of the brain inputs, then the
+    /// odometer's; stops at the first error `f` returns. The one list of the robot's sensor
+    /// tables that the scenario's checks and its written-out defaults go through.
+    pub(crate) fn declared_sensors(&mut self, mut f: impl FnMut(Declared<'_>) -> Check) -> Check {
+        let mut each = |key: String, event: String, check: Check, timing| {
+            f(Declared {
+                key,
+                event,
+                check,
+                timing,
+            })
+        };
+        for (i, s) in self.ir_sensors.iter_mut().enumerate() {
+            let key = format!("robot.ir_sensors[{i}]");
+            each(
+                key.clone(),
+                format!("ir{} read", i + 1),
+                s.check(&key),
+                &mut s.timing,
+            )?;
+        }
+        for (i, s) in self.light_sensors.iter_mut().enumerate() {
+            let key = format!("robot.light_sensors[{i}]");
+            each(
+                key.clone(),
+                format!("light{} read", i + 1),
+                s.check(&key),
+                &mut s.timing,
+            )?;
+        }
+        if let Some(s) = &mut self.laser {
+            let key = "robot.laser";
+            each(key.into(), "laser read".into(), s.check(key), &mut s.timing)?;
+        }
+        if let Some(s) = &mut self.compass {
+            let key = "robot.compass";
+            each(
+                key.into(),
+                "compass read".into(),
+                s.check(key),
+                &mut s.timing,
+            )?;
+        }
+        for (i, s) in self.bumpers.iter_mut().enumerate() {
+            let key = format!("robot.bumpers[{i}]");
+            each(
+                key.clone(),
+                format!("bumper{} read", i + 1),
+                s.check(&key),
+                &mut s.timing,
+            )?;
+        }
+        if let Some(s) = &mut self.range_and_bearing {
+            let key = "robot.range_and_bearing";
+            let event = "range and bearing read";
+            each(key.into(), event.into(), s.check(key), &mut s.timing)?;
+        }
+        if let Some(s) = &mut self.goal_radar {
+            let key = "robot.goal_radar";
+            each(
+                key.into(),
+                "goal radar read".into(),
+                s.check(key),
+                &mut s.timing,
+            )?;
+        }
+        let (key, s) = ("robot.odometer", &mut self.odometer);
+        each(
+            key.into(),
+            "odometer read".into(),
+            s.check(key),
+            &mut s.timing,
+        )
     }
 }

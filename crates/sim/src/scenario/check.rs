@@ -124,20 +124,11 @@ impl ScenarioConfig {
         }
         let dt = Some(c.dt);
         let r = &mut c.robot;
-        let timings = r
-            .ir_sensors
-            .iter_mut()
-            .map(|s| &mut s.timing)
-            .chain(r.light_sensors.iter_mut().map(|s| &mut s.timing))
-            .chain(r.laser.iter_mut().map(|s| &mut s.timing))
-            .chain(r.compass.iter_mut().map(|s| &mut s.timing))
-            .chain(r.bumpers.iter_mut().map(|s| &mut s.timing))
-            .chain(r.range_and_bearing.iter_mut().map(|s| &mut s.timing))
-            .chain(r.goal_radar.iter_mut().map(|s| &mut s.timing))
-            .chain([&mut r.odometer.timing]);
-        for t in timings {
-            t.period = t.period.or(dt);
-        }
+        // Every check passed or not, each table's timing gets its period.
+        let _ = r.declared_sensors(|d| {
+            d.timing.period = d.timing.period.or(dt);
+            Ok(())
+        });
         c
     }
 
@@ -196,54 +187,12 @@ impl ScenarioConfig {
         };
         // Each kind checks its own values (beside its reading, in its own file); the timing
         // of every read is checked here, against dt and the step's budget.
-        for (i, s) in r.ir_sensors.iter().enumerate() {
-            let key = format!("robot.ir_sensors[{i}]");
-            s.check(&key)?;
-            let sched = timing(&key, &s.timing, dt)?;
-            event(format!("ir{} read", i + 1), &key, &s.timing, sched);
-        }
-        for (i, s) in r.light_sensors.iter().enumerate() {
-            let key = format!("robot.light_sensors[{i}]");
-            s.check(&key)?;
-            let sched = timing(&key, &s.timing, dt)?;
-            event(format!("light{} read", i + 1), &key, &s.timing, sched);
-        }
-        if let Some(l) = &r.laser {
-            l.check("robot.laser")?;
-            let sched = timing("robot.laser", &l.timing, dt)?;
-            event("laser read".into(), "robot.laser", &l.timing, sched);
-        }
-        if let Some(c) = &r.compass {
-            c.check("robot.compass")?;
-            let sched = timing("robot.compass", &c.timing, dt)?;
-            event("compass read".into(), "robot.compass", &c.timing, sched);
-        }
-        for (i, s) in r.bumpers.iter().enumerate() {
-            let key = format!("robot.bumpers[{i}]");
-            s.check(&key)?;
-            let sched = timing(&key, &s.timing, dt)?;
-            event(format!("bumper{} read", i + 1), &key, &s.timing, sched);
-        }
-        if let Some(s) = &r.range_and_bearing {
-            let key = "robot.range_and_bearing";
-            s.check(key)?;
-            let sched = timing(key, &s.timing, dt)?;
-            event("range and bearing read".into(), key, &s.timing, sched);
-        }
-        if let Some(s) = &r.goal_radar {
-            let key = "robot.goal_radar";
-            s.check(key)?;
-            let sched = timing(key, &s.timing, dt)?;
-            event("goal radar read".into(), key, &s.timing, sched);
-        }
-        r.odometer.check("robot.odometer")?;
-        let sched = timing("robot.odometer", &r.odometer.timing, dt)?;
-        event(
-            "odometer read".into(),
-            "robot.odometer",
-            &r.odometer.timing,
-            sched,
-        );
+        r.clone().declared_sensors(|d| {
+            d.check?;
+            let sched = timing(&d.key, d.timing, dt)?;
+            event(d.event, &d.key, d.timing, sched);
+            Ok(())
+        })?;
         Ok(events)
     }
 

@@ -19,9 +19,11 @@
 //! come among the others (a new kind goes last, so that robots without it keep every input's
 //! slot and every recorded trace). Its configuration checks its own values
 //! (`fn check(&self, key)`, beside the rest of the sensor, with the helpers of
-//! `scenario/values.rs`). Beside that the kind needs its field on [`crate::RobotConfig`] and
-//! one entry in `scenario/check.rs`'s list of sensors (its `check`, its timing event) and in
-//! `resolved` (its timing). A sensor with noise adds its [`crate::NoiseSource`]
+//! `scenario/values.rs`). Beside that the kind needs its field on [`crate::RobotConfig`] (and
+//! in its `Default`) and one entry in `RobotConfig::declared_sensors`, the list of tables that
+//! the scenario's checks (its `check`, its timing against dt) and its written-out timing go
+//! through. A sensor without noise ([`goal_radar`]) needs nothing more. A sensor with noise
+//! adds its [`crate::NoiseSource`]
 //! variant too, with a new [`crate::Purpose`] (the next free number: never renumber one),
 //! which gives it its own noise stream; then its field in the experiment's `[noise]` table
 //! (`NoiseConfig`, whose `SOURCES` list the checks, grids and reports go through) and its
