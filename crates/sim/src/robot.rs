@@ -2,17 +2,19 @@
 
 use crate::body::Body;
 use crate::motor::DcMotor;
+use crate::scenario::values::Check;
 use crate::sensors::fitted::input_names;
 use crate::sensors::{
-    BumperConfig, CompassConfig, IrSensorConfig, LaserConfig, LightSensorConfig, OdometerConfig,
-    RangeAndBearingConfig, Sensor,
+    BumperConfig, CompassConfig, GoalRadarConfig, IrSensorConfig, LaserConfig, LightSensorConfig,
+    OdometerConfig, RangeAndBearingConfig, Sensor, SensorTiming,
 };
 use serde::{Deserialize, Serialize};
 
 /// A robot as declared in a scenario file.
 ///
 /// The brain's inputs are, in this order: the IR sensors, the light sensors, the laser's rays,
-/// the compass, the bumpers, the range-and-bearing sectors (each in declared order; the order of
+/// the compass, the bumpers, the range-and-bearing sectors, the goal radar's four slices (each in
+/// declared order; the order of
 /// [`crate::sensors::fitted`]'s registration list), then the odometer's x, y and heading if
 /// `odometer.brain_input` is set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,6 +46,9 @@ pub struct RobotConfig {
     /// Default none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub range_and_bearing: Option<RangeAndBearingConfig>,
+    /// A goal radar (four slices, one lit where the goal lies), if fitted. Default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_radar: Option<GoalRadarConfig>,
     /// The odometer (always fitted).
     pub odometer: OdometerConfig,
 }
@@ -73,6 +78,7 @@ impl Default for RobotConfig {
             compass: None,
             bumpers: Vec::new(),
             range_and_bearing: None,
+            goal_radar: None,
             odometer: OdometerConfig::default(),
         }
     }
@@ -80,7 +86,7 @@ impl Default for RobotConfig {
 
 impl RobotConfig {
     /// Names of the brain's inputs, in order: those of the fitted sensors (ir1.., light1..,
-    /// laser1.., compass, bumper1.., rab1.., see [`crate::sensors::fitted`]), then odo_x, odo_y,
+    /// laser1.., compass, bumper1.., rab1.., radar1..radar4, see [`crate::sensors::fitted`]), then odo_x, odo_y,
     /// odo_heading when the odometer is a brain input.
     pub fn input_names(&self) -> Vec<String> {
         let mut names = input_names(&Sensor::fitted(self));
@@ -88,5 +94,95 @@ impl RobotConfig {
             names.extend(["odo_x", "odo_y", "odo_heading"].map(String::from));
         }
         names
+    }
+}
+
+/// One sensor's table as declared in `[robot]`, as [`RobotConfig::declared_sensors`] hands it
+/// over.
+pub(crate) struct Declared<'a> {
+    /// Its key path, e.g. `robot.ir_sensors[1]`.
+    pub key: String,
+    /// The name of its read in timing reports, e.g. `ir2 read`.
+    pub event: String,
+    /// The outcome of its own value checks (beside its reading, in its own file).
+    pub check: Check,
+    /// Its timing, checked against dt by the caller (and filled in by `resolved`).
+    pub timing: &'a mut SensorTiming,
+}
+
+impl RobotConfig {
+    /// Hands every declared sensor's table to `f`, in the order of the brain inputs, then the
+    /// odometer's; stops at the first error `f` returns. The one list of the robot's sensor
+    /// tables that the scenario's checks and its written-out defaults go through.
+    pub(crate) fn declared_sensors(&mut self, mut f: impl FnMut(Declared<'_>) -> Check) -> Check {
+        let mut each = |key: String, event: String, check: Check, timing| {
+            f(Declared {
+                key,
+                event,
+                check,
+                timing,
+            })
+        };
+        for (i, s) in self.ir_sensors.iter_mut().enumerate() {
+            let key = format!("robot.ir_sensors[{i}]");
+            each(
+                key.clone(),
+                format!("ir{} read", i + 1),
+                s.check(&key),
+                &mut s.timing,
+            )?;
+        }
+        for (i, s) in self.light_sensors.iter_mut().enumerate() {
+            let key = format!("robot.light_sensors[{i}]");
+            each(
+                key.clone(),
+                format!("light{} read", i + 1),
+                s.check(&key),
+                &mut s.timing,
+            )?;
+        }
+        if let Some(s) = &mut self.laser {
+            let key = "robot.laser";
+            each(key.into(), "laser read".into(), s.check(key), &mut s.timing)?;
+        }
+        if let Some(s) = &mut self.compass {
+            let key = "robot.compass";
+            each(
+                key.into(),
+                "compass read".into(),
+                s.check(key),
+                &mut s.timing,
+            )?;
+        }
+        for (i, s) in self.bumpers.iter_mut().enumerate() {
+            let key = format!("robot.bumpers[{i}]");
+            each(
+                key.clone(),
+                format!("bumper{} read", i + 1),
+                s.check(&key),
+                &mut s.timing,
+            )?;
+        }
+        if let Some(s) = &mut self.range_and_bearing {
+            let key = "robot.range_and_bearing";
+            let event = "range and bearing read";
+            each(key.into(), event.into(), s.check(key), &mut s.timing)?;
+        }
+        if let Some(s) = &mut self.goal_radar {
+            let key = "robot.goal_radar";
+            each(
+                key.into(),
+                "goal radar read".into(),
+                s.check(key),
+                &mut s.timing,
+            )?;
+        }
+        let (key, s) = ("robot.odometer", &mut self.odometer);
+        each(
+            key.into(),
+            "odometer read".into(),
+            s.check(key),
+            &mut s.timing,
+        )
     }
 }
