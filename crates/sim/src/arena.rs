@@ -31,6 +31,42 @@ pub enum ArenaPreset {
     /// A 1 m x 1 m e-puck arena (corner at the origin), walled by four 0.1 m thick boxes, with
     /// two boxes inside.
     Epuck,
+    /// Lehman and Stanley's (2011) deceptive "hard maze", at 1 maze unit = 0.025 m (ARSim's
+    /// body radius, 0.2 m, is the paper's agent radius of 8 units) with y flipped to grow
+    /// upwards: the boundary spans 0.125 to 5.0 m on both axes. Each wall segment is a box
+    /// 0.02 m thick centred on it, 0.01 m longer at each end so that walls meeting at a point
+    /// close. The start is (0.9, 0.525) heading 0, the goal (0.775, 4.625).
+    DeceptiveMaze,
+}
+
+/// The deceptive maze's walls as segments x1 y1 x2 y2 in the paper's units, y down (the
+/// first four are the boundary), as published with the public reimplementations.
+const MAZE_WALLS: [[f64; 4]; 11] = [
+    [5.0, 5.0, 5.0, 200.0],
+    [5.0, 200.0, 200.0, 200.0],
+    [200.0, 200.0, 200.0, 5.0],
+    [200.0, 5.0, 5.0, 5.0],
+    [5.0, 49.0, 57.0, 53.0],
+    [56.0, 54.0, 56.0, 157.0],
+    [57.0, 106.0, 158.0, 162.0],
+    [77.0, 200.0, 108.0, 164.0],
+    [5.0, 80.0, 33.0, 121.0],
+    [200.0, 146.0, 87.0, 91.0],
+    [56.0, 55.0, 133.0, 30.0],
+];
+
+/// A maze point in metres from the paper's units (y down).
+pub fn maze_point(x: f64, y: f64) -> Vec2 {
+    Vec2::new(0.025 * x, 0.025 * (205.0 - y))
+}
+
+/// The box around the segment from `a` to `b`: `half` either side, `extra` beyond each end.
+fn segment_box(a: Vec2, b: Vec2, half: f64, extra: f64) -> Vec<Vec2> {
+    let d = b - a;
+    let u = d * (1.0 / d.norm_sq().sqrt());
+    let n = Vec2::new(-u.y, u.x) * half;
+    let (a, b) = (a - u * extra, b + u * extra);
+    vec![a + n, b + n, b - n, a - n]
 }
 
 impl ArenaPreset {
@@ -54,6 +90,12 @@ impl ArenaPreset {
                 rectangle(0.2, 0.6, 0.4, 0.7),
                 rectangle(0.65, 0.225, 0.75, 0.475),
             ],
+            ArenaPreset::DeceptiveMaze => MAZE_WALLS
+                .iter()
+                .map(|&[x1, y1, x2, y2]| {
+                    segment_box(maze_point(x1, y1), maze_point(x2, y2), 0.01, 0.01)
+                })
+                .collect(),
         }
     }
 }

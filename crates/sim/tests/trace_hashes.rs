@@ -100,7 +100,7 @@ fn toml_files(dir: &Path) -> Vec<PathBuf> {
 const EXPECTED: &[(&str, u64)] = &[
     ("arsim-default.toml", 0xb5657ae094e0965f),
     // Recorded when the maze came (the goal radar and the laser's listed angles).
-    ("deceptive-maze.toml", 0x9981881960337d8c),
+    ("deceptive-maze.toml", 0x48ab286fe2a2857e),
     ("khepera-timing.toml", 0xfc2dc8d08f90b752),
     ("light-homing.toml", 0xe33b850aa7802da2),
     ("random-walk.toml", 0x03b21944e90809c3),

@@ -22,6 +22,7 @@ pub mod exploration_grid;
 mod homing;
 mod neighbours;
 mod obstacle_avoidance;
+pub mod reach_goal;
 mod team_scorer;
 mod wall_following;
 
@@ -47,6 +48,7 @@ pub fn builtin() -> Vec<TaskEntry> {
         TaskEntry::of::<WallFollowingConfig>(),
         TaskEntry::of::<AggregationConfig>(),
         TaskEntry::of::<DispersionConfig>(),
+        TaskEntry::of::<reach_goal::ReachGoalConfig>(),
     ]
 }
 
