@@ -5,7 +5,7 @@ use crate::team::TeamConfig;
 use ares_brain::NetworkSpec;
 use ares_evo::OptimizerConfig;
 use ares_sim::scenario::ArenaConfig;
-use ares_sim::{NoiseSource, PhysicsProfile, RobotConfig};
+use ares_sim::{ModelError, NoiseSource, PhysicsProfile, RobotConfig};
 use serde::{Deserialize, Serialize};
 
 /// An experiment: what to evolve, on which task, in which world, with which optimiser.
@@ -202,6 +202,14 @@ impl NoiseConfig {
             }
         }
         out
+    }
+
+    /// The per-trial perturbations as the simulator's model errors.
+    pub fn model_error(&self) -> ModelError {
+        ModelError {
+            ir_gain: self.ir_gain.unwrap_or(0.0),
+            motor_gain: self.motor_gain.unwrap_or(0.0),
+        }
     }
 
     /// Whether any per-trial perturbation is set.

@@ -3,7 +3,7 @@
 
 use crate::experiment::Experiment;
 use crate::tasks::{TrialOutcome, outcome};
-use ares_rng::{Purpose, RngKey};
+use ares_rng::RngKey;
 use ares_sim::{Brain, MotionRecord, World, WorldConfig};
 use std::borrow::Cow;
 
@@ -105,22 +105,6 @@ impl Experiment {
     /// What the world of the trial with this key is built from: the experiment's, with the
     /// trial's perturbations (one draw for the whole team, whose robots share their hardware).
     pub fn trial_world_config(&self, key: &RngKey) -> Cow<'_, WorldConfig> {
-        let noise = &self.config.noise;
-        if !noise.perturbs() {
-            return Cow::Borrowed(&self.world);
-        }
-        let mut config = self.world.clone();
-        let mut rng = key.stream(Purpose::Perturbation);
-        let mut draw = |sd: Option<f64>| -> f64 {
-            let e: f64 = rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut rng);
-            e * sd.unwrap_or(0.0)
-        };
-        for sensor in &mut config.robot.ir_sensors {
-            let g = (1.0 + draw(noise.ir_gain)).max(0.0);
-            sensor.a *= g;
-            sensor.b *= g;
-        }
-        config.robot.motors.torque_constant *= (1.0 + draw(noise.motor_gain)).max(0.05);
-        Cow::Owned(config)
+        self.config.noise.model_error().apply(&self.world, key)
     }
 }
