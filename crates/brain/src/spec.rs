@@ -92,6 +92,13 @@ impl NetworkSpec {
     /// [`MAX_GENES`] genes. The error names the key (`brain.hidden`, ...), the value and what
     /// is allowed.
     pub fn check(&self) -> Result<(), BrainError> {
+        self.check_hidden()?;
+        self.check_bounds()?;
+        self.check_genome_len()
+    }
+
+    /// Every hidden layer has a neuron; a CTRNN has one entry, an Elman network one at least.
+    fn check_hidden(&self) -> Result<(), BrainError> {
         if let Some(l) = self.hidden.iter().position(|&n| n == 0) {
             return Err(BrainError::invalid(
                 "brain.hidden",
@@ -121,6 +128,11 @@ impl NetworkSpec {
             }
             _ => {}
         }
+        Ok(())
+    }
+
+    /// The weight bound, time constants and gains.
+    fn check_bounds(&self) -> Result<(), BrainError> {
         let b = self.weight_bound;
         if !(b.is_finite() && b > 0.0 && b <= MAX_BOUND) {
             return Err(BrainError::invalid(
@@ -156,6 +168,11 @@ impl NetworkSpec {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// At most [`MAX_GENES`] genes.
+    fn check_genome_len(&self) -> Result<(), BrainError> {
         let len = self.genome_len();
         if len > MAX_GENES {
             return Err(BrainError::invalid(
