@@ -263,6 +263,7 @@ mod tests {
             evaluations,
             seconds: 0.0,
             non_finite: 0,
+            qd: None,
         }
     }
 

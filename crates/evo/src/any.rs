@@ -4,8 +4,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    Budget, CmaEs, CmaesParams, CmaesState, EvoError, GaParams, GaState, GeneticAlgorithm,
-    OpenAiEs, OpenAiEsParams, OpenAiEsState, Optimizer,
+    ArchiveView, Budget, CmaEs, CmaMe, CmaMeParams, CmaMeState, CmaesParams, CmaesState,
+    CvtMapElitesParams, DescriptorSpace, EvoError, GaParams, GaState, GeneticAlgorithm, MapElites,
+    MapElitesParams, MapElitesState, NoveltyParams, NoveltySearch, NoveltyState, OpenAiEs,
+    OpenAiEsParams, OpenAiEsState, Optimizer, QdStats,
 };
 
 /// An experiment file's `[optimizer]` table: `kind` and that kind's own keys (a key of
@@ -21,6 +23,14 @@ pub enum OptimizerConfig {
     SepCmaes(CmaesParams),
     /// `kind = "openai-es"`: Salimans et al.'s evolution strategy, as evorobotpy2 runs it.
     OpenaiEs(OpenAiEsParams),
+    /// `kind = "map-elites"`: MAP-Elites on a grid archive (needs a behaviour descriptor).
+    MapElites(MapElitesParams),
+    /// `kind = "cvt-map-elites"`: MAP-Elites on k-means centroids (needs a descriptor).
+    CvtMapElites(CvtMapElitesParams),
+    /// `kind = "cma-me"`: CMA-ES improvement emitters on a grid archive (needs a descriptor).
+    CmaMe(CmaMeParams),
+    /// `kind = "novelty-search"`: novelty search through the GA (needs a descriptor).
+    NoveltySearch(NoveltyParams),
 }
 
 impl Default for OptimizerConfig {
@@ -37,6 +47,40 @@ impl OptimizerConfig {
             Self::Cmaes(_) => "cmaes",
             Self::SepCmaes(_) => "sep-cmaes",
             Self::OpenaiEs(_) => "openai-es",
+            Self::MapElites(_) => "map-elites",
+            Self::CvtMapElites(_) => "cvt-map-elites",
+            Self::CmaMe(_) => "cma-me",
+            Self::NoveltySearch(_) => "novelty-search",
+        }
+    }
+
+    /// Whether the kind needs a behaviour descriptor (the quality-diversity kinds and
+    /// novelty search).
+    pub fn needs_descriptors(&self) -> bool {
+        matches!(
+            self,
+            Self::MapElites(_) | Self::CvtMapElites(_) | Self::CmaMe(_) | Self::NoveltySearch(_)
+        )
+    }
+
+    /// The most genomes one generation asks for.
+    fn population(&self, genome_len: usize) -> usize {
+        match self {
+            Self::Ga(p) => p.population,
+            // IPOP's last restart has the largest population.
+            Self::Cmaes(p) | Self::SepCmaes(p) => p.restart_population(
+                genome_len,
+                if p.restarts == crate::optimizers::cmaes::Restarts::Ipop {
+                    p.max_restarts
+                } else {
+                    0
+                },
+            ),
+            Self::OpenaiEs(p) => p.population,
+            Self::MapElites(p) => p.batch.max(p.initial),
+            Self::CvtMapElites(p) => p.batch.max(p.initial),
+            Self::CmaMe(p) => p.emitters.saturating_mul(p.batch),
+            Self::NoveltySearch(p) => p.population,
         }
     }
 
@@ -46,6 +90,10 @@ impl OptimizerConfig {
             Self::Ga(p) => (p.generations, p.evaluations),
             Self::Cmaes(p) | Self::SepCmaes(p) => (p.generations, p.evaluations),
             Self::OpenaiEs(p) => (p.generations, p.evaluations),
+            Self::MapElites(p) => (p.generations, p.evaluations),
+            Self::CvtMapElites(p) => (p.generations, p.evaluations),
+            Self::CmaMe(p) => (p.generations, p.evaluations),
+            Self::NoveltySearch(p) => (p.generations, p.evaluations),
         };
         Budget {
             generations,
@@ -59,6 +107,10 @@ impl OptimizerConfig {
             Self::Ga(p) => p.generations = generations,
             Self::Cmaes(p) | Self::SepCmaes(p) => p.generations = generations,
             Self::OpenaiEs(p) => p.generations = generations,
+            Self::MapElites(p) => p.generations = generations,
+            Self::CvtMapElites(p) => p.generations = generations,
+            Self::CmaMe(p) => p.generations = generations,
+            Self::NoveltySearch(p) => p.generations = generations,
         }
     }
 
@@ -68,6 +120,10 @@ impl OptimizerConfig {
             Self::Ga(p) => p.evaluations = evaluations,
             Self::Cmaes(p) | Self::SepCmaes(p) => p.evaluations = evaluations,
             Self::OpenaiEs(p) => p.evaluations = evaluations,
+            Self::MapElites(p) => p.evaluations = evaluations,
+            Self::CvtMapElites(p) => p.evaluations = evaluations,
+            Self::CmaMe(p) => p.evaluations = evaluations,
+            Self::NoveltySearch(p) => p.evaluations = evaluations,
         }
     }
 
@@ -80,20 +136,15 @@ impl OptimizerConfig {
             Self::Ga(p) => p.check()?,
             Self::Cmaes(p) | Self::SepCmaes(p) => p.check(genome_len)?,
             Self::OpenaiEs(p) => p.check(genome_len)?,
+            Self::MapElites(p) => p.check()?,
+            Self::CvtMapElites(p) => p.check()?,
+            Self::CmaMe(p) => {
+                p.check()?;
+                p.emitter().check(genome_len)?;
+            }
+            Self::NoveltySearch(p) => p.check()?,
         }
-        let population = match self {
-            Self::Ga(p) => p.population,
-            // IPOP's last restart has the largest population.
-            Self::Cmaes(p) | Self::SepCmaes(p) => p.restart_population(
-                genome_len,
-                if p.restarts == crate::optimizers::cmaes::Restarts::Ipop {
-                    p.max_restarts
-                } else {
-                    0
-                },
-            ),
-            Self::OpenaiEs(p) => p.population,
-        };
+        let population = self.population(genome_len);
         if population.saturating_mul(genome_len.max(1)) > MAX_GENERATION_GENES {
             return Err(EvoError::InvalidParameter {
                 key: "optimizer.population",
@@ -121,24 +172,32 @@ impl OptimizerConfig {
         Ok(())
     }
 
+    /// [`OptimizerConfig::check`], and for the kinds that need a behaviour descriptor the
+    /// descriptor space `space` the fitness function reports: refused when empty or unusable
+    /// (`task.descriptor`), or when `cells` does not fit it (`optimizer.cells`). The other
+    /// kinds ignore `space`.
+    pub fn check_described(
+        &self,
+        genome_len: usize,
+        space: &DescriptorSpace,
+    ) -> Result<(), EvoError> {
+        self.check(genome_len)?;
+        match self {
+            Self::MapElites(p) => p.check_described(space),
+            Self::CvtMapElites(p) => p.check_described(space),
+            Self::CmaMe(p) => p.check_described(space),
+            Self::NoveltySearch(p) => p.check_described(space),
+            _ => Ok(()),
+        }
+    }
+
     /// The memory a run of it holds at its peak, in bytes, estimated: the genomes of a
     /// generation and the optimiser's copy of them (8 bytes a gene each), and for full CMA-ES
     /// four `n x n` matrices. [`OptimizerConfig::check`] refuses more than
     /// [`MAX_OPTIMIZER_BYTES`].
     pub fn memory_bytes(&self, genome_len: usize) -> u64 {
         let n = genome_len.max(1) as u64;
-        let population = match self {
-            Self::Ga(p) => p.population as u64,
-            Self::Cmaes(p) | Self::SepCmaes(p) => p.restart_population(
-                genome_len,
-                if p.restarts == crate::optimizers::cmaes::Restarts::Ipop {
-                    p.max_restarts
-                } else {
-                    0
-                },
-            ) as u64,
-            Self::OpenaiEs(p) => p.population as u64,
-        };
+        let population = self.population(genome_len) as u64;
         let matrices = match self {
             Self::Cmaes(_) => 4u64.saturating_mul(n.saturating_mul(n)),
             _ => 0,
@@ -166,6 +225,12 @@ pub enum AnyOptimizer {
     Cmaes(CmaEs),
     /// OpenAI-ES.
     OpenaiEs(OpenAiEs),
+    /// MAP-Elites, grid or CVT.
+    MapElites(MapElites),
+    /// CMA-ME.
+    CmaMe(CmaMe),
+    /// Novelty search.
+    NoveltySearch(NoveltySearch),
 }
 
 /// The state of an [`AnyOptimizer`], tagged by its kind in checkpoints.
@@ -178,21 +243,87 @@ pub enum AnyState {
     Cmaes(Box<CmaesState>),
     /// OpenAI-ES's.
     OpenaiEs(OpenAiEsState),
+    /// MAP-Elites's (grid or CVT).
+    MapElites(MapElitesState),
+    /// CMA-ME's.
+    CmaMe(Box<CmaMeState>),
+    /// Novelty search's.
+    NoveltySearch(NoveltyState),
 }
 
 impl AnyOptimizer {
     /// The optimiser `config` describes over genomes with `bounds`, for master seed `seed`.
+    /// The kinds that need a behaviour descriptor are refused: build them with
+    /// [`AnyOptimizer::new_described`].
     pub fn new(
         config: &OptimizerConfig,
         bounds: Vec<(f64, f64)>,
         seed: u64,
     ) -> Result<Self, EvoError> {
+        Self::new_described(config, bounds, &DescriptorSpace::default(), seed)
+    }
+
+    /// The optimiser `config` describes over genomes with `bounds` and behaviour descriptors
+    /// in `space` (the fitness function's [`descriptor_space`]), for master seed `seed`. Every
+    /// kind is built so; the kinds that need no descriptor ignore `space`, the others refuse
+    /// an empty or unusable one. CVT-MAP-Elites computes its centroids here (see
+    /// [`AnyOptimizer::with_centroids`] to reuse stored ones).
+    ///
+    /// [`descriptor_space`]: crate::FitnessFunction::descriptor_space
+    pub fn new_described(
+        config: &OptimizerConfig,
+        bounds: Vec<(f64, f64)>,
+        space: &DescriptorSpace,
+        seed: u64,
+    ) -> Result<Self, EvoError> {
+        let space = space.clone();
         Ok(match config {
             OptimizerConfig::Ga(p) => Self::Ga(GeneticAlgorithm::new(p.clone(), bounds, seed)?),
             OptimizerConfig::Cmaes(p) => Self::Cmaes(CmaEs::new(p.clone(), bounds, seed)?),
             OptimizerConfig::SepCmaes(p) => Self::Cmaes(CmaEs::separable(p.clone(), bounds, seed)?),
             OptimizerConfig::OpenaiEs(p) => Self::OpenaiEs(OpenAiEs::new(p.clone(), bounds, seed)?),
+            OptimizerConfig::MapElites(p) => {
+                Self::MapElites(MapElites::new(p.clone(), bounds, space, seed)?)
+            }
+            OptimizerConfig::CvtMapElites(p) => {
+                Self::MapElites(MapElites::cvt(p.clone(), bounds, space, seed)?)
+            }
+            OptimizerConfig::CmaMe(p) => Self::CmaMe(CmaMe::new(p.clone(), bounds, space, seed)?),
+            OptimizerConfig::NoveltySearch(p) => {
+                Self::NoveltySearch(NoveltySearch::new(p.clone(), bounds, space, seed)?)
+            }
         })
+    }
+
+    /// [`AnyOptimizer::new_described`], but a `cvt-map-elites` takes `centroids` (as
+    /// [`AnyOptimizer::centroids`] gave them, stored in a run folder) instead of computing
+    /// them; refused if they do not fit (count, dimension, bounds). Other kinds ignore them.
+    pub fn with_centroids(
+        config: &OptimizerConfig,
+        bounds: Vec<(f64, f64)>,
+        space: &DescriptorSpace,
+        seed: u64,
+        centroids: Vec<Vec<f64>>,
+    ) -> Result<Self, EvoError> {
+        match config {
+            OptimizerConfig::CvtMapElites(p) => Ok(Self::MapElites(MapElites::cvt_with_centroids(
+                p.clone(),
+                bounds,
+                space.clone(),
+                seed,
+                centroids,
+            )?)),
+            _ => Self::new_described(config, bounds, space, seed),
+        }
+    }
+
+    /// The CVT centroids of a `cvt-map-elites` (in descriptor units), to store in the run
+    /// folder; `None` for every other kind.
+    pub fn centroids(&self) -> Option<&[Vec<f64>]> {
+        match self {
+            Self::MapElites(o) if o.kind() == "cvt-map-elites" => Some(o.centroids()),
+            _ => None,
+        }
     }
 }
 
@@ -201,6 +332,9 @@ fn mismatch(kind: &str, state: &AnyState) -> String {
         AnyState::Ga(_) => "ga",
         AnyState::Cmaes(_) => "cmaes",
         AnyState::OpenaiEs(_) => "openai-es",
+        AnyState::MapElites(_) => "map-elites",
+        AnyState::CmaMe(_) => "cma-me",
+        AnyState::NoveltySearch(_) => "novelty-search",
     };
     format!("the state of a {found:?} optimiser, this run's is {kind:?}")
 }
@@ -213,6 +347,9 @@ impl Optimizer for AnyOptimizer {
             Self::Ga(o) => o.kind(),
             Self::Cmaes(o) => o.kind(),
             Self::OpenaiEs(o) => o.kind(),
+            Self::MapElites(o) => o.kind(),
+            Self::CmaMe(o) => o.kind(),
+            Self::NoveltySearch(o) => o.kind(),
         }
     }
 
@@ -221,6 +358,9 @@ impl Optimizer for AnyOptimizer {
             Self::Ga(o) => o.bounds(),
             Self::Cmaes(o) => o.bounds(),
             Self::OpenaiEs(o) => o.bounds(),
+            Self::MapElites(o) => o.bounds(),
+            Self::CmaMe(o) => o.bounds(),
+            Self::NoveltySearch(o) => o.bounds(),
         }
     }
 
@@ -229,6 +369,9 @@ impl Optimizer for AnyOptimizer {
             Self::Ga(o) => AnyState::Ga(o.init()),
             Self::Cmaes(o) => AnyState::Cmaes(Box::new(o.init())),
             Self::OpenaiEs(o) => AnyState::OpenaiEs(o.init()),
+            Self::MapElites(o) => AnyState::MapElites(o.init()),
+            Self::CmaMe(o) => AnyState::CmaMe(Box::new(o.init())),
+            Self::NoveltySearch(o) => AnyState::NoveltySearch(o.init()),
         }
     }
 
@@ -237,6 +380,9 @@ impl Optimizer for AnyOptimizer {
             (Self::Ga(o), AnyState::Ga(s)) => o.ask(s, generation),
             (Self::Cmaes(o), AnyState::Cmaes(s)) => o.ask(s, generation),
             (Self::OpenaiEs(o), AnyState::OpenaiEs(s)) => o.ask(s, generation),
+            (Self::MapElites(o), AnyState::MapElites(s)) => o.ask(s, generation),
+            (Self::CmaMe(o), AnyState::CmaMe(s)) => o.ask(s, generation),
+            (Self::NoveltySearch(o), AnyState::NoveltySearch(s)) => o.ask(s, generation),
             // The executor checks the state before it asks; a mismatch cannot reach here.
             _ => Vec::new(),
         }
@@ -266,7 +412,61 @@ impl Optimizer for AnyOptimizer {
             (Self::Ga(o), AnyState::Ga(s)) => o.check_state(s),
             (Self::Cmaes(o), AnyState::Cmaes(s)) => o.check_state(s),
             (Self::OpenaiEs(o), AnyState::OpenaiEs(s)) => o.check_state(s),
+            (Self::MapElites(o), AnyState::MapElites(s)) => o.check_state(s),
+            (Self::CmaMe(o), AnyState::CmaMe(s)) => o.check_state(s),
+            (Self::NoveltySearch(o), AnyState::NoveltySearch(s)) => o.check_state(s),
             _ => Err(mismatch(self.kind(), state)),
+        }
+    }
+
+    fn needs_descriptors(&self) -> bool {
+        matches!(
+            self,
+            Self::MapElites(_) | Self::CmaMe(_) | Self::NoveltySearch(_)
+        )
+    }
+
+    fn tell_described(
+        &self,
+        state: AnyState,
+        generation: u64,
+        genomes: &[Vec<f64>],
+        fitness: &[f64],
+        descriptors: &[Vec<f64>],
+    ) -> AnyState {
+        match (self, state) {
+            (Self::MapElites(o), AnyState::MapElites(s)) => {
+                AnyState::MapElites(o.tell_described(s, generation, genomes, fitness, descriptors))
+            }
+            (Self::CmaMe(o), AnyState::CmaMe(s)) => AnyState::CmaMe(Box::new(o.tell_described(
+                *s,
+                generation,
+                genomes,
+                fitness,
+                descriptors,
+            ))),
+            (Self::NoveltySearch(o), AnyState::NoveltySearch(s)) => AnyState::NoveltySearch(
+                o.tell_described(s, generation, genomes, fitness, descriptors),
+            ),
+            (_, state) => self.tell(state, generation, genomes, fitness),
+        }
+    }
+
+    fn archive(&self, state: &AnyState) -> Option<ArchiveView> {
+        match (self, state) {
+            (Self::MapElites(o), AnyState::MapElites(s)) => o.archive(s),
+            (Self::CmaMe(o), AnyState::CmaMe(s)) => o.archive(s),
+            (Self::NoveltySearch(o), AnyState::NoveltySearch(s)) => o.archive(s),
+            _ => None,
+        }
+    }
+
+    fn qd_stats(&self, state: &AnyState) -> Option<QdStats> {
+        match (self, state) {
+            (Self::MapElites(o), AnyState::MapElites(s)) => o.qd_stats(s),
+            (Self::CmaMe(o), AnyState::CmaMe(s)) => o.qd_stats(s),
+            (Self::NoveltySearch(o), AnyState::NoveltySearch(s)) => o.qd_stats(s),
+            _ => None,
         }
     }
 }

@@ -62,6 +62,53 @@ pub trait Evaluator: Sync {
             })
             .collect()
     }
+
+    /// Fitness and behaviour descriptor of each genome with its context, in order: the
+    /// evaluation is spread part by part exactly as [`Evaluator::evaluate`] spreads it (always
+    /// through [`FitnessFunction::evaluate_part_described`], one unit per part), and the parts
+    /// are combined in order by [`FitnessFunction::combine_parts`] (unless there is one part,
+    /// whose value is the fitness, as `evaluate` takes it whole) and
+    /// [`FitnessFunction::combine_descriptors`]. The fitness is the one `evaluate` gives when
+    /// the function keeps its contract (`evaluate_part_described` scores as `evaluate_part`).
+    fn evaluate_described<F>(
+        &self,
+        fitness: &F,
+        genomes: &[Vec<f64>],
+        contexts: &[EvalContext],
+    ) -> (Vec<f64>, Vec<Vec<f64>>)
+    where
+        F: FitnessFunction + ?Sized,
+        Self: Sized,
+    {
+        debug_assert_eq!(genomes.len(), contexts.len());
+        let parts: Vec<u64> = contexts.iter().map(|c| fitness.parts(c).max(1)).collect();
+        let units: Vec<(usize, u64)> = parts
+            .iter()
+            .enumerate()
+            .flat_map(|(i, &n)| (0..n).map(move |part| (i, part)))
+            .collect();
+        let results: Vec<(f64, Vec<f64>)> = self.map(&units, &|_, &(i, part)| {
+            fitness.evaluate_part_described(&genomes[i], &contexts[i], part)
+        });
+        let mut start = 0;
+        let mut values = Vec::with_capacity(genomes.len());
+        let mut descriptors = Vec::with_capacity(genomes.len());
+        for (&n, ctx) in parts.iter().zip(contexts) {
+            let end = start + n as usize;
+            let chunk = &results[start..end];
+            let f: Vec<f64> = chunk.iter().map(|r| r.0).collect();
+            let d: Vec<Vec<f64>> = chunk.iter().map(|r| r.1.clone()).collect();
+            // One part is the whole evaluation, as `evaluate` takes it.
+            values.push(if n == 1 {
+                f[0]
+            } else {
+                fitness.combine_parts(ctx, &f)
+            });
+            descriptors.push(fitness.combine_descriptors(ctx, &d));
+            start = end;
+        }
+        (values, descriptors)
+    }
 }
 
 /// An evaluator on a pool of rayon threads owned by it (so no rayon type leaks into the

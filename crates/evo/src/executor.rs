@@ -208,7 +208,16 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
         let contexts: Vec<EvalContext> = (0..genomes.len() as u64)
             .map(|i| EvalContext::evaluation(self.seed, generation, i))
             .collect();
-        let raw = self.evaluator.evaluate(self.fitness, &genomes, &contexts);
+        let described = self.optimizer.needs_descriptors();
+        let (raw, descriptors) = if described {
+            self.evaluator
+                .evaluate_described(self.fitness, &genomes, &contexts)
+        } else {
+            (
+                self.evaluator.evaluate(self.fitness, &genomes, &contexts),
+                Vec::new(),
+            )
+        };
         let fitness: Vec<f64> = raw
             .iter()
             .map(|&f| if f.is_finite() { f } else { f64::MIN })
@@ -231,17 +240,23 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             });
         }
         let changed = self.update_champion(&mut p, generation, &genomes, &fitness, &ranking);
-        let opt_state = self
-            .optimizer
-            .tell(opt_state, generation, &genomes, &fitness);
+        let opt_state = if described {
+            self.optimizer
+                .tell_described(opt_state, generation, &genomes, &fitness, &descriptors)
+        } else {
+            self.optimizer
+                .tell(opt_state, generation, &genomes, &fitness)
+        };
         p.generation = generation + 1;
-        p.history.push(GenerationStats::from_fitness(
+        let mut stats = GenerationStats::from_fitness(
             generation,
             &finite,
             non_finite,
             p.evaluations,
             started.elapsed().as_secs_f64(),
-        ));
+        );
+        stats.qd = self.optimizer.qd_stats(&opt_state);
+        p.history.push(stats);
         (
             RunState {
                 optimizer: opt_state,

@@ -4,6 +4,8 @@
 use ares_rng::RngKey;
 use serde::{Deserialize, Serialize};
 
+use crate::descriptor::{DescriptorSpace, mean_descriptor};
+
 /// Where an evaluation sits in a run, so a fitness function can derive its own random streams
 /// (one per trial) from it and stay reproducible whatever the threads do.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -83,6 +85,32 @@ pub trait FitnessFunction: Sync {
     /// The fitness from the values of all parts, in order. Default: the first value.
     fn combine_parts(&self, _ctx: &EvalContext, values: &[f64]) -> f64 {
         values.first().copied().unwrap_or(f64::NAN)
+    }
+
+    /// The names and bounds of the behaviour descriptor the function reports beside fitness.
+    /// Default: none (the function reports no descriptor; quality-diversity optimisers refuse
+    /// it).
+    fn descriptor_space(&self) -> DescriptorSpace {
+        DescriptorSpace::default()
+    }
+
+    /// Fitness and descriptor of part `part`, from the one simulation. Default: the part's
+    /// [`FitnessFunction::evaluate_part`] and no descriptor. The fitness must be exactly what
+    /// `evaluate_part` gives, so that a run that asks for descriptors scores as one that does
+    /// not.
+    fn evaluate_part_described(
+        &self,
+        genome: &[f64],
+        ctx: &EvalContext,
+        part: u64,
+    ) -> (f64, Vec<f64>) {
+        (self.evaluate_part(genome, ctx, part), Vec::new())
+    }
+
+    /// The evaluation's descriptor from its parts' descriptors, in order. Default: the
+    /// component-wise mean ([`mean_descriptor`]).
+    fn combine_descriptors(&self, _ctx: &EvalContext, parts: &[Vec<f64>]) -> Vec<f64> {
+        mean_descriptor(parts)
     }
 }
 

@@ -56,7 +56,12 @@ pub fn read_fitness_log(path: &Path) -> Result<Vec<GenerationStats>, EvoError> {
             stats.seconds,
         ]
         .iter()
-        .all(|v| v.is_finite());
+        .all(|v| v.is_finite())
+            && stats.qd.as_ref().is_none_or(|q| {
+                q.qd_score.is_finite()
+                    && q.qd_offset.is_finite()
+                    && q.coverage.is_none_or(f64::is_finite)
+            });
         if !finite {
             return Err(bad(format!("line {}: a non-finite number", n + 1)));
         }

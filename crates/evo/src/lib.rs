@@ -40,15 +40,18 @@
 //! ```
 
 mod any;
+mod archive;
 mod atomic;
 pub mod bounds;
 mod champion;
 mod checkpoint;
+mod descriptor;
 mod error;
 mod evaluator;
 mod executor;
 mod fitness;
 mod fitness_log;
+pub mod kdtree;
 mod observer;
 pub mod observers;
 mod optimizer;
@@ -56,8 +59,10 @@ pub mod optimizers;
 mod stats;
 
 pub use any::{AnyOptimizer, AnyState, MAX_GENERATION_GENES, MAX_OPTIMIZER_BYTES, OptimizerConfig};
+pub use archive::{Archive, ArchiveView, Elite, QdStats, Tessellation};
 pub use champion::{Champion, ChampionPolicy};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint};
+pub use descriptor::{DescribedFitness, DescriptorSpace, mean_descriptor};
 pub use error::EvoError;
 pub use evaluator::{Evaluator, ParallelEvaluator, SerialEvaluator};
 pub use executor::{Budget, Executor, Progress, RunState};
@@ -66,7 +71,15 @@ pub use fitness_log::{read_fitness_log, restore_history};
 pub use observer::{GenerationReport, Observer};
 pub use observers::FitnessCurveWriter;
 pub use optimizer::Optimizer;
+pub use optimizers::cma_me::{CmaMe, CmaMeParams, CmaMeState};
 pub use optimizers::cmaes::{CmaEs, CmaesParams, CmaesState};
 pub use optimizers::ga::{Crossover, GaParams, GaState, GeneticAlgorithm, MutationKind, Selection};
+pub use optimizers::map_elites::{
+    Cells, CvtMapElitesParams, MapElites, MapElitesParams, MapElitesState, Variation,
+    kmeans_centroids,
+};
+pub use optimizers::novelty::{
+    ArchivePolicy, NoveltyParams, NoveltySearch, NoveltyState, novelty_scores,
+};
 pub use optimizers::openai_es::{OpenAiEs, OpenAiEsParams, OpenAiEsState};
 pub use stats::GenerationStats;

@@ -3,6 +3,8 @@
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
+use crate::{ArchiveView, QdStats};
+
 /// A search algorithm over real-valued genomes with per-gene bounds, **maximising** fitness,
 /// in the ask/tell style (argmin's solver, pycma's `ask`/`tell`).
 ///
@@ -52,4 +54,36 @@ pub trait Optimizer: Sync {
     /// if it cannot: checked on every checkpoint loaded, so a corrupt one is refused rather
     /// than run.
     fn check_state(&self, state: &Self::State) -> Result<(), String>;
+
+    /// Whether `tell` needs the genomes' behaviour descriptors (quality-diversity optimisers
+    /// and novelty search). Default `false`: the executor then evaluates fitness only, exactly
+    /// as before descriptors existed, and calls [`Optimizer::tell`].
+    fn needs_descriptors(&self) -> bool {
+        false
+    }
+
+    /// [`Optimizer::tell`] with the genomes' behaviour descriptors too (one per genome, as the
+    /// fitness function combined them; a descriptor that is empty, of the wrong dimension or
+    /// not finite cannot be placed and is ignored by archives). The executor calls it instead
+    /// of `tell` when [`Optimizer::needs_descriptors`]. Default: `tell`, ignoring them.
+    fn tell_described(
+        &self,
+        state: Self::State,
+        generation: u64,
+        genomes: &[Vec<f64>],
+        fitness: &[f64],
+        _descriptors: &[Vec<f64>],
+    ) -> Self::State {
+        self.tell(state, generation, genomes, fitness)
+    }
+
+    /// The archive of `state`, for the optimisers that keep one. Default: none.
+    fn archive(&self, _state: &Self::State) -> Option<ArchiveView> {
+        None
+    }
+
+    /// The archive's figures after a generation, for the fitness log. Default: none.
+    fn qd_stats(&self, _state: &Self::State) -> Option<QdStats> {
+        None
+    }
 }

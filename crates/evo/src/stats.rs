@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::QdStats;
+
 /// Statistics of one evaluated generation.
 ///
 /// `best`, `mean`, `median`, `min` and `std` are taken over the individuals whose fitness came
@@ -28,6 +30,11 @@ pub struct GenerationStats {
     /// Individuals of this generation whose fitness came out NaN or infinite.
     #[serde(default)]
     pub non_finite: u64,
+    /// The archive's figures after the generation (`archive_size`, `coverage`, `qd_score`,
+    /// `qd_offset`), for the optimisers that keep an archive; not written otherwise, so the
+    /// logs of other runs are as they always were.
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub qd: Option<QdStats>,
 }
 
 impl GenerationStats {
@@ -50,6 +57,7 @@ impl GenerationStats {
             evaluations,
             seconds: if seconds.is_finite() { seconds } else { 0.0 },
             non_finite,
+            qd: None,
         };
         if finite.is_empty() {
             return stats;

@@ -1,7 +1,10 @@
 //! The optimisers, each behind the [`Optimizer`](crate::Optimizer) trait.
 
+pub mod cma_me;
 pub mod cmaes;
 pub mod ga;
+pub mod map_elites;
+pub mod novelty;
 pub mod openai_es;
 
 #[cfg(test)]

@@ -41,6 +41,18 @@ pub(crate) fn into_unit(v: f64) -> f64 {
     y.clamp(0.0, 1.0)
 }
 
+/// The genotype `v` in \[-a, 1 + a\] with `t(v) = u`, for `u` in \[0, 1\].
+pub(crate) fn from_unit(u: f64) -> f64 {
+    let a = MARGIN;
+    if u < a {
+        (4.0 * a * u).sqrt() - a
+    } else if u > 1.0 - a {
+        1.0 + a - (4.0 * a * (1.0 - u)).sqrt()
+    } else {
+        u
+    }
+}
+
 /// The genome of the genotype `v`: gene `j` is `lo_j + (hi_j - lo_j) t(v_j)`, clamped to its
 /// bounds against rounding.
 pub(crate) fn genome(v: &[f64], bounds: &[(f64, f64)]) -> Vec<f64> {
@@ -86,5 +98,8 @@ mod tests {
             }
         }
         assert_eq!(genome(&[0.4], &[(-5.0, 10.0)]), [1.0]);
+        for u in [0.0, 0.001, 0.03, 0.05, 0.5, 0.951, 0.99, 1.0] {
+            assert!((into_unit(from_unit(u)) - u).abs() < 1e-12, "{u}");
+        }
     }
 }

@@ -8,7 +8,7 @@ mod state;
 mod strategy;
 mod termination;
 
-pub use params::{CmaesParams, MAX_POPULATION, Restarts};
+pub use params::{CmaesParams, MAX_POPULATION, MAX_SIGMA, Restarts};
 pub use state::CmaesState;
 pub use termination::Termination;
 
@@ -190,6 +190,41 @@ impl CmaEs {
         (z, y)
     }
 
+    /// The normalised genotype inside the identity region of the bounds' map whose genome is
+    /// `genome` (the inverse of [`CmaEs::genome_of`] on genomes within the bounds).
+    pub(crate) fn genotype_of(&self, genome: &[f64]) -> Vec<f64> {
+        genome
+            .iter()
+            .zip(&self.bounds)
+            .map(|(&g, &(lo, hi))| {
+                if hi > lo {
+                    bounds::from_unit(((g - lo) / (hi - lo)).clamp(0.0, 1.0))
+                } else {
+                    0.5
+                }
+            })
+            .collect()
+    }
+
+    /// A fresh run (initial step size, `C = I`, paths reset) with its mean at `genotype`, as
+    /// the `restart`-th restart after `generations` generations and `evaluations` evaluations.
+    pub(crate) fn fresh_at(
+        &self,
+        genotype: Vec<f64>,
+        restart: u32,
+        generations: u64,
+        evaluations: u64,
+    ) -> CmaesState {
+        let lambda = self.params.population_for(self.genome_len());
+        // The drawn mean is replaced: any stream will do.
+        let mut s = self.fresh(lambda, &mut RngKey::default().stream(Purpose::Restart));
+        s.mean = genotype;
+        s.restart = restart;
+        s.generations = generations;
+        s.evaluations = evaluations;
+        s
+    }
+
     /// The genotype `m + sigma y` of a step `y`.
     fn genotype(state: &CmaesState, y: &[f64]) -> Vec<f64> {
         state
@@ -254,6 +289,69 @@ impl Optimizer for CmaEs {
         genomes: &[Vec<f64>],
         fitness: &[f64],
     ) -> CmaesState {
+        // Rank, best (highest fitness) first, ties by lower index: the executor's ranking.
+        let order = crate::executor::ranking(fitness);
+        self.tell_ordered(state, generation, genomes, fitness, &order)
+            .0
+    }
+
+    fn check_state(&self, state: &CmaesState) -> Result<(), String> {
+        let n = self.genome_len();
+        state.check(n, self.separable)?;
+        let max_restarts = match self.params.restarts {
+            Restarts::Ipop => self.params.max_restarts,
+            Restarts::None => 0,
+        };
+        if state.restart > max_restarts {
+            return Err(format!(
+                "restart = {} but at most {max_restarts} restarts are allowed",
+                state.restart
+            ));
+        }
+        let lambda = self.params.restart_population(n, state.restart);
+        if state.population != lambda {
+            return Err(format!(
+                "population = {} but restart {} has population {lambda}",
+                state.population, state.restart
+            ));
+        }
+        let window = self.history_len(lambda);
+        if state.best_history.len() > window {
+            return Err(format!(
+                "best_history has {} entries, at most {window} expected",
+                state.best_history.len()
+            ));
+        }
+        if let Some(best) = &state.best
+            && let Some(j) = best
+                .genome
+                .iter()
+                .zip(&self.bounds)
+                .position(|(x, (lo, hi))| !(lo..=hi).contains(&x))
+        {
+            return Err(format!(
+                "best genome's gene {j} = {} is outside its bounds {:?}",
+                best.genome[j], self.bounds[j]
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl CmaEs {
+    /// [`Optimizer::tell`] with the samples ranked by `order` (best first, a permutation of
+    /// the sample indices) rather than by fitness: the distribution moves towards the first
+    /// `mu` of `order`. `fitness` still feeds the best genome, the best-fitness history and
+    /// the termination criteria. Also returns the criterion met by this update, if any (CMA-ME
+    /// restarts its emitters on it).
+    pub(crate) fn tell_ordered(
+        &self,
+        state: CmaesState,
+        generation: u64,
+        genomes: &[Vec<f64>],
+        fitness: &[f64],
+        order: &[usize],
+    ) -> (CmaesState, Option<Termination>) {
         let mut s = state;
         let n = self.genome_len();
         let lambda = s.population;
@@ -271,9 +369,6 @@ impl Optimizer for CmaEs {
         );
         let st = Strategy::new(n, lambda, self.separable);
 
-        // Rank, best (highest fitness) first, ties by lower index: the executor's ranking.
-        let order = crate::executor::ranking(fitness);
-
         // Recover the samples behind the mu best genomes (only they enter the update).
         let mu = st.weights.len();
         let mut samples: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); lambda];
@@ -284,7 +379,8 @@ impl Optimizer for CmaEs {
                 "cmaes: genome {k} of generation {generation} is not the one asked for"
             );
         }
-        let best = order[0];
+        // The best by fitness (the first of `order` when ranked by fitness), ties by lower index.
+        let best = (0..lambda).fold(0, |b, k| if fitness[k] > fitness[b] { k } else { b });
         if s.best.as_ref().is_none_or(|b| fitness[best] > b.fitness) {
             s.best = Some(Champion {
                 genome: genomes[best].clone(),
@@ -300,7 +396,7 @@ impl Optimizer for CmaEs {
         // Weighted recombination of the mu best steps y and their z.
         let mut y_w = vec![0.0; n];
         let mut z_w = vec![0.0; n];
-        for (w, &k) in st.weights.iter().zip(&order) {
+        for (w, &k) in st.weights.iter().zip(order) {
             let (z, y) = &samples[k];
             for i in 0..n {
                 y_w[i] += w * y[i];
@@ -340,7 +436,7 @@ impl Optimizer for CmaEs {
         let selected: Vec<(f64, &[f64])> = st
             .weights
             .iter()
-            .zip(&order)
+            .zip(order)
             .map(|(&w, &k)| (w, samples[k].1.as_slice()))
             .collect();
         let rank_mu =
@@ -430,51 +526,9 @@ impl Optimizer for CmaEs {
             fresh.generations = s.generations;
             fresh.evaluations = s.evaluations;
             fresh.last_termination = s.last_termination;
-            return fresh;
+            return (fresh, met);
         }
-        s
-    }
-
-    fn check_state(&self, state: &CmaesState) -> Result<(), String> {
-        let n = self.genome_len();
-        state.check(n, self.separable)?;
-        let max_restarts = match self.params.restarts {
-            Restarts::Ipop => self.params.max_restarts,
-            Restarts::None => 0,
-        };
-        if state.restart > max_restarts {
-            return Err(format!(
-                "restart = {} but at most {max_restarts} restarts are allowed",
-                state.restart
-            ));
-        }
-        let lambda = self.params.restart_population(n, state.restart);
-        if state.population != lambda {
-            return Err(format!(
-                "population = {} but restart {} has population {lambda}",
-                state.population, state.restart
-            ));
-        }
-        let window = self.history_len(lambda);
-        if state.best_history.len() > window {
-            return Err(format!(
-                "best_history has {} entries, at most {window} expected",
-                state.best_history.len()
-            ));
-        }
-        if let Some(best) = &state.best
-            && let Some(j) = best
-                .genome
-                .iter()
-                .zip(&self.bounds)
-                .position(|(x, (lo, hi))| !(lo..=hi).contains(&x))
-        {
-            return Err(format!(
-                "best genome's gene {j} = {} is outside its bounds {:?}",
-                best.genome[j], self.bounds[j]
-            ));
-        }
-        Ok(())
+        (s, met)
     }
 }
 
