@@ -8,7 +8,9 @@ use serde::{Deserialize, Serialize};
 use crate::archive::Added;
 use crate::bounds::check_bounds;
 use crate::optimizers::cmaes::{MAX_POPULATION, MAX_SIGMA, Restarts};
-use crate::optimizers::map_elites::{Cells, MapElites, check_count, check_offset, invalid, pick};
+use crate::optimizers::map_elites::{
+    Cells, Init, MapElites, check_count, check_offset, invalid, pick,
+};
 use crate::{
     Archive, ArchiveView, CmaEs, CmaesParams, CmaesState, DescriptorSpace, EvoError, Optimizer,
     QdStats, Tessellation,
@@ -25,6 +27,10 @@ pub struct CmaMeParams {
     pub evaluations: u64,
     /// Cells per descriptor dimension, as `map-elites`'s `cells`. Default 10.
     pub cells: Cells,
+    /// Where the emitters' means start: `uniform` within the bounds (each its own draw, as
+    /// `cmaes` starts) or `zero` (the genome 0, clamped into the bounds, as pyribs's `x0 = 0`).
+    /// Default `uniform`.
+    pub init: Init,
     /// Number of emitters (CMA-ES instances). Default 5; from 1 to 1 000.
     pub emitters: usize,
     /// Genomes each emitter asks for per generation (its CMA-ES population). Default 36; from
@@ -43,6 +49,7 @@ impl Default for CmaMeParams {
             generations: 100,
             evaluations: 0,
             cells: Cells::default(),
+            init: Init::Uniform,
             emitters: 5,
             batch: 36,
             sigma: 0.1,
@@ -113,7 +120,8 @@ pub struct CmaMeState {
 /// Each generation every emitter asks its CMA-ES ([`CmaEs`], full covariance, no IPOP) for
 /// `batch` genomes; the emitters' batches are concatenated in emitter order. Told, each
 /// emitter's genomes are offered to the grid archive in order, and ranked for its CMA-ES
-/// update: first those that filled a new cell, by fitness, then those that improved an elite,
+/// update (eigendecompositions as pycma spaces them, every `ceil(0.5 / (n (c_1 + c_mu)))`
+/// generations): first those that filled a new cell, by fitness, then those that improved an elite,
 /// by the improvement, then the rest by how far they fell short (ties by lower index); the
 /// distribution moves towards the first `floor(batch / 2)` of that ranking. An emitter
 /// none of whose genomes entered the archive, or whose CMA-ES met a termination criterion, is
@@ -155,7 +163,10 @@ impl CmaMe {
                     robot: 0,
                 };
                 let emitter_seed = key.stream(Purpose::Initialisation).random::<u64>();
-                CmaEs::new(params.emitter(), bounds.clone(), emitter_seed)
+                CmaEs::new(params.emitter(), bounds.clone(), emitter_seed).map(|mut e| {
+                    e.lazy_gap = true;
+                    e
+                })
             })
             .collect::<Result<Vec<_>, _>>()?;
         let tessellation = Tessellation::Grid {
@@ -243,7 +254,21 @@ impl Optimizer for CmaMe {
     fn init(&self) -> CmaMeState {
         CmaMeState {
             archive: Archive::default(),
-            emitters: self.emitters.iter().map(|e| e.init()).collect(),
+            emitters: self
+                .emitters
+                .iter()
+                .map(|e| match self.params.init {
+                    Init::Uniform => e.init(),
+                    Init::Zero => {
+                        let zero: Vec<f64> = self
+                            .bounds
+                            .iter()
+                            .map(|&(lo, hi)| 0.0f64.clamp(lo, hi))
+                            .collect();
+                        e.fresh_at(e.genotype_of(&zero), 0, 0, 0)
+                    }
+                })
+                .collect(),
         }
     }
 

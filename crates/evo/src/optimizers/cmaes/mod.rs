@@ -79,6 +79,10 @@ pub struct CmaEs {
     pub seed: u64,
     /// Diagonal covariance (sep-CMA-ES) rather than a full one.
     pub separable: bool,
+    /// Generations between eigendecompositions as pycma's lazy gap,
+    /// `ceil(0.5 / (n (c_1 + c_mu)))`, instead of the tutorial's
+    /// `floor(1 / (10 n (c_1 + c_mu)))`: set for CMA-ME's emitters, as pyribs runs them.
+    pub(crate) lazy_gap: bool,
 }
 
 /// Smallest step size: its square is still a normal `f64`.
@@ -115,6 +119,7 @@ impl CmaEs {
             bounds,
             seed,
             separable,
+            lazy_gap: false,
         })
     }
 
@@ -223,6 +228,15 @@ impl CmaEs {
         s.generations = generations;
         s.evaluations = evaluations;
         s
+    }
+
+    /// Generations between two eigendecompositions of the full covariance.
+    fn eigen_interval(&self, st: &Strategy, n: usize) -> u64 {
+        if self.lazy_gap {
+            (0.5 / (n as f64 * (st.c_1 + st.c_mu))).ceil().max(1.0) as u64
+        } else {
+            st.eigen_interval
+        }
     }
 
     /// The genotype `m + sigma y` of a step `y`.
@@ -476,7 +490,7 @@ impl CmaEs {
         }
 
         let condition = if self.separable
-            || s.generations_since_restart - s.decomposed_at >= st.eigen_interval
+            || s.generations_since_restart - s.decomposed_at >= self.eigen_interval(&st, n)
         {
             let d = if self.separable {
                 eigen::decompose_diagonal(&mut s.covariance)

@@ -6,7 +6,7 @@ mod cvt;
 mod params;
 
 pub use cvt::kmeans_centroids;
-pub use params::{Cells, CvtMapElitesParams, MAX_CELLS, MapElitesParams, Variation};
+pub use params::{Cells, CvtMapElitesParams, Init, MAX_CELLS, MapElitesParams, Variation};
 pub(crate) use params::{MAX_BATCH, check_count, check_offset, invalid};
 
 use ares_rng::{Purpose, RngKey};
@@ -31,7 +31,8 @@ pub struct MapElitesState {
 
 /// MAP-Elites over genomes with per-gene bounds and a behaviour descriptor space.
 ///
-/// Generation 0 evaluates `initial` genomes drawn uniformly within the gene bounds; each later
+/// Generation 0 evaluates `initial` genomes drawn uniformly within the gene bounds (or around
+/// 0, see [`Init`]); each later
 /// generation `batch` genomes, each a variation of an elite chosen uniformly among the
 /// archive's (in the archive's order). Told the fitness and descriptors, each genome in turn
 /// (in the order asked) enters its cell if the cell is empty or it beats the cell's elite
@@ -41,7 +42,8 @@ pub struct MapElitesState {
 ///
 /// # Determinism
 ///
-/// Random genome `i` of generation `g` draws its genes from `(seed, Initialisation, g, i)`;
+/// Random genome `i` of generation `g` draws its genes from `(seed, Initialisation, g, i)`
+/// (uniforms, or normals with `init = "zero"`);
 /// variation `i` of generation `g` draws from `(seed, Breeding, g, i)`, in order: the elite
 /// (one uniform integer below the archive's size), for iso+line-DD the second elite, then the
 /// normal deviates gene by gene (iso+line-DD: one per gene, then one for the line). CVT's
@@ -174,10 +176,27 @@ impl MapElites {
 
     fn random_genome(&self, generation: u64, i: usize) -> Vec<f64> {
         let mut rng = self.key(generation, i).stream(Purpose::Initialisation);
-        self.bounds
-            .iter()
-            .map(|&b| uniform_gene(b, &mut rng))
-            .collect()
+        let b = &self.breeding;
+        match b.init {
+            Init::Uniform => self
+                .bounds
+                .iter()
+                .map(|&b| uniform_gene(b, &mut rng))
+                .collect(),
+            Init::Zero => {
+                let s = match b.variation {
+                    Variation::Gaussian => b.sigma,
+                    Variation::IsoLineDd => b.iso_sigma,
+                };
+                let mut genome: Vec<f64> = self
+                    .bounds
+                    .iter()
+                    .map(|&(lo, hi)| s * (hi - lo) * normal(&mut rng))
+                    .collect();
+                clamp(&mut genome, &self.bounds);
+                genome
+            }
+        }
     }
 
     fn vary(&self, archive: &Archive, generation: u64, i: usize) -> Vec<f64> {

@@ -84,9 +84,24 @@ pub enum Variation {
     IsoLineDd,
 }
 
+/// Where the first genomes start.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Init {
+    /// Each gene uniform within its bounds (MAP-Elites's random initial genomes).
+    #[default]
+    Uniform,
+    /// Around the genome 0, as pyribs's emitters start from `x0 = 0`: MAP-Elites's initial
+    /// genomes are `0 + s (hi - lo) N(0, 1)` gene by gene (`s` the variation's `sigma`, or
+    /// `iso_sigma` for iso+line-DD), clamped to the bounds; CMA-ME's emitters start with
+    /// their mean at 0 (clamped into the bounds).
+    Zero,
+}
+
 /// The variation keys both MAP-Elites kinds share.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Breeding {
+    pub init: Init,
     pub batch: usize,
     pub initial: usize,
     pub variation: Variation,
@@ -108,6 +123,8 @@ pub struct MapElitesParams {
     /// Cells per descriptor dimension: a number, or a list of one per dimension. Default 10;
     /// each at least 1, at most [`MAX_CELLS`] in all.
     pub cells: Cells,
+    /// Where the initial genomes start: `uniform` or `zero`. Default `uniform`.
+    pub init: Init,
     /// Genomes per generation after the first. Default 100; from 1 to 1 000 000.
     pub batch: usize,
     /// Random genomes (uniform within the gene bounds) of generation 0. Default 100; from 1 to
@@ -135,6 +152,7 @@ impl Default for MapElitesParams {
             generations: 100,
             evaluations: 0,
             cells: Cells::default(),
+            init: Init::Uniform,
             batch: 100,
             initial: 100,
             variation: Variation::default(),
@@ -166,6 +184,8 @@ pub struct CvtMapElitesParams {
     /// Lloyd iterations at most (they stop early once no sample changes centroid). Default
     /// 20; from 0 to 10 000.
     pub iterations: usize,
+    /// As `map-elites`'s `init`. Default `uniform`.
+    pub init: Init,
     /// As `map-elites`'s `batch`. Default 100.
     pub batch: usize,
     /// As `map-elites`'s `initial`. Default 100.
@@ -191,6 +211,7 @@ impl Default for CvtMapElitesParams {
             centroids: 100,
             samples: None,
             iterations: 20,
+            init: m.init,
             batch: m.batch,
             initial: m.initial,
             variation: m.variation,
@@ -271,6 +292,7 @@ impl Breeding {
 impl MapElitesParams {
     pub(crate) fn breeding(&self) -> Breeding {
         Breeding {
+            init: self.init,
             batch: self.batch,
             initial: self.initial,
             variation: self.variation,
@@ -305,6 +327,7 @@ impl MapElitesParams {
 impl CvtMapElitesParams {
     pub(crate) fn breeding(&self) -> Breeding {
         Breeding {
+            init: self.init,
             batch: self.batch,
             initial: self.initial,
             variation: self.variation,
