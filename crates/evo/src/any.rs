@@ -183,12 +183,39 @@ impl OptimizerConfig {
     ) -> Result<(), EvoError> {
         self.check(genome_len)?;
         match self {
-            Self::MapElites(p) => p.check_described(space),
-            Self::CvtMapElites(p) => p.check_described(space),
-            Self::CmaMe(p) => p.check_described(space),
-            Self::NoveltySearch(p) => p.check_described(space),
-            _ => Ok(()),
+            Self::MapElites(p) => p.check_described(space)?,
+            Self::CvtMapElites(p) => p.check_described(space)?,
+            Self::CmaMe(p) => p.check_described(space)?,
+            Self::NoveltySearch(p) => p.check_described(space)?,
+            _ => return Ok(()),
         }
+        // A full archive holds a genome, a descriptor and a fitness per cell.
+        let cells = match self {
+            Self::MapElites(p) => p.cells.per_dimension(space.dims()).iter().product(),
+            Self::CvtMapElites(p) => p.centroids,
+            Self::CmaMe(p) => p.cells.per_dimension(space.dims()).iter().product(),
+            _ => 0usize,
+        };
+        let bytes = (cells as u64)
+            .saturating_mul((genome_len + space.dims() + 2) as u64)
+            .saturating_mul(8);
+        if bytes > MAX_OPTIMIZER_BYTES {
+            return Err(EvoError::InvalidParameter {
+                key: if matches!(self, Self::CvtMapElites(_)) {
+                    "optimizer.centroids"
+                } else {
+                    "optimizer.cells"
+                },
+                value: cells.to_string(),
+                allowed: format!(
+                    "a full archive of {cells} elites of {genome_len} genes holds {:.1} GB, at \
+                     most {:.1} GB are allowed: use fewer cells",
+                    bytes as f64 / 1e9,
+                    MAX_OPTIMIZER_BYTES as f64 / 1e9
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// The memory a run of it holds at its peak, in bytes, estimated: the genomes of a

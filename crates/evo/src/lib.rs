@@ -11,6 +11,14 @@
 //!   `cmaes` and `sep-cmaes`) and [`OpenAiEs`] (Salimans et al. 2017 as
 //!   evorobotpy2 runs it, `openai-es`); [`AnyOptimizer`] picks one from an experiment file's
 //!   `[optimizer]` table ([`OptimizerConfig`]).
+//! - Quality diversity: a [`FitnessFunction`] may report a behaviour descriptor beside fitness
+//!   ([`DescriptorSpace`], [`FitnessFunction::evaluate_part_described`]). [`MapElites`]
+//!   (`map-elites` on a grid, `cvt-map-elites` on k-means centroids), [`CmaMe`] (`cma-me`) and
+//!   [`NoveltySearch`] (`novelty-search`) need it ([`Optimizer::needs_descriptors`]): the
+//!   executor then evaluates through [`Evaluator::evaluate_described`] and calls
+//!   [`Optimizer::tell_described`]; their archives show through [`Optimizer::archive`]
+//!   ([`ArchiveView`]) and each generation's [`GenerationStats::qd`] ([`QdStats`]). Build them
+//!   with [`AnyOptimizer::new_described`].
 //! - [`Evaluator`]: where the work runs ([`ParallelEvaluator`] on rayon threads,
 //!   [`SerialEvaluator`]); results come back in order, so the thread count never changes them.
 //! - [`Executor`]: runs optimiser, evaluator, [`Observer`]s, [`Checkpoint`]s and the
@@ -36,6 +44,32 @@
 //! assert!((champion.genome[0] - 1.0).abs() < 0.1 && (champion.genome[1] + 2.0).abs() < 0.1);
 //! assert_eq!(done.progress.history.len(), 60);
 //! assert_eq!(done.progress.evaluations, 40 * 60);
+//! # Ok::<(), ares_evo::EvoError>(())
+//! ```
+//!
+//! MAP-Elites on the same function, with the first two genes as the behaviour:
+//!
+//! ```
+//! use ares_evo::{
+//!     AnyOptimizer, Budget, DescribedFitness, DescriptorSpace, EvalContext, Executor,
+//!     Optimizer, OptimizerConfig, SerialEvaluator,
+//! };
+//!
+//! let space = DescriptorSpace::new(vec!["x".into(), "y".into()], vec![(-5.0, 5.0); 2]);
+//! let fitness = DescribedFitness::new(space.clone(), |g: &[f64], _: &EvalContext| {
+//!     (-(g[0] - 1.0).powi(2) - (g[1] + 2.0).powi(2), vec![g[0], g[1]])
+//! });
+//! let config: OptimizerConfig =
+//!     serde_json::from_str(r#"{"kind": "map-elites", "cells": 10, "batch": 50, "initial": 50}"#)
+//!         .unwrap();
+//! let me = AnyOptimizer::new_described(&config, vec![(-5.0, 5.0); 2], &space, 42)?;
+//! let run = Executor::new(&me, &fitness, &SerialEvaluator, 42);
+//! let done = run.run(run.initial_state(), Budget { generations: 40, evaluations: 0 }, &mut [])?;
+//!
+//! let archive = me.archive(&done.optimizer).expect("an archive");
+//! assert!(archive.coverage().unwrap() > 0.9, "{:?}", archive.coverage());
+//! let qd = done.progress.history.last().unwrap().qd.as_ref().unwrap();
+//! assert_eq!(qd.archive_size, archive.len() as u64);
 //! # Ok::<(), ares_evo::EvoError>(())
 //! ```
 

@@ -474,6 +474,15 @@ fn bad_keys_and_values_are_refused_with_their_key() {
         let e = config.check_described(GENES, &bad).unwrap_err().to_string();
         assert!(e.starts_with("task.descriptor = x in (1, -1)"), "{e}");
     }
+    // A full archive must fit in memory: 1000 x 1000 cells of 1000 genes is 8 GB.
+    let e = refused(r#"{"kind": "map-elites", "cells": 1000}"#, 1000, &s);
+    assert!(
+        e.starts_with("optimizer.cells = 1000000: a full archive"),
+        "{e}"
+    );
+    let fits: OptimizerConfig =
+        serde_json::from_str(r#"{"kind": "map-elites", "cells": 1000}"#).unwrap();
+    assert!(fits.check_described(10, &s).is_ok());
     // The other kinds ignore the space.
     let ga = OptimizerConfig::Ga(GaParams::default());
     assert!(

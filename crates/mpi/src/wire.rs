@@ -43,4 +43,21 @@ mod tests {
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&back.1), bits(&values.1));
     }
+
+    #[test]
+    fn fitness_and_descriptor_pairs_cross_unchanged() {
+        // What `Evaluator::evaluate_described` maps: one (fitness, descriptor) per unit.
+        let values: Vec<(f64, Vec<f64>)> = vec![
+            (0.1 + 0.2, vec![-0.0, 1e-300, f64::NAN]),
+            (f64::MIN, Vec::new()),
+            (f64::NEG_INFINITY, vec![0.5; 40]),
+        ];
+        let back: Vec<(f64, Vec<f64>)> = decode(&encode(&values));
+        let bits = |v: &[(f64, Vec<f64>)]| {
+            v.iter()
+                .map(|(f, d)| (f.to_bits(), d.iter().map(|x| x.to_bits()).collect::<Vec<_>>()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&back), bits(&values));
+    }
 }
