@@ -135,7 +135,9 @@ def main():
         ["cargo", "build", "--release", "-q", "-p", "ares-evo", "--example", "qd_sphere"],
         check=True, cwd=ROOT,
     )
-    binary = str(ROOT / "target" / "release" / "examples" / "qd_sphere")
+    binary = os.environ.get("ARES_QD_SPHERE") or str(
+        ROOT / "target" / "release" / "examples" / "qd_sphere"
+    )
     # Warm up: numba compiles pyribs's archive operations on first use.
     for method in args.methods.split(","):
         pyribs_run(method, 0, args.dim, 3)

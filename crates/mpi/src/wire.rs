@@ -55,7 +55,12 @@ mod tests {
         let back: Vec<(f64, Vec<f64>)> = decode(&encode(&values));
         let bits = |v: &[(f64, Vec<f64>)]| {
             v.iter()
-                .map(|(f, d)| (f.to_bits(), d.iter().map(|x| x.to_bits()).collect::<Vec<_>>()))
+                .map(|(f, d)| {
+                    (
+                        f.to_bits(),
+                        d.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                    )
+                })
                 .collect::<Vec<_>>()
         };
         assert_eq!(bits(&back), bits(&values));
