@@ -92,7 +92,7 @@ fn parse() -> Result<Args, String> {
             _ => return Err(format!("unknown flag {flag}")),
         }
     }
-    if args.dim < 2 || !(args.bound > 0.0) {
+    if args.dim < 2 || !(args.bound.is_finite() && args.bound > 0.0) {
         return Err("--dim must be at least 2 and --bound above 0".into());
     }
     Ok(args)

@@ -40,7 +40,7 @@ pub(crate) enum Added {
     /// It beat the cell's elite by this much.
     Improved(f64),
     /// It did not beat the cell's elite (by this much, at most 0).
-    NotAdded(f64),
+    Rejected(f64),
     /// It cannot be placed: non-finite fitness or a descriptor that does not fit.
     Invalid,
 }
@@ -93,7 +93,7 @@ impl Archive {
                     elite.genome = genome.to_vec();
                     Added::Improved(delta)
                 } else {
-                    Added::NotAdded(delta)
+                    Added::Rejected(delta)
                 }
             }
         }
@@ -336,7 +336,7 @@ mod tests {
         assert_eq!(a.offer(&mut index, 3, &[1.0], 2.0, &[0.1]), Added::New(2.0));
         assert_eq!(
             a.offer(&mut index, 3, &[2.0], 1.5, &[0.1]),
-            Added::NotAdded(-0.5)
+            Added::Rejected(-0.5)
         );
         assert_eq!(
             a.offer(&mut index, 3, &[3.0], 2.5, &[0.2]),

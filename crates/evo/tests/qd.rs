@@ -22,12 +22,17 @@ fn space() -> DescriptorSpace {
 
 /// Sphere fitness (maximised: at most 0, at least -4) with a little noise from the
 /// individual's own stream; descriptor: the first two genes.
-fn toy() -> DescribedFitness<impl Fn(&[f64], &EvalContext) -> (f64, Vec<f64>) + Sync> {
-    DescribedFitness::new(space(), |g: &[f64], ctx: &EvalContext| {
-        let noise: f64 = ctx.rng_key(0).stream(Purpose::StartPose).random();
-        let f = -g.iter().map(|x| x * x).sum::<f64>() + 1e-3 * noise;
-        (f, vec![g[0], g[1]])
-    })
+/// The toy's value function.
+type ToyFn = fn(&[f64], &EvalContext) -> (f64, Vec<f64>);
+
+fn toy() -> DescribedFitness<ToyFn> {
+    DescribedFitness::new(space(), toy_value)
+}
+
+fn toy_value(g: &[f64], ctx: &EvalContext) -> (f64, Vec<f64>) {
+    let noise: f64 = ctx.rng_key(0).stream(Purpose::StartPose).random();
+    let f = -g.iter().map(|x| x * x).sum::<f64>() + 1e-3 * noise;
+    (f, vec![g[0], g[1]])
 }
 
 fn qd_configs() -> Vec<OptimizerConfig> {

@@ -81,6 +81,8 @@ pub fn check_own_keys(src: &str, config: &ExperimentConfig) -> Result<(), Proble
             ]
         }
         OptimizerConfig::OpenaiEs(_) => Vec::new(),
+        // The quality-diversity kinds and novelty search: none checked here yet.
+        _ => Vec::new(),
     };
     for (key, operator, needs, used) in operators {
         if !used && optimizer.contains_key(key) {

@@ -228,7 +228,7 @@ fn improvement_order(added: &[Added]) -> Vec<usize> {
     let key = |a: &Added| match *a {
         Added::New(f) => (0, f),
         Added::Improved(d) => (1, d),
-        Added::NotAdded(d) => (2, d),
+        Added::Rejected(d) => (2, d),
         Added::Invalid => (3, 0.0),
     };
     let mut order: Vec<usize> = (0..added.len()).collect();

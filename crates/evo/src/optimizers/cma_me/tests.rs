@@ -3,13 +3,13 @@ use super::*;
 #[test]
 fn new_cells_come_first_by_fitness_then_improvements_then_the_rest() {
     let added = [
-        Added::NotAdded(-0.5),
+        Added::Rejected(-0.5),
         Added::Improved(0.2),
         Added::New(-3.0),
         Added::Invalid,
         Added::New(1.0),
         Added::Improved(0.9),
-        Added::NotAdded(-0.1),
+        Added::Rejected(-0.1),
         Added::New(1.0),
     ];
     assert_eq!(improvement_order(&added), vec![4, 7, 2, 5, 1, 6, 0, 3]);
