@@ -21,6 +21,11 @@ pub struct Elite {
     pub fitness: f64,
     /// Its genome.
     pub genome: Vec<f64>,
+    /// The generation it was evaluated in, and
+    pub generation: u64,
+    /// its index in that generation: with the run's seed, its evaluation's
+    /// [`EvalContext`](crate::EvalContext), so that a replay gives its fitness bit for bit.
+    pub individual: u64,
 }
 
 /// The elites of a run, one per occupied cell, in the order their cells were first filled
@@ -65,6 +70,7 @@ impl Archive {
     /// Offers `genome` with `fitness` and `descriptor` to cell `cell`: it becomes the cell's
     /// elite if the cell is empty or its fitness is strictly higher. `index` is
     /// [`Archive::index`], kept up to date.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn offer(
         &mut self,
         index: &mut HashMap<usize, usize>,
@@ -72,6 +78,7 @@ impl Archive {
         genome: &[f64],
         fitness: f64,
         descriptor: &[f64],
+        (generation, individual): (u64, u64),
     ) -> Added {
         match index.get(&cell) {
             None => {
@@ -81,6 +88,8 @@ impl Archive {
                     descriptor: descriptor.to_vec(),
                     fitness,
                     genome: genome.to_vec(),
+                    generation,
+                    individual,
                 });
                 Added::New(fitness)
             }
@@ -91,6 +100,8 @@ impl Archive {
                     elite.descriptor = descriptor.to_vec();
                     elite.fitness = fitness;
                     elite.genome = genome.to_vec();
+                    elite.generation = generation;
+                    elite.individual = individual;
                     Added::Improved(delta)
                 } else {
                     Added::Rejected(delta)
@@ -333,17 +344,20 @@ mod tests {
     fn offers_fill_improve_or_lose() {
         let mut a = Archive::default();
         let mut index = a.index();
-        assert_eq!(a.offer(&mut index, 3, &[1.0], 2.0, &[0.1]), Added::New(2.0));
         assert_eq!(
-            a.offer(&mut index, 3, &[2.0], 1.5, &[0.1]),
+            a.offer(&mut index, 3, &[1.0], 2.0, &[0.1], (0, 0)),
+            Added::New(2.0)
+        );
+        assert_eq!(
+            a.offer(&mut index, 3, &[2.0], 1.5, &[0.1], (0, 0)),
             Added::Rejected(-0.5)
         );
         assert_eq!(
-            a.offer(&mut index, 3, &[3.0], 2.5, &[0.2]),
+            a.offer(&mut index, 3, &[3.0], 2.5, &[0.2], (0, 0)),
             Added::Improved(0.5)
         );
         assert_eq!(
-            a.offer(&mut index, 0, &[4.0], -1.0, &[0.0]),
+            a.offer(&mut index, 0, &[4.0], -1.0, &[0.0], (0, 0)),
             Added::New(-1.0)
         );
         assert_eq!(a.elites.len(), 2);

@@ -113,6 +113,19 @@ fn every_qd_optimizer_gives_the_same_bits_on_one_and_two_threads() {
         );
         let view = o.archive(&runs[0].optimizer).expect("an archive");
         assert!(!view.is_empty(), "{}", config.kind());
+        // Every elite replays to its recorded fitness and descriptor, bit for bit, from its
+        // evaluation's context (the toy's noise depends on it).
+        for e in &view.elites {
+            let ctx = EvalContext::evaluation(5, e.generation, e.individual);
+            let (fitness, descriptor) = toy_value(&e.genome, &ctx);
+            assert_eq!(fitness.to_bits(), e.fitness.to_bits(), "{}", config.kind());
+            assert_eq!(descriptor, e.descriptor);
+        }
+        assert!(
+            view.elites
+                .iter()
+                .any(|e| e.generation > 0 && e.individual > 0)
+        );
         let qd = runs[0].progress.history.last().unwrap().qd.clone().unwrap();
         assert_eq!(qd.archive_size, view.len() as u64);
         // The champion is still by fitness.

@@ -319,7 +319,15 @@ impl Optimizer for CmaMe {
             let g = &genomes[range.clone()];
             let f = &fitness[range.clone()];
             let d = descriptors.get(range).unwrap_or(&[]);
-            let added = MapElites::place(&self.tessellation, &self.space, &mut archive, g, f, d);
+            let added = MapElites::place(
+                &self.tessellation,
+                &self.space,
+                &mut archive,
+                g,
+                f,
+                d,
+                (generation, e * batch),
+            );
             let order = improvement_order(&added);
             let (s, met) = self.emitters[e].tell_ordered(s, generation, g, f, &order);
             let s = if met.is_some() || !added.iter().any(|a| a.added()) {

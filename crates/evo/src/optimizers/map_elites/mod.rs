@@ -228,7 +228,9 @@ impl MapElites {
         child
     }
 
-    /// Offers each told genome to `archive` in order; what each offer did.
+    /// Offers each told genome to `archive` in order (genome `i` is individual `first + i` of
+    /// `generation`); what each offer did.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn place(
         tessellation: &Tessellation,
         space: &DescriptorSpace,
@@ -236,6 +238,7 @@ impl MapElites {
         genomes: &[Vec<f64>],
         fitness: &[f64],
         descriptors: &[Vec<f64>],
+        (generation, first): (u64, usize),
     ) -> Vec<Added> {
         let mut index = archive.index();
         genomes
@@ -247,7 +250,14 @@ impl MapElites {
                 if f == f64::MIN || !f.is_finite() || !space.fits(d) {
                     return Added::Invalid;
                 }
-                archive.offer(&mut index, tessellation.cell_of(d), genome, f, d)
+                archive.offer(
+                    &mut index,
+                    tessellation.cell_of(d),
+                    genome,
+                    f,
+                    d,
+                    (generation, (first + i) as u64),
+                )
             })
             .collect()
     }
@@ -331,7 +341,7 @@ impl Optimizer for MapElites {
     fn tell_described(
         &self,
         state: MapElitesState,
-        _generation: u64,
+        generation: u64,
         genomes: &[Vec<f64>],
         fitness: &[f64],
         descriptors: &[Vec<f64>],
@@ -344,6 +354,7 @@ impl Optimizer for MapElites {
             genomes,
             fitness,
             descriptors,
+            (generation, 0),
         );
         state
     }

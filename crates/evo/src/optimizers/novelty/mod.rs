@@ -200,6 +200,8 @@ impl Optimizer for NoveltySearch {
                     descriptor: d.clone(),
                     fitness: f,
                     genome: genome.clone(),
+                    generation,
+                    individual: i as u64,
                 });
                 added += 1;
             }
