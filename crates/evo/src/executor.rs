@@ -88,9 +88,12 @@ struct CheckpointPlan {
 /// [`Checkpoint`]s (argmin's executor is the model).
 ///
 /// Each generation: the optimiser is asked for genomes; the evaluator scores them (in
-/// parallel, collected in order); non-finite fitness is counted and scored `f64::MIN`; the
-/// statistics are appended to the history; the best evaluation and the champion are updated
-/// (re-testing candidates through the same evaluator); the optimiser is told; observers are
+/// parallel, collected in order; with their behaviour descriptors, through
+/// [`Evaluator::evaluate_described`], when [`Optimizer::needs_descriptors`]); non-finite
+/// fitness is counted and scored `f64::MIN`; the statistics are appended to the history
+/// (with the optimiser's [`Optimizer::qd_stats`]); the best evaluation and the champion are updated
+/// (re-testing candidates through the same evaluator, fitness only); the optimiser is told
+/// ([`Optimizer::tell_described`] when it needs descriptors); observers are
 /// called; a checkpoint is written. Everything but the evaluator's work is sequential, so a
 /// run gives the same bits for any number of threads, and a run resumed from a checkpoint the
 /// same bits as an uninterrupted one.
