@@ -132,7 +132,7 @@ pub struct Session {
     pub until_generation: u64,
 }
 
-fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Failure> {
+pub(crate) fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).context("encoding JSON")?;
     write_atomic(path, format!("{text}\n").as_bytes())
         .with_context(|| format!("{}: cannot write the file", path.display()))?;
@@ -406,6 +406,9 @@ fn run_new(
         write_json(&dir.join(RUN_FILE), &record)?;
     }
     let optimizer = optimizer(experiment)?;
+    if node.writes() {
+        crate::archive::store_centroids(dir, &optimizer)?;
+    }
     let state = RunState::new(optimizer.init());
     evolve(
         experiment,
@@ -450,6 +453,8 @@ fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure>
         ))
     })?;
     let mut config = record.experiment.clone();
+    // Run records written while `[task]` was one flat table hold every task's keys.
+    ares_experiment::TaskRegistry::builtin().drop_foreign_keys(&mut config.task);
     if let Some(g) = args.generations {
         config.optimizer.set_generations(g);
     }
@@ -459,13 +464,23 @@ fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure>
             run_path.display()
         ))
     })?;
+    let version = format!("{}-", Experiment::FINGERPRINT_VERSION);
+    if !record.fingerprint.starts_with(&version) {
+        return Err(Failure::bad_input(format!(
+            "{}: the run was made by an earlier ares, whose experiments had another shape \
+             (fingerprint {:?}, this ares writes {version}...); it cannot be resumed: start a \
+             new run",
+            run_path.display(),
+            record.fingerprint
+        )));
+    }
     if experiment.fingerprint() != record.fingerprint {
         return Err(Failure::bad_input(format!(
             "{}: the recorded experiment does not match its fingerprint; the run record was edited",
             run_path.display()
         )));
     }
-    let optimizer = optimizer(&experiment)?;
+    let optimizer = crate::archive::stored_optimizer(&experiment, dir)?;
     let state = crate::resume_state::resume_state(dir, &record, &experiment, &optimizer)?;
     let done = state.progress.generation;
     let total = experiment.config().optimizer.budget().generations;
@@ -490,7 +505,8 @@ fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure>
 
 fn optimizer(experiment: &Experiment) -> Result<AnyOptimizer, Failure> {
     let c = experiment.config();
-    AnyOptimizer::new(&c.optimizer, experiment.spec().bounds(), c.seed).map_err(Failure::bad_input)
+    let (bounds, space) = (experiment.spec().bounds(), experiment.descriptor_space());
+    AnyOptimizer::new_described(&c.optimizer, bounds, &space, c.seed).map_err(Failure::bad_input)
 }
 
 /// Keeps `run.json` current after every generation, so that a run killed mid-way still says
@@ -613,6 +629,7 @@ fn evolve(
         executor.run(state, budget, &mut observers)
     };
     let state = result.map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
+    crate::archive::write_archive(dir, experiment, optimizer, &state.optimizer)?;
     let seconds = clock.elapsed().as_secs_f64();
     node.cluster.report_traffic(evaluator, seconds);
     let generations = state.progress.generation;

@@ -12,6 +12,8 @@
 //! ares bench
 //! ```
 
+mod archive;
+mod archive_svg;
 mod bench;
 mod clock;
 mod cluster;

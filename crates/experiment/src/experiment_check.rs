@@ -6,6 +6,7 @@ use crate::config::{ExperimentConfig, NoiseConfig};
 use crate::descriptor::Describer;
 use crate::task::{Task, TaskConfig, TaskContext, TaskRegistry};
 use ares_brain::CheckedSpec;
+use ares_evo::DescriptorSpace;
 use ares_sim::scenario::polygon::check_coordinate;
 use ares_sim::scenario::quote::{number, text};
 use ares_sim::scenario::{ArenaConfig, Problem, ScenarioConfig};
@@ -29,13 +30,13 @@ pub(crate) fn check(c: &ExperimentConfig, tasks: &TaskRegistry) -> Result<Checke
     tasks.entry(&c.task)?;
     let (world, robot, arena) = noisy_world(c)?;
     let spec = check_brain(c, &world)?;
-    check_optimizer(c, &spec)?;
     check_trials(&c.task)?;
     let region = check_start_region(&c.task, &world)?;
     crate::team_check::check_team(c)?;
     let max_speed = c.task.max_speed.unwrap_or_else(|| top_speed(&world));
     let (task, team_task) = check_task(c, tasks, &world, max_speed)?;
     let describer = check_descriptor(c, &world, max_speed)?;
+    check_optimizer(c, &spec, describer.as_ref())?;
 
     let mut resolved = c.clone();
     resolved.arena = arena;
@@ -174,8 +175,17 @@ fn check_brain(c: &ExperimentConfig, world: &WorldConfig) -> Result<CheckedSpec,
     })
 }
 
-fn check_optimizer(c: &ExperimentConfig, spec: &CheckedSpec) -> Result<(), Problem> {
-    c.optimizer.check(spec.genome_len()).map_err(|e| match e {
+/// The optimiser's keys, and for the kinds that need one the task's behaviour descriptor.
+fn check_optimizer(
+    c: &ExperimentConfig,
+    spec: &CheckedSpec,
+    describer: Option<&Describer>,
+) -> Result<(), Problem> {
+    let space = describer.map_or_else(DescriptorSpace::default, |d| {
+        DescriptorSpace::new(d.names(), d.bounds())
+    });
+    let checked = c.optimizer.check_described(spec.genome_len(), &space);
+    checked.map_err(|e| match e {
         ares_evo::EvoError::InvalidParameter {
             key,
             value,

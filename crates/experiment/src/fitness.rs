@@ -2,7 +2,7 @@
 //! trials, so that the evaluator spreads trials, not whole evaluations.
 
 use crate::experiment::Experiment;
-use ares_evo::{EvalContext, EvalPurpose, FitnessFunction};
+use ares_evo::{DescriptorSpace, EvalContext, EvalPurpose, FitnessFunction};
 use ares_rng::RngKey;
 
 impl Experiment {
@@ -13,6 +13,18 @@ impl Experiment {
             EvalPurpose::Evaluation => self.trial_key(ctx.generation, trial),
             EvalPurpose::Selection => self.trial_key(Self::SELECTION_GENERATION, trial),
         }
+    }
+}
+
+impl Experiment {
+    /// The names and bounds of the task's behaviour descriptor (`task.descriptor`), empty
+    /// without one.
+    pub fn descriptor_space(&self) -> DescriptorSpace {
+        self.describer
+            .as_ref()
+            .map_or_else(DescriptorSpace::default, |d| {
+                DescriptorSpace::new(d.names(), d.bounds())
+            })
     }
 }
 
@@ -47,5 +59,28 @@ impl FitnessFunction for Experiment {
     /// [`Experiment::combine`] of the outcomes.
     fn combine_parts(&self, _ctx: &EvalContext, values: &[f64]) -> f64 {
         self.combine_fitness(values)
+    }
+
+    /// The task's behaviour descriptor (`task.descriptor`), empty without one.
+    fn descriptor_space(&self) -> DescriptorSpace {
+        self.descriptor_space()
+    }
+
+    /// The trial's fitness and its behaviour descriptor, from one simulation (the evaluation's
+    /// descriptor is the mean of its trials').
+    fn evaluate_part_described(
+        &self,
+        genome: &[f64],
+        ctx: &EvalContext,
+        part: u64,
+    ) -> (f64, Vec<f64>) {
+        match self.spec.decode(genome) {
+            Ok(mut network) => {
+                let key = self.evaluation_key(ctx, part);
+                let (outcome, descriptor) = self.run_described_trial(&mut network, &key);
+                (outcome.fitness, descriptor)
+            }
+            Err(_) => (f64::NAN, Vec::new()),
+        }
     }
 }

@@ -1,0 +1,168 @@
+//! A quality-diversity run's archive in its run folder: `archive.json` (every elite with its
+//! cell, descriptor, fitness, trials and genome), `archive.svg` (the archive as a heat map) and,
+//! for CVT-MAP-Elites, `centroids.json` (the centroids, made once when the run starts and read
+//! back on every resume).
+
+use crate::Failure;
+use crate::evolve::write_json;
+use ares_evo::{AnyOptimizer, AnyState, ArchiveView, DescriptorSpace, Optimizer};
+use ares_experiment::{Experiment, TrialOutcome};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The archive of a run folder.
+pub const ARCHIVE_FILE: &str = "archive.json";
+/// Its picture.
+pub const ARCHIVE_SVG: &str = "archive.svg";
+/// The CVT centroids of a `cvt-map-elites` run.
+pub const CENTROIDS_FILE: &str = "centroids.json";
+/// The format tag of `archive.json`.
+pub const ARCHIVE_FORMAT: &str = "ares-archive/1";
+/// The format tag of `centroids.json`.
+pub const CENTROIDS_FORMAT: &str = "ares-centroids/1";
+
+/// `archive.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArchiveFile {
+    /// [`ARCHIVE_FORMAT`].
+    pub format: String,
+    /// The ares that wrote it.
+    pub ares_version: String,
+    /// The run's master seed (with an elite's generation, its evaluation's trials).
+    pub seed: u64,
+    /// The optimiser's kind.
+    pub kind: String,
+    /// The descriptor's names and bounds.
+    pub descriptor: DescriptorSpace,
+    /// Cells in all (0 for a novelty archive, which has none).
+    pub cells: usize,
+    /// Cells per dimension of a grid archive (empty otherwise).
+    pub grid: Vec<usize>,
+    /// The CVT centroids, in descriptor units (empty otherwise).
+    pub centroids: Vec<Vec<f64>>,
+    /// The fraction of cells filled (absent for a novelty archive).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coverage: Option<f64>,
+    /// `sum(fitness - qd_offset)` over the elites.
+    pub qd_score: f64,
+    /// The offset of `qd_score` (`optimizer.qd_offset`).
+    pub qd_offset: f64,
+    /// The elites, in the order their cells were first filled.
+    pub elites: Vec<ArchiveElite>,
+}
+
+/// One elite of `archive.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArchiveElite {
+    /// Its cell (the flat grid index, the centroid's index, or a novelty entry's index).
+    pub cell: usize,
+    /// Its behaviour descriptor.
+    pub descriptor: Vec<f64>,
+    /// Its fitness (its trials combined as the task says).
+    pub fitness: f64,
+    /// The generation it was evaluated in (its trials are that generation's).
+    pub generation: u64,
+    /// Its index in that generation.
+    pub individual: u64,
+    /// Its evaluation's trials, re-run from its generation's keys.
+    pub trials: Vec<TrialOutcome>,
+    /// Its genome.
+    pub genome: Vec<f64>,
+}
+
+/// `centroids.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct CentroidsFile {
+    format: String,
+    centroids: Vec<Vec<f64>>,
+}
+
+/// Writes `archive.json` and `archive.svg` for an optimiser that keeps an archive.
+pub fn write_archive(
+    dir: &Path,
+    experiment: &Experiment,
+    optimizer: &AnyOptimizer,
+    state: &AnyState,
+) -> Result<(), Failure> {
+    let Some(view) = optimizer.archive(state) else {
+        return Ok(());
+    };
+    let qd = optimizer.qd_stats(state);
+    let file = archive_file(experiment, &view, qd.map_or(0.0, |q| q.qd_offset));
+    write_json(&dir.join(ARCHIVE_FILE), &file)?;
+    crate::archive_svg::write(&dir.join(ARCHIVE_SVG), &file)
+}
+
+fn archive_file(experiment: &Experiment, view: &ArchiveView, offset: f64) -> ArchiveFile {
+    let elites = view
+        .elites
+        .iter()
+        .map(|e| {
+            let trials = experiment
+                .checked_spec()
+                .decode(&e.genome)
+                .map(|mut n| experiment.evaluate_network(&mut n, e.generation).1)
+                .unwrap_or_default();
+            ArchiveElite {
+                cell: e.cell,
+                descriptor: e.descriptor.clone(),
+                fitness: e.fitness,
+                generation: e.generation,
+                individual: e.individual,
+                trials,
+                genome: e.genome.clone(),
+            }
+        })
+        .collect();
+    ArchiveFile {
+        format: ARCHIVE_FORMAT.into(),
+        ares_version: env!("CARGO_PKG_VERSION").into(),
+        seed: experiment.config().seed,
+        kind: view.kind.clone(),
+        descriptor: view.space.clone(),
+        cells: view.cells,
+        grid: view.grid.clone(),
+        centroids: view.centroids.clone(),
+        coverage: view.coverage(),
+        qd_score: view.qd_score(offset),
+        qd_offset: offset,
+        elites,
+    }
+}
+
+/// Stores a `cvt-map-elites`'s centroids in the run folder as it starts.
+pub fn store_centroids(dir: &Path, optimizer: &AnyOptimizer) -> Result<(), Failure> {
+    let Some(centroids) = optimizer.centroids() else {
+        return Ok(());
+    };
+    let file = CentroidsFile {
+        format: CENTROIDS_FORMAT.into(),
+        centroids: centroids.to_vec(),
+    };
+    write_json(&dir.join(CENTROIDS_FILE), &file)
+}
+
+/// The optimiser of a run being resumed: for `cvt-map-elites`, with the centroids stored in
+/// its folder; for the other kinds, built as when the run started.
+pub fn stored_optimizer(experiment: &Experiment, dir: &Path) -> Result<AnyOptimizer, Failure> {
+    let c = experiment.config();
+    let (bounds, space) = (experiment.spec().bounds(), experiment.descriptor_space());
+    if c.optimizer.kind() != "cvt-map-elites" {
+        return AnyOptimizer::new_described(&c.optimizer, bounds, &space, c.seed)
+            .map_err(Failure::bad_input);
+    }
+    let path = dir.join(CENTROIDS_FILE);
+    let bad = |why: String| Failure::bad_input(format!("{}: {why}", path.display()));
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| bad(format!("cannot read the run's centroids: {e}")))?;
+    let file: CentroidsFile =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not an ares centroids file: {e}")))?;
+    if file.format != CENTROIDS_FORMAT {
+        return Err(bad(format!(
+            "format {:?} is not supported: this ares reads {CENTROIDS_FORMAT:?}",
+            file.format
+        )));
+    }
+    AnyOptimizer::with_centroids(&c.optimizer, bounds, &space, c.seed, file.centroids)
+        .map_err(|e| bad(e.to_string()))
+}
