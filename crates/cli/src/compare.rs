@@ -48,13 +48,13 @@ pub struct CompareArgs {
     #[arg(long, value_name = "K", default_value_t = DEFAULT_TRIALS_SEED)]
     trials_seed: u64,
     /// The folder for compare.json, compare-curves.svg and compare-box.svg (made if missing).
-    #[arg(long, value_name = "DIR", default_value = "compare")]
+    #[arg(short, long, value_name = "DIR", default_value = "compare")]
     out: PathBuf,
     /// Threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    #[arg(short = 'j', long)]
     threads: Option<usize>,
     /// No progress bar.
-    #[arg(long)]
+    #[arg(short, long)]
     quiet: bool,
 }
 

@@ -43,7 +43,7 @@ pub struct EvolveArgs {
     resume: Option<PathBuf>,
     /// The run folder (must not exist yet, or be empty). Default: `<output>/<name>`, or
     /// `<output>/<name>-2`, `-3`, ... if taken.
-    #[arg(long, value_name = "DIR", conflicts_with = "resume")]
+    #[arg(short, long, value_name = "DIR", conflicts_with = "resume")]
     out: Option<PathBuf>,
     /// Master seed, instead of the file's (with --replicates: the first seed).
     #[arg(long, conflicts_with = "resume")]
@@ -54,13 +54,13 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "N", conflicts_with = "resume")]
     replicates: Option<u64>,
     /// Threads evaluating the population (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    #[arg(short = 'j', long)]
     threads: Option<usize>,
     /// Generations to run in all, instead of the file's (when resuming: the new total).
     #[arg(long)]
     generations: Option<u64>,
     /// No progress bar.
-    #[arg(long)]
+    #[arg(short, long)]
     quiet: bool,
 }
 

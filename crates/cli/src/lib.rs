@@ -9,14 +9,17 @@
 //! ares simulate experiments/scenarios/arsim-default.toml --svg run.svg
 //! ares evolve experiments/obstacle-avoidance.toml
 //! ares compare --group ga=results/ga --group cmaes=results/cmaes --trials 100
+//! ares check experiments/*.toml
 //! ares bench
 //! ```
 
 mod bench;
+mod check;
 mod clock;
 mod cluster;
 mod compare;
 mod compare_plot;
+mod completions;
 mod evolve;
 mod failure;
 mod io_paths;
@@ -29,6 +32,7 @@ mod replay;
 mod replay_team;
 mod resume_state;
 mod run_lock;
+mod schema;
 mod simulate;
 mod simulate_team;
 mod staging;
@@ -49,7 +53,7 @@ pub(crate) fn threads(requested: Option<usize>) -> Result<usize, Failure> {
     }
 }
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// ares, the Autonomous Robot Evolution Simulator.
@@ -78,6 +82,14 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Measure robot-steps per second on one core for the fixed benchmark workloads.
     Bench(bench::BenchArgs),
+    /// Read and check experiment and scenario files without running them.
+    Check(check::CheckArgs),
+    /// Write the JSON Schema of experiment or scenario files (for editors' TOML support).
+    Schema(schema::SchemaArgs),
+    /// Write a shell's completion script for `ares` to standard output.
+    Completions(completions::CompletionsArgs),
+    /// Write the manual page of `ares` (roff) to standard output, or every page to a folder.
+    Man(completions::ManArgs),
 }
 
 /// Runs the `ares` command with the process's arguments.
@@ -111,6 +123,10 @@ pub fn main() -> ExitCode {
         Command::Validate(args) => validate::run(&args, &cluster),
         Command::Compare(args) => compare::run(&args, &cluster),
         Command::Bench(args) => bench::run(&args),
+        Command::Check(args) => check::run(&args),
+        Command::Schema(args) => schema::run(&args),
+        Command::Completions(args) => completions::completions(&args, Cli::command()),
+        Command::Man(args) => completions::man(&args, Cli::command()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

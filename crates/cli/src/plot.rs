@@ -6,7 +6,7 @@ use crate::Failure;
 use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
 use crate::plot_range::{axis, bounded};
-use anyhow::anyhow;
+use anyhow::{Context, anyhow};
 use ares_evo::GenerationStats;
 use ares_validate::{Validation, load_champion, replay};
 use clap::Args;
@@ -19,9 +19,9 @@ pub struct PlotArgs {
     /// One or more run folders; several share one fitness-curve plot, one colour each.
     #[arg(required = true)]
     runs: Vec<PathBuf>,
-    /// Folder for the pictures. Default: the run folder for one run, the current folder for
-    /// several.
-    #[arg(long, value_name = "DIR")]
+    /// Folder for the pictures (made if missing). Default: the run folder for one run, the
+    /// current folder for several.
+    #[arg(short, long, value_name = "DIR")]
     out: Option<PathBuf>,
 }
 
@@ -498,9 +498,9 @@ pub fn run(args: &PlotArgs) -> Result<(), Failure> {
         (None, true) => args.runs[0].clone(),
         (None, false) => PathBuf::from("."),
     };
-    if !out.is_dir() {
+    if out.exists() && !out.is_dir() {
         return Err(Failure::bad_input(format!(
-            "--out {}: not a folder; give an existing folder",
+            "--out {}: not a folder; give a folder (it is made if missing)",
             out.display()
         )));
     }
@@ -528,6 +528,8 @@ pub fn run(args: &PlotArgs) -> Result<(), Failure> {
         };
         pictures.extend(run_pictures(run, &prefix)?);
     }
+    std::fs::create_dir_all(&out)
+        .with_context(|| format!("--out {}: cannot make the folder", out.display()))?;
     let written = write_all(&out, &pictures)?;
     let list: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     write_stdout(&format!("wrote {}\n", list.join(", ")))

@@ -11,8 +11,7 @@ use ares_experiment::TrialOutcome;
 use ares_sim::export::json::RECORD_SLOT;
 use ares_sim::record::RowSink;
 use ares_sim::{MotionRecord, RngKey, World};
-use ares_validate::keys::replay_key;
-use ares_validate::{LoadedChampion, load_champion, replay};
+use ares_validate::{LoadedChampion, TrialSet, load_champion, replay_in};
 use clap::Args;
 use serde_json::json;
 use std::io::Write;
@@ -23,11 +22,17 @@ use std::path::{Path, PathBuf};
 pub struct ReplayArgs {
     /// A run folder, or a champion file.
     target: PathBuf,
-    /// Which trial of the champion's evaluation (0-based); with --seed, the fresh trial's index.
+    /// Which trial (0-based): of the champion's evaluation, or with --trials-seed of that
+    /// validation's fresh trials.
     #[arg(long, default_value_t = 0)]
     trial: u64,
-    /// Run a fresh trial drawn from this seed instead of one the evaluation used.
-    #[arg(long)]
+    /// Run fresh trial --trial of `ares validate --trials-seed K` (at the noise the champion
+    /// was evolved with) instead of one the evaluation used.
+    #[arg(long, value_name = "K", conflicts_with = "seed")]
+    trials_seed: Option<u64>,
+    /// The older fresh-trial flag, kept for scripts: a fresh trial of another set than
+    /// validate's (prefer --trials-seed).
+    #[arg(long, hide = true)]
     seed: Option<u64>,
     /// Write a self-contained HTML page here that animates the trial (open it in a browser).
     #[arg(long, value_name = "FILE")]
@@ -47,26 +52,30 @@ struct Played {
     robots: Vec<World>,
 }
 
+impl ReplayArgs {
+    /// The set of trials `--trial` counts in.
+    fn set(&self) -> TrialSet {
+        match (self.trials_seed, self.seed) {
+            (Some(k), _) => TrialSet::Validation(k),
+            (None, Some(k)) => TrialSet::Replay(k),
+            (None, None) => TrialSet::Evaluation,
+        }
+    }
+
+    /// The seed of the fresh trial, if one is asked for.
+    fn fresh_seed(&self) -> Option<u64> {
+        self.set().seed()
+    }
+}
+
 /// The key of the trial `args` asks for: one of the champion's evaluation, or a fresh one.
 fn trial_key(loaded: &LoadedChampion, args: &ReplayArgs) -> Result<RngKey, Failure> {
-    let experiment = &loaded.experiment;
-    let trials = experiment.config().task.trials;
-    match args.seed {
-        Some(seed) => Ok(replay_key(seed, args.trial)),
-        None if args.trial < trials => {
-            Ok(experiment.trial_key(loaded.champion.generation, args.trial))
-        }
-        None => Err(Failure::bad_input(format!(
-            "--trial {}: the champion's evaluation had {trials} trials, numbered 0 to {}; give one of them, or --seed for a fresh trial",
-            args.trial,
-            trials - 1
-        ))),
-    }
+    ares_validate::trial_key(loaded, args.trial, args.set()).map_err(Failure::bad_input)
 }
 
 /// What the champion's evaluation recorded for the trial `args` asks for (none for a fresh one).
 fn recorded(loaded: &LoadedChampion, args: &ReplayArgs) -> Option<TrialOutcome> {
-    args.seed
+    args.fresh_seed()
         .is_none()
         .then(|| loaded.champion.trials.get(args.trial as usize).copied())
         .flatten()
@@ -100,7 +109,7 @@ fn replay_streaming(
     };
     let played = Played {
         trial: args.trial,
-        fresh_seed: args.seed,
+        fresh_seed: args.fresh_seed(),
         outcome,
         recorded: recorded(loaded, args),
         robots: vec![world],
@@ -115,7 +124,7 @@ fn replay_for_viewer(
     args: &ReplayArgs,
     staging: &mut Staging,
 ) -> Result<(Played, Option<TraceSink>, String), Failure> {
-    let r = replay(loaded, args.trial, args.seed).map_err(Failure::bad_input)?;
+    let r = replay_in(loaded, args.trial, args.set()).map_err(Failure::bad_input)?;
     let html = crate::viewer::replay_html(&r, &loaded.experiment.config().name)?;
     let mut sink = None;
     if args.outputs.any() {
@@ -149,7 +158,7 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     let (r, sink, html) = if loaded.experiment.team_size() > 1 {
         let key = trial_key(&loaded, args)?;
         let recorded = recorded(&loaded, args);
-        let caption = (args.trial, args.seed, recorded);
+        let caption = (args.trial, args.fresh_seed(), recorded);
         let t = crate::replay_team::replay_team(
             &loaded,
             &key,
@@ -160,7 +169,7 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
         )?;
         let played = Played {
             trial: args.trial,
-            fresh_seed: args.seed,
+            fresh_seed: args.fresh_seed(),
             outcome: t.outcome,
             recorded,
             robots: t.robots,
@@ -186,6 +195,11 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
                 "champion": loaded.path.display().to_string(),
                 "trial": r.trial,
                 "fresh_seed": r.fresh_seed,
+                "trial_set": match args.set() {
+                    TrialSet::Evaluation => "evaluation",
+                    TrialSet::Validation(_) => "validation",
+                    TrialSet::Replay(_) => "replay",
+                },
                 "outcome": r.outcome,
                 "recorded": r.recorded,
                 "record": RECORD_SLOT,
@@ -208,9 +222,12 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     staging.commit()?;
     if !to_stdout {
         let o = &r.outcome;
-        let which = match r.fresh_seed {
-            Some(seed) => format!("fresh trial {} (seed {seed})", r.trial),
-            None => format!(
+        let which = match args.set() {
+            TrialSet::Validation(seed) => {
+                format!("validation trial {} (trials seed {seed})", r.trial)
+            }
+            TrialSet::Replay(seed) => format!("fresh trial {} (seed {seed})", r.trial),
+            TrialSet::Evaluation => format!(
                 "trial {} of the evaluation in generation {}",
                 r.trial, loaded.champion.generation
             ),

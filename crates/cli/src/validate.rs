@@ -44,19 +44,22 @@ pub struct ValidateArgs {
     /// Test each run's champion at each run's evolved noise (Jakobi et al.'s matrix).
     #[arg(long)]
     matrix: bool,
-    /// Where to write the JSON (a plot is written beside it, .svg). Default: validation.json in
-    /// the run folder (matrix.json beside the first run folder with --matrix).
-    #[arg(long, value_name = "FILE")]
+    /// The folder for validation.json and validation.svg (matrix.json and matrix.svg with
+    /// --matrix), made if missing. Default: the run folder (with --matrix, the folder holding
+    /// the first run), where an existing file is kept, not replaced: give --out to replace it.
+    /// A value ending in `.json` is the JSON file itself, the plot beside it (the older
+    /// spelling, kept for scripts).
+    #[arg(short, long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Draw the fresh trials (start poses and noise) from this seed instead of the champion's
     /// own, so that champions of different runs meet the very same trials.
     #[arg(long, value_name = "K")]
     trials_seed: Option<u64>,
     /// Threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    #[arg(short = 'j', long)]
     threads: Option<usize>,
     /// No progress bar.
-    #[arg(long)]
+    #[arg(short, long)]
     quiet: bool,
 }
 
@@ -109,6 +112,58 @@ fn out_flag(args: &ValidateArgs) -> &'static str {
     }
 }
 
+/// Where the JSON goes (`name` in a folder), and whether it is written.
+#[derive(Debug)]
+struct Destination {
+    /// The JSON file; its plot is beside it, `.svg`.
+    json: PathBuf,
+    /// False when the default place already holds the file: it is kept, and nothing is written.
+    write: bool,
+}
+
+/// The destination of `--out` (a folder, or a `.json` file in the older spelling), or by
+/// default `name` in `default_dir` unless a file of that name is already there.
+fn destination(out: Option<&Path>, default_dir: &Path, name: &str) -> Destination {
+    match out {
+        Some(path) if path.extension().is_some_and(|e| e == "json") => Destination {
+            json: path.to_path_buf(),
+            write: true,
+        },
+        Some(dir) => Destination {
+            json: dir.join(name),
+            write: true,
+        },
+        None => {
+            let json = default_dir.join(name);
+            let write = !json.exists();
+            Destination { json, write }
+        }
+    }
+}
+
+/// Makes the folder of `json` if it is missing.
+fn make_parent(json: &Path) -> Result<(), Failure> {
+    match json.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir)
+            .with_context(|| format!("--out {}: cannot make the folder", dir.display()))
+            .map_err(Failure::from),
+        _ => Ok(()),
+    }
+}
+
+/// The last line of the printed table: what was written, or what was kept.
+fn written_line(dest: &Destination, plot: Option<&Path>) -> String {
+    match (dest.write, plot) {
+        (true, Some(plot)) => format!("wrote {} and {}", dest.json.display(), plot.display()),
+        (true, None) => format!("wrote {}", dest.json.display()),
+        (false, _) => format!(
+            "kept the existing {} (nothing written): give --out DIR to write elsewhere, or --out {} to replace it",
+            dest.json.display(),
+            dest.json.parent().unwrap_or(Path::new(".")).display()
+        ),
+    }
+}
+
 /// Runs `ares validate` (on every rank of an MPI job: rank 0 alone writes and prints).
 pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
     check_trials(args.trials)?;
@@ -131,15 +186,15 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
         Some(text) => parse_grid(text, &evolved).map_err(Failure::bad_input)?,
         None => default_grid(&evolved),
     };
-    let out = args.out.clone().unwrap_or_else(|| {
-        loaded
-            .path
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join("validation.json")
-    });
+    let dest = destination(
+        args.out.as_deref(),
+        loaded.path.parent().unwrap_or(Path::new(".")),
+        "validation.json",
+    );
+    let out = dest.json.clone();
     let plot = out.with_extension("svg");
-    if cluster.is_coordinator() {
+    if cluster.is_coordinator() && dest.write {
+        make_parent(&out)?;
         check_outputs(out_flag(args), &out, Some(&plot), [loaded.path.as_path()])?;
     }
     cluster.agree(&evaluator, "the champion and the trials", || {
@@ -164,11 +219,13 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
         return Ok(());
     }
     let seconds = clock.elapsed().as_secs_f64();
-    let text = serde_json::to_string_pretty(&v).context("encoding the validation")?;
-    write_all(&[
-        (out.clone(), text + "\n"),
-        (plot.clone(), crate::plot::validation_svg(&v)?),
-    ])?;
+    if dest.write {
+        let text = serde_json::to_string_pretty(&v).context("encoding the validation")?;
+        write_all(&[
+            (out.clone(), text + "\n"),
+            (plot.clone(), crate::plot::validation_svg(&v)?),
+        ])?;
+    }
     let mut table = format!(
         "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8} {:>9}\n",
         loaded.path.display(),
@@ -204,7 +261,7 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
             100.0 * m.complete
         );
     }
-    let _ = writeln!(table, "wrote {} and {}", out.display(), plot.display());
+    let _ = writeln!(table, "{}", written_line(&dest, Some(&plot)));
     write_stdout(&table)
 }
 
@@ -244,13 +301,14 @@ fn matrix(
         })
         .collect::<Result<Vec<_>, _>>()
         .map_err(Failure::bad_input)?;
-    let out = args.out.clone().unwrap_or_else(|| {
-        args.targets[0]
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join("matrix.json")
-    });
-    if cluster.is_coordinator() {
+    let dest = destination(
+        args.out.as_deref(),
+        args.targets[0].parent().unwrap_or(Path::new(".")),
+        "matrix.json",
+    );
+    let out = dest.json.clone();
+    if cluster.is_coordinator() && dest.write {
+        make_parent(&out)?;
         let champions = runs.iter().map(|(_, l)| l.path.as_path());
         check_outputs(out_flag(args), &out, None, champions)?;
     }
@@ -268,8 +326,10 @@ fn matrix(
     if !cluster.is_coordinator() {
         return Ok(());
     }
-    let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
-    write(&out, &(text + "\n"))?;
+    if dest.write {
+        let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
+        write(&out, &(text + "\n"))?;
+    }
     let mut table = format!(
         "mean fitness over {} fresh trials (collision rate); rows: evolved with, columns: tested with\n{:<20}",
         args.trials, ""
@@ -290,7 +350,7 @@ fn matrix(
         }
         table.push('\n');
     }
-    let _ = writeln!(table, "wrote {}", out.display());
+    let _ = writeln!(table, "{}", written_line(&dest, None));
     write_stdout(&table)
 }
 
@@ -315,14 +375,15 @@ fn group_matrix(
             .map_err(Failure::bad_input)?;
         groups.push(ares_validate::MatrixGroup { label, champions });
     }
-    let out = args.out.clone().unwrap_or_else(|| {
-        args.targets[0]
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join("matrix.json")
-    });
+    let dest = destination(
+        args.out.as_deref(),
+        args.targets[0].parent().unwrap_or(Path::new(".")),
+        "matrix.json",
+    );
+    let out = dest.json.clone();
     let plot = out.with_extension("svg");
-    if cluster.is_coordinator() {
+    if cluster.is_coordinator() && dest.write {
+        make_parent(&out)?;
         let champions = groups
             .iter()
             .flat_map(|g| g.champions.iter().map(|c| c.path.as_path()));
@@ -353,11 +414,13 @@ fn group_matrix(
     if !cluster.is_coordinator() {
         return Ok(());
     }
-    let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
-    write_all(&[
-        (plot.clone(), crate::matrix_plot::group_matrix_svg(&m)?),
-        (out.clone(), text + "\n"),
-    ])?;
+    if dest.write {
+        let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
+        write_all(&[
+            (plot.clone(), crate::matrix_plot::group_matrix_svg(&m)?),
+            (out.clone(), text + "\n"),
+        ])?;
+    }
     let mut table = format!(
         "median fresh-trial fitness of each group's champions over {} trials (seed {trials_seed}) [95% interval of the median] A12 against the column's diagonal; rows: evolved at, columns: tested at\n{:<14}",
         args.trials, ""
@@ -377,6 +440,6 @@ fn group_matrix(
         }
         table.push('\n');
     }
-    let _ = writeln!(table, "wrote {} and {}", out.display(), plot.display());
+    let _ = writeln!(table, "{}", written_line(&dest, Some(&plot)));
     write_stdout(&table)
 }

@@ -52,6 +52,6 @@ pub use comparison::{Comparison, compare};
 pub use error::ValidateError;
 pub use group_matrix::{GroupMatrix, MatrixGroup, group_matrix};
 pub use matrix::{RealityGapMatrix, reality_gap_matrix};
-pub use replay::{Replay, replay};
+pub use replay::{Replay, TrialSet, replay, replay_in, trial_key};
 pub use stats::Summary;
 pub use validation::{LevelReport, Validation, validate};

@@ -2,7 +2,7 @@
 
 use crate::champion::LoadedChampion;
 use crate::error::ValidateError;
-use crate::keys::replay_key;
+use crate::keys::{replay_key, validation_key};
 use ares_experiment::TrialOutcome;
 use ares_sim::{MotionRecord, World};
 
@@ -27,26 +27,72 @@ pub struct Replay {
     pub others: Vec<(World, MotionRecord)>,
 }
 
+/// Which set of trials a replayed trial index counts in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrialSet {
+    /// The trials of the champion's own evaluation.
+    Evaluation,
+    /// The fresh trials `ares validate --trials-seed K` draws, this being K: trial i is trial
+    /// i of that validation, at the noise the champion was evolved with.
+    Validation(u64),
+    /// The fresh trials of the older `ares replay --seed K`, this being K.
+    Replay(u64),
+}
+
+impl TrialSet {
+    /// The seed of a fresh set; None for the evaluation's.
+    pub fn seed(self) -> Option<u64> {
+        match self {
+            TrialSet::Evaluation => None,
+            TrialSet::Validation(seed) | TrialSet::Replay(seed) => Some(seed),
+        }
+    }
+}
+
+/// The key of trial `trial` of `set` for this champion, refusing an index beyond the
+/// evaluation's trials.
+pub fn trial_key(
+    loaded: &LoadedChampion,
+    trial: u64,
+    set: TrialSet,
+) -> Result<ares_rng::RngKey, ValidateError> {
+    let experiment = &loaded.experiment;
+    let trials = experiment.config().task.trials;
+    match set {
+        TrialSet::Validation(seed) => Ok(validation_key(seed, trial)),
+        TrialSet::Replay(seed) => Ok(replay_key(seed, trial)),
+        TrialSet::Evaluation if trial < trials => {
+            Ok(experiment.trial_key(loaded.champion.generation, trial))
+        }
+        TrialSet::Evaluation => Err(ValidateError::BadRequest(format!(
+            "--trial {trial}: the champion's evaluation had {trials} trials, numbered 0 to {}; give one of them, or --trials-seed K for trial {trial} of `ares validate --trials-seed K`",
+            trials - 1
+        ))),
+    }
+}
+
 /// Replays trial `trial` of the champion's evaluation (with the start pose and noise draws it
-/// used), or, with `fresh_seed`, a fresh trial drawn from that seed.
+/// used), or, with `fresh_seed`, a fresh trial drawn from that seed (the set of
+/// [`TrialSet::Replay`]).
 pub fn replay(
     loaded: &LoadedChampion,
     trial: u64,
     fresh_seed: Option<u64>,
 ) -> Result<Replay, ValidateError> {
+    let set = fresh_seed.map_or(TrialSet::Evaluation, TrialSet::Replay);
+    replay_in(loaded, trial, set)
+}
+
+/// Replays trial `trial` of `set`.
+pub fn replay_in(
+    loaded: &LoadedChampion,
+    trial: u64,
+    set: TrialSet,
+) -> Result<Replay, ValidateError> {
     let experiment = &loaded.experiment;
     let champion = &loaded.champion;
-    let trials = experiment.config().task.trials;
-    let key = match fresh_seed {
-        Some(seed) => replay_key(seed, trial),
-        None if trial < trials => experiment.trial_key(champion.generation, trial),
-        None => {
-            return Err(ValidateError::BadRequest(format!(
-                "--trial {trial}: the champion's evaluation had {trials} trials, numbered 0 to {}; give one of them, or --seed for a fresh trial",
-                trials - 1
-            )));
-        }
-    };
+    let fresh_seed = set.seed();
+    let key = trial_key(loaded, trial, set)?;
     let mut network = champion.network.clone();
     let steps = experiment.config().simulation.steps as usize;
     let names = network.neuron_names();
