@@ -30,6 +30,8 @@ mod team_outputs;
 mod team_replay;
 #[path = "cli/teams.rs"]
 mod teams;
+#[path = "cli/tooling.rs"]
+mod tooling;
 #[path = "cli/validate.rs"]
 mod validate;
 

@@ -78,9 +78,9 @@ fn replay_and_validate_refuse_to_write_over_the_champion() {
         "--out",
         &champion,
     );
-    // The plot beside --out would be the champion.
-    let beside = run.join("champion.txt");
-    let champion_svg = run.join("champion.svg");
+    // The plot beside --out (a .json file, the older spelling) would be the champion.
+    let beside = run.join("champion-copy.json");
+    let champion_svg = run.join("champion-copy.svg");
     std::fs::copy(&champion, &champion_svg).expect("copy the champion");
     let before = snapshot(&run);
     assert_refused(
@@ -100,10 +100,12 @@ fn replay_and_validate_refuse_to_write_over_the_champion() {
 }
 
 #[test]
-fn validate_refuses_an_out_whose_plot_is_itself() {
+fn validate_refuses_an_out_that_is_a_file_but_no_json() {
     let dir = TempDir::new("clobber-validate-svg");
     let (run, before) = run_folder(&dir);
-    let out = dir.join("v.svg");
+    // --out is a folder; an existing file that is not the older spelling's .json is refused
+    // rather than replaced.
+    let out = dir.write("v.svg", "<svg/>\n");
     assert_refused(
         &argv(&[
             &"validate",
@@ -117,7 +119,7 @@ fn validate_refuses_an_out_whose_plot_is_itself() {
         "--out",
         &out,
     );
-    assert!(!out.exists(), "nothing written");
+    assert_eq!(read(&out), "<svg/>\n", "the file is untouched");
     assert!(snapshot(&run) == before, "the run folder is untouched");
 }
 

@@ -1113,7 +1113,7 @@ fn replay_refuses_a_trial_the_evaluation_did_not_have() {
                 &format!("--trial {trial}"),
                 &format!("had {TRIALS} trials"),
                 &format!("0 to {}", TRIALS - 1),
-                "--seed",
+                "--trials-seed K",
             ],
         );
         assert!(
@@ -1121,9 +1121,22 @@ fn replay_refuses_a_trial_the_evaluation_did_not_have() {
             "{line}"
         );
     }
-    // With --seed the index is that of the fresh trial: any is fine.
+    // With --trials-seed (or the older --seed) the index is that of the fresh trial: any is
+    // fine.
     let printed = ares_ok(argv(&[&"replay", &run, &"--trial", &"99", &"--seed", &"3"]));
     assert!(printed.contains("fresh trial 99 (seed 3)"), "{printed}");
+    let printed = ares_ok(argv(&[
+        &"replay",
+        &run,
+        &"--trial",
+        &"99",
+        &"--trials-seed",
+        &"3",
+    ]));
+    assert!(
+        printed.contains("validation trial 99 (trials seed 3)"),
+        "{printed}"
+    );
     assert_run_folder_untouched(&run, &before);
 }
 

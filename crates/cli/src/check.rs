@@ -44,9 +44,7 @@ const EXPERIMENT_KEYS: [&str; 7] = [
 /// have is there (text that is not TOML is read as an experiment, whose error then says where).
 pub fn kind_of(src: &str) -> FileKind {
     match src.parse::<toml::Table>() {
-        Ok(table) if !EXPERIMENT_KEYS.iter().any(|k| table.contains_key(*k)) => {
-            FileKind::Scenario
-        }
+        Ok(table) if !EXPERIMENT_KEYS.iter().any(|k| table.contains_key(*k)) => FileKind::Scenario,
         _ => FileKind::Experiment,
     }
 }

@@ -129,9 +129,24 @@ fn timing() -> Value {
     table(
         "Update schedule (section 1.5.1): every `period` s (a multiple of dt; omitted: every step) from `phase`, each read taking `read_time` on the robot.",
         vec![
-            ("period", positive("Time between updates (s), a whole multiple of dt.", 0.01)),
-            ("phase", non_negative("Delay of the first update (s), a multiple of dt below the period.", 0.0)),
-            ("read_time", non_negative("Hardware time of one read (s), counted in the step's budget.", 0.0)),
+            (
+                "period",
+                positive("Time between updates (s), a whole multiple of dt.", 0.01),
+            ),
+            (
+                "phase",
+                non_negative(
+                    "Delay of the first update (s), a multiple of dt below the period.",
+                    0.0,
+                ),
+            ),
+            (
+                "read_time",
+                non_negative(
+                    "Hardware time of one read (s), counted in the step's budget.",
+                    0.0,
+                ),
+            ),
         ],
     )
 }
@@ -179,22 +194,44 @@ fn robot() -> Value {
     let ir = table(
         "An IR proximity sensor (eq. 1.50).",
         vec![
-            ("angle", number("Direction relative to the heading (rad).", 0.0)),
+            (
+                "angle",
+                number("Direction relative to the heading (rad).", 0.0),
+            ),
             ("rays", integer_from("Number of rays.", 3, 1)),
             ("opening", number_in("Opening angle (rad).", 0.5, 0.0, PI)),
             ("range", positive("Range (m).", 1.0)),
             ("a", positive("The constant a of eq. 1.50 (m^2).", 0.03)),
             ("b", non_negative("The constant b of eq. 1.50.", 0.1)),
-            ("noise", non_negative("Noise standard deviation (relative when multiplicative).", 0.0)),
-            ("noise_kind", one_of("How the noise enters.", "multiplicative", &["multiplicative", "additive"])),
+            (
+                "noise",
+                non_negative(
+                    "Noise standard deviation (relative when multiplicative).",
+                    0.0,
+                ),
+            ),
+            (
+                "noise_kind",
+                one_of(
+                    "How the noise enters.",
+                    "multiplicative",
+                    &["multiplicative", "additive"],
+                ),
+            ),
             ("timing", timing()),
         ],
     );
     let light = table(
         "A light (homing) sensor (eq. 1.1).",
         vec![
-            ("angle", number("Direction relative to the heading (rad).", 0.0)),
-            ("noise", non_negative("Additive noise standard deviation.", 0.0)),
+            (
+                "angle",
+                number("Direction relative to the heading (rad).", 0.0),
+            ),
+            (
+                "noise",
+                non_negative("Additive noise standard deviation.", 0.0),
+            ),
             ("occlusion", boolean("Whether walls hide lights.", true)),
             ("max_reading", positive("The reading saturates here.", 1.0)),
             ("timing", timing()),
@@ -205,9 +242,15 @@ fn robot() -> Value {
         vec![
             ("angle", number("Direction of the middle ray (rad).", 0.0)),
             ("rays", integer_from("Number of rays.", 9, 1)),
-            ("opening", number_in("Field of view (rad).", PI, 0.0, 2.0 * PI)),
+            (
+                "opening",
+                number_in("Field of view (rad).", PI, 0.0, 2.0 * PI),
+            ),
             ("range", positive("Maximum range (m).", 2.0)),
-            ("noise", non_negative("Additive noise on each distance (m).", 0.0)),
+            (
+                "noise",
+                non_negative("Additive noise on each distance (m).", 0.0),
+            ),
             ("timing", timing()),
         ],
     );
@@ -222,8 +265,14 @@ fn robot() -> Value {
         "A bumper: 1 when an edge is within `margin` of the rim in its arc.",
         vec![
             ("angle", number("Centre of its arc (rad).", 0.0)),
-            ("width", json!({"type": "number", "description": "Width of its arc (rad).", "default": 2.0 * PI, "exclusiveMinimum": 0, "maximum": 2.0 * PI})),
-            ("margin", non_negative("Distance that counts as contact (m).", 0.005)),
+            (
+                "width",
+                json!({"type": "number", "description": "Width of its arc (rad).", "default": 2.0 * PI, "exclusiveMinimum": 0, "maximum": 2.0 * PI}),
+            ),
+            (
+                "margin",
+                non_negative("Distance that counts as contact (m).", 0.005),
+            ),
             ("timing", timing()),
         ],
     );
@@ -232,7 +281,10 @@ fn robot() -> Value {
         vec![
             ("sectors", integer_in("Number of sectors.", 4, 1, 16)),
             ("range", positive("Farthest robot seen (m).", 0.5)),
-            ("noise", non_negative("Additive noise per sector, then clipped to [0, 1].", 0.0)),
+            (
+                "noise",
+                non_negative("Additive noise per sector, then clipped to [0, 1].", 0.0),
+            ),
             ("timing", timing()),
         ],
     );
@@ -240,7 +292,13 @@ fn robot() -> Value {
         "The odometer (always fitted).",
         vec![
             ("noise", non_negative("Noise per wheel per step (m).", 0.0)),
-            ("brain_input", boolean("Whether x, y, heading are brain inputs (after every other sensor).", false)),
+            (
+                "brain_input",
+                boolean(
+                    "Whether x, y, heading are brain inputs (after every other sensor).",
+                    false,
+                ),
+            ),
             ("timing", timing()),
         ],
     );
@@ -252,7 +310,10 @@ fn robot() -> Value {
             ("radius", positive("Body radius (m).", 0.2)),
             ("wheel_radius", positive("Wheel radius (m).", 0.1)),
             ("wheel_mass", non_negative("Wheel mass (kg).", 0.0)),
-            ("wheel_inertia", non_negative("Wheel inertia (kg m^2).", 0.0)),
+            (
+                "wheel_inertia",
+                non_negative("Wheel inertia (kg m^2).", 0.0),
+            ),
             ("alpha", non_negative("Linear drag (kg/s).", 15.0)),
             ("beta", non_negative("Rotational drag (kg m^2/s).", 0.78)),
         ],
@@ -261,26 +322,59 @@ fn robot() -> Value {
         "Both DC motors and their gears (eqs. 1.9 to 1.11).",
         vec![
             ("max_voltage", positive("Voltage at signal 1 (V).", 12.0)),
-            ("torque_constant", positive("Torque constant (N m/A).", 0.0333)),
-            ("emf_constant", non_negative("Back-EMF constant (V s).", 0.0333)),
+            (
+                "torque_constant",
+                positive("Torque constant (N m/A).", 0.0333),
+            ),
+            (
+                "emf_constant",
+                non_negative("Back-EMF constant (V s).", 0.0333),
+            ),
             ("resistance", positive("Armature resistance (ohm).", 0.62)),
-            ("coulomb_friction", non_negative("Coulomb friction (N m).", 0.008)),
-            ("viscous_friction", non_negative("Viscous friction (N m s).", 0.02)),
+            (
+                "coulomb_friction",
+                non_negative("Coulomb friction (N m).", 0.008),
+            ),
+            (
+                "viscous_friction",
+                non_negative("Viscous friction (N m s).", 0.02),
+            ),
             ("gear_ratio", positive("Gear ratio.", 2.0)),
-            ("gear_efficiency", json!({"type": "number", "description": "Gear efficiency.", "default": 1.0, "exclusiveMinimum": 0, "maximum": 1})),
-            ("max_wheel_torque", positive("Wheel-torque clamp (N m).", 1.0)),
-            ("torque_noise", non_negative("Additive torque noise (N m).", 0.0)),
+            (
+                "gear_efficiency",
+                json!({"type": "number", "description": "Gear efficiency.", "default": 1.0, "exclusiveMinimum": 0, "maximum": 1}),
+            ),
+            (
+                "max_wheel_torque",
+                positive("Wheel-torque clamp (N m).", 1.0),
+            ),
+            (
+                "torque_noise",
+                non_negative("Additive torque noise (N m).", 0.0),
+            ),
         ],
     );
     table(
         "The robot: hardware, and the lone robot's start pose.",
         vec![
-            ("x", number_in("Start x (m).", -0.2, -COORDINATE, COORDINATE)),
+            (
+                "x",
+                number_in("Start x (m).", -0.2, -COORDINATE, COORDINATE),
+            ),
             ("y", number_in("Start y (m).", 0.0, -COORDINATE, COORDINATE)),
-            ("heading", number("Start heading (rad, anticlockwise from +x).", 0.0)),
+            (
+                "heading",
+                number("Start heading (rad, anticlockwise from +x).", 0.0),
+            ),
             ("body", body),
             ("motors", motors),
-            ("ir_sensors", tables("IR sensors. Omitted: ARSim's two at +-0.7854 rad; [] for none.", ir)),
+            (
+                "ir_sensors",
+                tables(
+                    "IR sensors. Omitted: ARSim's two at +-0.7854 rad; [] for none.",
+                    ir,
+                ),
+            ),
             ("light_sensors", tables("Light sensors.", light)),
             ("laser", laser),
             ("compass", compass),
@@ -301,7 +395,10 @@ fn scenario_brain() -> Value {
                 vec![
                     ("kind", json!({"const": "linear"})),
                     ("bias", pair.clone()),
-                    ("weights", json!({"type": "array", "description": "Two rows (left, right), one weight per brain input.", "minItems": 2, "maxItems": 2, "items": {"type": "array", "items": {"type": "number"}}})),
+                    (
+                        "weights",
+                        json!({"type": "array", "description": "Two rows (left, right), one weight per brain input.", "minItems": 2, "maxItems": 2, "items": {"type": "array", "items": {"type": "number"}}}),
+                    ),
                 ],
             ),
             &["kind"],
@@ -313,8 +410,14 @@ fn scenario_brain() -> Value {
                     ("kind", json!({"const": "random-walk"})),
                     ("forward", number("Signal when going straight.", 0.5)),
                     ("turn", number("Signal magnitude while turning.", 0.7)),
-                    ("turn_probability", number_in("Per-step probability of starting a turn.", 0.01, 0.0, 1.0)),
-                    ("stop_turn_probability", number_in("Per-step probability of ending a turn.", 0.03, 0.0, 1.0)),
+                    (
+                        "turn_probability",
+                        number_in("Per-step probability of starting a turn.", 0.01, 0.0, 1.0),
+                    ),
+                    (
+                        "stop_turn_probability",
+                        number_in("Per-step probability of ending a turn.", 0.03, 0.0, 1.0),
+                    ),
                 ],
             ),
             &["kind"],
@@ -335,11 +438,30 @@ pub fn scenario() -> Value {
     let mut s = table(
         "An ares scenario file (`ares simulate`).",
         vec![
-            ("steps", integer_in("At most this many steps.", 1000, 1, 10_000_000)),
-            ("dt", json!({"type": "number", "description": "Time step (s).", "default": 0.01, "exclusiveMinimum": 0, "maximum": 1})),
-            ("physics", one_of("Physics profile.", "textbook", &["textbook", "arsim-1.1.9"])),
-            ("seed", integer_from("Master seed of every noise source and stochastic brain.", 0, 0)),
-            ("stop_on_collision", boolean("Whether a collision ends the run.", true)),
+            (
+                "steps",
+                integer_in("At most this many steps.", 1000, 1, 10_000_000),
+            ),
+            (
+                "dt",
+                json!({"type": "number", "description": "Time step (s).", "default": 0.01, "exclusiveMinimum": 0, "maximum": 1}),
+            ),
+            (
+                "physics",
+                one_of("Physics profile.", "textbook", &["textbook", "arsim-1.1.9"]),
+            ),
+            (
+                "seed",
+                integer_from(
+                    "Master seed of every noise source and stochastic brain.",
+                    0,
+                    0,
+                ),
+            ),
+            (
+                "stop_on_collision",
+                boolean("Whether a collision ends the run.", true),
+            ),
             ("arena", arena()),
             ("robot", robot()),
             (
@@ -361,8 +483,14 @@ pub fn scenario() -> Value {
                     "Hardware durations of the per-step events.",
                     vec![
                         ("brain", non_negative("The brain's time per step (s).", 0.0)),
-                        ("motor_transfer", non_negative("Time to send the motor signals (s).", 0.0)),
-                        ("accept_unrealistic", boolean("Run even if a step's events take longer than dt.", false)),
+                        (
+                            "motor_transfer",
+                            non_negative("Time to send the motor signals (s).", 0.0),
+                        ),
+                        (
+                            "accept_unrealistic",
+                            boolean("Run even if a step's events take longer than dt.", false),
+                        ),
                     ],
                 ),
             ),
@@ -377,24 +505,87 @@ pub fn scenario() -> Value {
 fn task_shared() -> Vec<(&'static str, Value)> {
     vec![
         ("trials", integer_in("Trials per evaluation.", 3, 1, 1000)),
-        ("combine", one_of("How trial fitnesses are combined.", "mean", &["mean", "min"])),
+        (
+            "combine",
+            one_of(
+                "How trial fitnesses are combined.",
+                "mean",
+                &["mean", "min"],
+            ),
+        ),
         (
             "start",
             table(
                 "Where trials start (uniform, rejecting poses too near an edge).",
                 vec![
-                    ("x", range("Range of x (m). Default: the arena's bounding box.", -COORDINATE, COORDINATE)),
-                    ("y", range("Range of y (m). Default: the arena's bounding box.", -COORDINATE, COORDINATE)),
-                    ("heading", range("Range of the heading (rad). Default [-pi, pi].", -COORDINATE, COORDINATE)),
-                    ("clearance", non_negative("Least free space to any edge at the start (m).", 0.05)),
+                    (
+                        "x",
+                        range(
+                            "Range of x (m). Default: the arena's bounding box.",
+                            -COORDINATE,
+                            COORDINATE,
+                        ),
+                    ),
+                    (
+                        "y",
+                        range(
+                            "Range of y (m). Default: the arena's bounding box.",
+                            -COORDINATE,
+                            COORDINATE,
+                        ),
+                    ),
+                    (
+                        "heading",
+                        range(
+                            "Range of the heading (rad). Default [-pi, pi].",
+                            -COORDINATE,
+                            COORDINATE,
+                        ),
+                    ),
+                    (
+                        "clearance",
+                        non_negative("Least free space to any edge at the start (m).", 0.05),
+                    ),
                 ],
             ),
         ),
-        ("max_speed", positive("Wheel speed counted as full speed (m/s). Default: the robot's top speed.", 1.0)),
-        ("selection_trials", integer_in("Trials of the fixed selection set (0: none).", 20, 0, 1000)),
-        ("selection_candidates", integer_in("Each generation's best re-tested on the selection set.", 1, 1, 100)),
-        ("measure_trials", integer_in("Fresh trials re-measuring the final champion (0: none).", 100, 0, 10_000)),
-        ("collision", one_of("What a collision costs a trial.", "zero-trial", &["zero-trial", "forfeit-rest"])),
+        (
+            "max_speed",
+            positive(
+                "Wheel speed counted as full speed (m/s). Default: the robot's top speed.",
+                1.0,
+            ),
+        ),
+        (
+            "selection_trials",
+            integer_in("Trials of the fixed selection set (0: none).", 20, 0, 1000),
+        ),
+        (
+            "selection_candidates",
+            integer_in(
+                "Each generation's best re-tested on the selection set.",
+                1,
+                1,
+                100,
+            ),
+        ),
+        (
+            "measure_trials",
+            integer_in(
+                "Fresh trials re-measuring the final champion (0: none).",
+                100,
+                0,
+                10_000,
+            ),
+        ),
+        (
+            "collision",
+            one_of(
+                "What a collision costs a trial.",
+                "zero-trial",
+                &["zero-trial", "forfeit-rest"],
+            ),
+        ),
     ]
 }
 
@@ -405,20 +596,56 @@ fn task() -> Value {
         (
             "homing",
             vec![
-                ("light", integer_from("Index of the light to approach (0-based).", 0, 0)),
-                ("success_radius", positive("A trial succeeds within this distance of the light (m).", 0.2)),
+                (
+                    "light",
+                    integer_from("Index of the light to approach (0-based).", 0, 0),
+                ),
+                (
+                    "success_radius",
+                    positive(
+                        "A trial succeeds within this distance of the light (m).",
+                        0.2,
+                    ),
+                ),
             ],
         ),
-        ("exploration", vec![("cell_size", positive("Side of the grid cells (m).", 0.2))]),
+        (
+            "exploration",
+            vec![("cell_size", positive("Side of the grid cells (m).", 0.2))],
+        ),
         (
             "wall-following",
             vec![
-                ("sensor", integer_from("The IR sensor (1-based) that watches the wall.", 2, 1)),
-                ("target", json!({"type": "number", "description": "The reading to keep on it.", "default": 0.3, "exclusiveMinimum": 0, "exclusiveMaximum": 1})),
+                (
+                    "sensor",
+                    integer_from("The IR sensor (1-based) that watches the wall.", 2, 1),
+                ),
+                (
+                    "target",
+                    json!({"type": "number", "description": "The reading to keep on it.", "default": 0.3, "exclusiveMinimum": 0, "exclusiveMaximum": 1}),
+                ),
             ],
         ),
-        ("aggregation", vec![("cluster_gap", non_negative("Rim-to-rim gap within one cluster (m). Default: one body diameter.", 0.0))]),
-        ("dispersion", vec![("target_gap", positive("Free space to keep to the nearest neighbour (m). Default: the longest IR range.", 1.0))]),
+        (
+            "aggregation",
+            vec![(
+                "cluster_gap",
+                non_negative(
+                    "Rim-to-rim gap within one cluster (m). Default: one body diameter.",
+                    0.0,
+                ),
+            )],
+        ),
+        (
+            "dispersion",
+            vec![(
+                "target_gap",
+                positive(
+                    "Free space to keep to the nearest neighbour (m). Default: the longest IR range.",
+                    1.0,
+                ),
+            )],
+        ),
     ];
     let kinds: Vec<Value> = own
         .into_iter()
@@ -442,8 +669,14 @@ fn task() -> Value {
 fn optimizer() -> Value {
     let budget = || {
         vec![
-            ("generations", integer_from("Generations of a full run.", 100, 1)),
-            ("evaluations", integer_from("Evaluations of a full run (0: no limit).", 0, 0)),
+            (
+                "generations",
+                integer_from("Generations of a full run.", 100, 1),
+            ),
+            (
+                "evaluations",
+                integer_from("Evaluations of a full run (0: no limit).", 0, 0),
+            ),
         ]
     };
     let mut ga = vec![("kind", json!({"const": "ga"}))];
@@ -489,7 +722,10 @@ fn optimizer() -> Value {
     let kinds = vec![
         requiring(table("The genetic algorithm.", ga), &["kind"]),
         requiring(table("CMA-ES, full covariance.", cmaes("cmaes")), &["kind"]),
-        requiring(table("CMA-ES, diagonal covariance.", cmaes("sep-cmaes")), &["kind"]),
+        requiring(
+            table("CMA-ES, diagonal covariance.", cmaes("sep-cmaes")),
+            &["kind"],
+        ),
         requiring(table("OpenAI-ES (Salimans et al. 2017).", es), &["kind"]),
     ];
     json!({"description": "The optimiser, chosen by `kind`, with that kind's own keys.", "oneOf": kinds})
@@ -497,22 +733,35 @@ fn optimizer() -> Value {
 
 /// `[brain]` of an experiment: the network architecture.
 fn network() -> Value {
-    let activation = |d: &str| {
-        one_of(
-            d,
-            "tanh",
-            &["tanh", "logistic", "linear", "clamp"],
-        )
-    };
+    let activation = |d: &str| one_of(d, "tanh", &["tanh", "logistic", "linear", "clamp"]);
     table(
         "The neural network; its inputs are the robot's readings in order.",
         vec![
-            ("kind", one_of("The network.", "feedforward", &["feedforward", "recurrent", "ctrnn"])),
-            ("hidden", json!({"type": "array", "description": "Hidden layer sizes (CTRNN: one entry, the neurons).", "default": [], "items": {"type": "integer", "minimum": 1}})),
+            (
+                "kind",
+                one_of(
+                    "The network.",
+                    "feedforward",
+                    &["feedforward", "recurrent", "ctrnn"],
+                ),
+            ),
+            (
+                "hidden",
+                json!({"type": "array", "description": "Hidden layer sizes (CTRNN: one entry, the neurons).", "default": [], "items": {"type": "integer", "minimum": 1}}),
+            ),
             ("activation", activation("Hidden neurons' activation.")),
-            ("output_activation", activation("Output neurons' activation.")),
-            ("weight_bound", json!({"type": "number", "description": "Weights and biases lie in [-bound, bound].", "default": 5.0, "exclusiveMinimum": 0, "maximum": 1e6})),
-            ("time_constant", range("CTRNN time-constant bounds (s), 0 < min <= max.", 0.0, 1e6)),
+            (
+                "output_activation",
+                activation("Output neurons' activation."),
+            ),
+            (
+                "weight_bound",
+                json!({"type": "number", "description": "Weights and biases lie in [-bound, bound].", "default": 5.0, "exclusiveMinimum": 0, "maximum": 1e6}),
+            ),
+            (
+                "time_constant",
+                range("CTRNN time-constant bounds (s), 0 < min <= max.", 0.0, 1e6),
+            ),
             ("gain", range("CTRNN gain bounds.", -1e6, 1e6)),
         ],
     )
@@ -528,8 +777,14 @@ pub fn experiment() -> Value {
         ("light", "Light sensor noise."),
         ("laser", "Laser noise (m)."),
         ("range_and_bearing", "Range-and-bearing noise."),
-        ("ir_gain", "Per-trial IR miscalibration: constants scaled by 1 + e, e ~ N(0, this)."),
-        ("motor_gain", "Per-trial motor torque constant scaled by 1 + e, e ~ N(0, this)."),
+        (
+            "ir_gain",
+            "Per-trial IR miscalibration: constants scaled by 1 + e, e ~ N(0, this).",
+        ),
+        (
+            "motor_gain",
+            "Per-trial motor torque constant scaled by 1 + e, e ~ N(0, this).",
+        ),
     ];
     let noise = table(
         "The noise evolved with; each level replaces that of every sensor of its kind.",
@@ -541,19 +796,37 @@ pub fn experiment() -> Value {
     let mut s = table(
         "An ares experiment file (`ares evolve`).",
         vec![
-            ("name", json!({"type": "string", "description": "The run folder's name: letters, digits, '-', '_', '.'.", "default": "experiment", "pattern": "^[A-Za-z0-9._-]+$"})),
+            (
+                "name",
+                json!({"type": "string", "description": "The run folder's name: letters, digits, '-', '_', '.'.", "default": "experiment", "pattern": "^[A-Za-z0-9._-]+$"}),
+            ),
             ("description", string("What the experiment is about.", "")),
-            ("seed", integer_from("Master seed of every random draw.", 1, 0)),
-            ("output", string("Folder under which run folders are made.", "results")),
+            (
+                "seed",
+                integer_from("Master seed of every random draw.", 1, 0),
+            ),
+            (
+                "output",
+                string("Folder under which run folders are made.", "results"),
+            ),
             (
                 "simulation",
                 table(
                     "Time step, trial length and physics.",
                     vec![
-                        ("dt", json!({"type": "number", "description": "Time step (s).", "default": 0.01, "exclusiveMinimum": 0, "maximum": 1})),
+                        (
+                            "dt",
+                            json!({"type": "number", "description": "Time step (s).", "default": 0.01, "exclusiveMinimum": 0, "maximum": 1}),
+                        ),
                         ("steps", integer_in("Steps per trial.", 1000, 1, 10_000_000)),
-                        ("physics", one_of("Physics profile.", "textbook", &["textbook", "arsim-1.1.9"])),
-                        ("stop_on_collision", boolean("Whether a collision ends a trial.", true)),
+                        (
+                            "physics",
+                            one_of("Physics profile.", "textbook", &["textbook", "arsim-1.1.9"]),
+                        ),
+                        (
+                            "stop_on_collision",
+                            boolean("Whether a collision ends a trial.", true),
+                        ),
                     ],
                 ),
             ),
@@ -568,7 +841,13 @@ pub fn experiment() -> Value {
                     "The team each trial puts in the arena.",
                     vec![
                         ("size", integer_in("Robots per trial.", 1, 1, 10_000)),
-                        ("spacing", non_negative("Least rim-to-rim space between robots at the start (m). Default: task.start.clearance.", 0.05)),
+                        (
+                            "spacing",
+                            non_negative(
+                                "Least rim-to-rim space between robots at the start (m). Default: task.start.clearance.",
+                                0.05,
+                            ),
+                        ),
                     ],
                 ),
             ),
@@ -591,10 +870,22 @@ mod tests {
         let keys: Vec<&String> = e["properties"].as_object().unwrap().keys().collect();
         assert_eq!(keys.len(), 12, "{keys:?}");
         assert_eq!(e["additionalProperties"], json!(false));
-        assert_eq!(e["properties"]["task"]["oneOf"].as_array().unwrap().len(), 6);
-        assert_eq!(e["properties"]["optimizer"]["oneOf"].as_array().unwrap().len(), 4);
+        assert_eq!(
+            e["properties"]["task"]["oneOf"].as_array().unwrap().len(),
+            6
+        );
+        assert_eq!(
+            e["properties"]["optimizer"]["oneOf"]
+                .as_array()
+                .unwrap()
+                .len(),
+            4
+        );
         let s = scenario();
         assert_eq!(s["properties"]["steps"]["maximum"], json!(10_000_000));
-        assert_eq!(s["properties"]["brain"]["oneOf"].as_array().unwrap().len(), 3);
+        assert_eq!(
+            s["properties"]["brain"]["oneOf"].as_array().unwrap().len(),
+            3
+        );
     }
 }

@@ -144,6 +144,10 @@ fn destination(out: Option<&Path>, default_dir: &Path, name: &str) -> Destinatio
 /// Makes the folder of `json` if it is missing.
 fn make_parent(json: &Path) -> Result<(), Failure> {
     match json.parent() {
+        Some(dir) if dir.exists() && !dir.is_dir() => Err(Failure::bad_input(format!(
+            "--out {}: not a folder; give a folder (made if missing), or a file name ending in .json",
+            dir.display()
+        ))),
         Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir)
             .with_context(|| format!("--out {}: cannot make the folder", dir.display()))
             .map_err(Failure::from),
