@@ -333,7 +333,17 @@ fn every_runnable_block_of_the_readme_and_the_guide_runs() {
         let results: Vec<Result<usize, Failed>> = std::thread::scope(|s| {
             let handles: Vec<_> = pair
                 .iter()
-                .map(|(name, text)| s.spawn(move || run_document(name, text, repo, ares)))
+                .map(|(name, text)| {
+                    s.spawn(move || {
+                        let started = Instant::now();
+                        let r = run_document(name, text, repo, ares);
+                        if let Ok(n) = &r {
+                            let seconds = started.elapsed().as_secs_f64();
+                            eprintln!("{name}: {n} runnable blocks in {seconds:.1} s");
+                        }
+                        r
+                    })
+                })
                 .collect();
             handles.into_iter().map(|h| h.join().unwrap()).collect()
         });

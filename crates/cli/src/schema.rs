@@ -622,7 +622,7 @@ fn task() -> Value {
                 ),
                 (
                     "target",
-                    json!({"type": "number", "description": "The reading to keep on it.", "default": 0.3, "exclusiveMinimum": 0, "exclusiveMaximum": 1}),
+                    number_in("The reading to keep on it.", 0.3, 0.0, 1.0),
                 ),
             ],
         ),
@@ -790,7 +790,7 @@ pub fn experiment() -> Value {
         "The noise evolved with; each level replaces that of every sensor of its kind.",
         noise_keys
             .iter()
-            .map(|&(k, d)| (k, json!({"type": "number", "description": d, "minimum": 0})))
+            .map(|&(k, d)| (k, json!({"type": "number", "description": d, "minimum": 0, "maximum": 10})))
             .collect(),
     );
     let mut s = table(
