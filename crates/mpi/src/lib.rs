@@ -20,9 +20,20 @@
 //! threads. [`MpiEvaluator::new`] refuses ranks of different ares versions, and
 //! [`MpiEvaluator::agree`] ranks whose inputs differ; every rank reaches the same verdict.
 //!
+//! ## The `mpi` feature
+//!
 //! The evaluator needs the crate's `mpi` feature (and OpenMPI to build); without it only the
 //! MPI-free parts ([`chunk`], [`digest`], [`MpiError`], [`Traffic`]) are built, so that the
 //! workspace builds and tests on machines without MPI.
+//!
+#![cfg_attr(
+    feature = "mpi",
+    doc = "\n[`MpiEvaluator`]: crate::MpiEvaluator\n[`MpiEvaluator::new`]: crate::MpiEvaluator::new\n[`MpiEvaluator::agree`]: crate::MpiEvaluator::agree"
+)]
+#![cfg_attr(
+    not(feature = "mpi"),
+    doc = "\n[`MpiEvaluator`]: #the-mpi-feature\n[`MpiEvaluator::new`]: #the-mpi-feature\n[`MpiEvaluator::agree`]: #the-mpi-feature"
+)]
 
 mod agreement;
 mod chunk;

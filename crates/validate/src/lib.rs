@@ -4,7 +4,7 @@
 //! robot's (Jakobi, Husbands and Harvey 1995, reference 17 of the chapter). This crate tests
 //! champions that way:
 //!
-//! - [`replay`] re-runs one trial of a champion's evaluation exactly (the same start pose and
+//! - [`replay()`] re-runs one trial of a champion's evaluation exactly (the same start pose and
 //!   noise draws), or a fresh one, with the full trace;
 //! - [`validate`] runs a champion on fresh trials at each level of a noise grid, with common
 //!   random numbers across levels (trial i starts from the same pose and draws the same
