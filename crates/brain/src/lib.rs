@@ -2,11 +2,11 @@
 //!
 //! The brains ares evolves: feedforward networks, recurrent (Elman) networks and
 //! continuous-time recurrent neural networks (CTRNN, Beer), each a flat vector of real-valued
-//! genes for the genetic algorithm and an [`ares_sim::Brain`] for the simulator.
+//! genes for the optimisers (ares-evo) and an [`ares_sim::Brain`] for the simulator.
 //!
 //! A [`NetworkSpec`] is the architecture (an experiment file's `[brain]` table);
 //! [`NetworkSpec::check`] validates it, [`NetworkSpec::genome_len`] and
-//! [`NetworkSpec::bounds`] tell the genetic algorithm what to evolve, and
+//! [`NetworkSpec::bounds`] tell the optimisers what to evolve, and
 //! [`NetworkSpec::decode`] turns a genome into a [`Network`], which steps without allocating.
 //! [`Network::encode`] gives the genome back bit for bit.
 //!
@@ -103,9 +103,8 @@
 //!
 //! Bounds ([`NetworkSpec::bounds`]): every weight and bias lies in [-`weight_bound`,
 //! `weight_bound`], time constants in `time_constant`, gains in `gain`. [`NetworkSpec::decode`]
-//! clamps a gene outside its bounds into them (the genetic algorithm keeps genomes in bounds
-//! anyway, and then `encode(decode(g)) == g` bit for bit); a NaN gene or a wrong length is an
-//! error.
+//! clamps a gene outside its bounds into them (for a genome within its bounds
+//! `encode(decode(g)) == g` bit for bit); a NaN gene or a wrong length is an error.
 //!
 //! ## JSON
 //!

@@ -1,4 +1,4 @@
-//! `ares evolve`: run the genetic algorithm of an experiment file, or resume a stopped run.
+//! `ares evolve`: run the optimiser of an experiment file, or resume a stopped run.
 
 use crate::clock::now_utc;
 use crate::output::write_stdout;

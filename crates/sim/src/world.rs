@@ -469,7 +469,7 @@ impl World {
         let (sin_h, cos_h) = heading.sin_cos();
         // Everything after waits on the sine and cosine: make the next step's draws meanwhile
         // (a step is far longer than what the core holds in flight, so they cost time anywhere
-        // else). 5% of the noisy e-puck's time, and the same draws.
+        // else). They are the same draws as made one by one.
         for &(source, n) in &self.draws_per_step {
             self.streams.make_ahead(source, n);
         }
