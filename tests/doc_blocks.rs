@@ -436,5 +436,8 @@ fn long_blocks_run_with_the_smaller_budget() {
     // The same commands in a block not marked long run as written.
     let plain = md.replace("runnable long", "runnable").replace("300", "1");
     let Failed(message) = run_document("plain.md", &plain, repo, ares).unwrap_err();
-    assert!(message.starts_with("plain.md:2: the block failed"), "{message}");
+    assert!(
+        message.starts_with("plain.md:2: the block failed"),
+        "{message}"
+    );
 }

@@ -790,7 +790,12 @@ pub fn experiment() -> Value {
         "The noise evolved with; each level replaces that of every sensor of its kind.",
         noise_keys
             .iter()
-            .map(|&(k, d)| (k, json!({"type": "number", "description": d, "minimum": 0, "maximum": 10})))
+            .map(|&(k, d)| {
+                (
+                    k,
+                    json!({"type": "number", "description": d, "minimum": 0, "maximum": 10}),
+                )
+            })
             .collect(),
     );
     let mut s = table(
