@@ -96,39 +96,35 @@ fn shell_blocks(markdown: &str) -> Vec<Block> {
 /// The longest one block may run.
 const BLOCK_TIMEOUT: Duration = Duration::from_secs(150);
 
-/// The wrapper that runs `long` blocks with the smaller budget: it replaces the budget flags
-/// of `evolve`, `validate`, `compare` and `bench` and runs the real binary.
-fn budget_wrapper(real: &Path) -> String {
-    format!(
-        r#"#!/usr/bin/env bash
-# ares with the documentation test's smaller budget (tests/doc_blocks.rs).
-real='{real}'
-cmd="${{1:-}}"
-case "$cmd" in
-  evolve) drop="--generations"; add=(--generations 2) ;;
-  validate|compare) drop="--trials"; add=(--trials 5) ;;
-  bench) drop="--evaluations --steps --repeats"; add=(--evaluations 2 --steps 200 --repeats 1) ;;
-  *) exec "$real" "$@" ;;
-esac
-args=()
-skip=0
-resume=0
-for a in "$@"; do
-  if [ "$skip" = 1 ]; then skip=0; continue; fi
-  [ "$a" = "--resume" ] && resume=1
-  for d in $drop; do
-    if [ "$a" = "$d" ]; then skip=1; fi
-    case "$a" in "$d="*) skip=2 ;; esac
+/// The wrapper that runs `long` blocks with the smaller budget: a shell function `ares`,
+/// defined before the block's commands, that replaces the budget flags of `evolve`,
+/// `validate`, `compare` and `bench` and runs the real binary. (A function rather than a
+/// script written to disk: a file just written may still be open in another test's fork, and
+/// executing it then fails with "text file busy".)
+fn budget_wrapper() -> &'static str {
+    r#"ares() {
+  local cmd="${1:-}" drop add=() args=() skip=0 resume=0 a d
+  case "$cmd" in
+    evolve) drop="--generations"; add=(--generations 2) ;;
+    validate|compare) drop="--trials"; add=(--trials 5) ;;
+    bench) drop="--evaluations --steps --repeats"; add=(--evaluations 2 --steps 200 --repeats 1) ;;
+    *) command ares "$@"; return ;;
+  esac
+  for a in "$@"; do
+    if [ "$skip" = 1 ]; then skip=0; continue; fi
+    [ "$a" = "--resume" ] && resume=1
+    for d in $drop; do
+      if [ "$a" = "$d" ]; then skip=1; fi
+      case "$a" in "$d="*) skip=2 ;; esac
+    done
+    if [ "$skip" = 2 ]; then skip=0; continue; fi
+    if [ "$skip" = 1 ]; then continue; fi
+    args+=("$a")
   done
-  if [ "$skip" = 2 ]; then skip=0; continue; fi
-  if [ "$skip" = 1 ]; then continue; fi
-  args+=("$a")
-done
-if [ "$cmd" = evolve ] && [ "$resume" = 1 ]; then add=(--generations 3); fi
-exec "$real" "${{args[@]}}" "${{add[@]}}"
-"#,
-        real = real.display()
-    )
+  if [ "$cmd" = evolve ] && [ "$resume" = 1 ]; then add=(--generations 3); fi
+  command ares "${args[@]}" "${add[@]}"
+}
+"#
 }
 
 /// Copies `from` into `to`, recursively.
@@ -224,30 +220,26 @@ fn run_document(name: &str, markdown: &str, repo: &Path, ares: &Path) -> Result<
     if work.join("results").is_dir() {
         snapshot(&work, &work.join("results"), &mut shipped);
     }
-    // Two folders of `ares`: the binary as it is, and the wrapper with the smaller budget.
+    // A folder with `ares` in it, for the PATH.
     let plain = scratch.0.join("bin");
-    let small = scratch.0.join("bin-small");
     std::fs::create_dir_all(&plain).unwrap();
-    std::fs::create_dir_all(&small).unwrap();
+    // A link, not a copy: a copy is a file open for writing that another test's fork may
+    // inherit for a moment, and executing it then fails ("text file busy").
     let real = plain.join("ares");
-    std::fs::copy(ares, &real).unwrap();
-    let wrapper = small.join("ares");
-    std::fs::write(&wrapper, budget_wrapper(&real)).unwrap();
     #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&wrapper, std::fs::Permissions::from_mode(0o755)).unwrap();
-    }
+    std::os::unix::fs::symlink(ares, &real).unwrap();
+    #[cfg(not(unix))]
+    std::fs::copy(ares, &real).unwrap();
     let path = std::env::var("PATH").unwrap_or_default();
     for block in &runnable {
-        let bin = match (block.kind, small_budget()) {
-            (BlockKind::Long, true) => &small,
-            _ => &plain,
+        let code = match (block.kind, small_budget()) {
+            (BlockKind::Long, true) => format!("{}{}", budget_wrapper(), block.code),
+            _ => block.code.clone(),
         };
         let mut child = Command::new("bash")
-            .args(["-euo", "pipefail", "-c", &block.code])
+            .args(["-euo", "pipefail", "-c", &code])
             .current_dir(&work)
-            .env("PATH", format!("{}:{path}", bin.display()))
+            .env("PATH", format!("{}:{path}", plain.display()))
             .env("NO_COLOR", "1")
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
