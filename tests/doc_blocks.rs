@@ -433,3 +433,95 @@ fn long_blocks_run_with_the_smaller_budget() {
         "{message}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// Links
+// ---------------------------------------------------------------------------------------------
+
+/// GitHub's anchor of a heading: lower case, punctuation but `-` and `_` dropped, spaces as `-`.
+fn anchor(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || matches!(c, ' ' | '-' | '_'))
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+/// The anchors of a document's headings (outside code blocks).
+fn anchors(markdown: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut fenced = false;
+    for line in markdown.lines() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+        } else if !fenced && line.starts_with('#') {
+            out.push(anchor(line.trim_start_matches('#')));
+        }
+    }
+    out
+}
+
+/// The relative link targets `](target)` of a document.
+fn relative_links(markdown: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = markdown;
+    while let Some(i) = rest.find("](") {
+        rest = &rest[i + 2..];
+        let Some(end) = rest.find(')') else { break };
+        let target = &rest[..end];
+        if !target.contains("://") && !target.starts_with("mailto:") {
+            out.push(target.to_string());
+        }
+        rest = &rest[end..];
+    }
+    out
+}
+
+#[test]
+fn every_relative_link_of_the_readme_and_the_guide_resolves() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    assert_eq!(anchor(" The brain's inputs"), "the-brains-inputs");
+    assert_eq!(
+        anchor("How honest is a champion's record"),
+        "how-honest-is-a-champions-record"
+    );
+    assert_eq!(
+        relative_links("[a](x.md#y) and [b](https://z) ![c](../r/p.svg)"),
+        vec!["x.md#y".to_string(), "../r/p.svg".to_string()]
+    );
+    assert_eq!(
+        anchors("# A\n```sh\n# not a heading\n```\n## B c"),
+        vec!["a", "b-c"]
+    );
+    let mut bad = Vec::new();
+    let mut checked = 0;
+    for (name, text) in documents(repo) {
+        let dir = repo.join(&name).parent().unwrap().to_path_buf();
+        for link in relative_links(&text) {
+            let (file, fragment) = match link.split_once('#') {
+                Some((f, a)) => (f, Some(a)),
+                None => (link.as_str(), None),
+            };
+            let path = if file.is_empty() {
+                repo.join(&name)
+            } else {
+                dir.join(file)
+            };
+            checked += 1;
+            if !path.exists() {
+                bad.push(format!("{name}: {link}: no such file"));
+                continue;
+            }
+            if let Some(fragment) = fragment {
+                let target = std::fs::read_to_string(&path).unwrap_or_default();
+                if !anchors(&target).iter().any(|a| a == fragment) {
+                    bad.push(format!("{name}: {link}: no such heading"));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+    assert!(checked >= 30, "only {checked} links");
+}
