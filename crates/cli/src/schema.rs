@@ -163,7 +163,7 @@ fn arena() -> Value {
                 one_of(
                     "A named arena; with polygons, its polygons come first. Default arsim-default when no polygons are given.",
                     "arsim-default",
-                    &["arsim-default", "epuck"],
+                    &["arsim-default", "epuck", "deceptive-maze"],
                 ),
             ),
             (
@@ -248,11 +248,32 @@ fn robot() -> Value {
             ),
             ("range", positive("Maximum range (m).", 2.0)),
             (
+                "angles",
+                json!({"type": "array", "description": "The rays' directions (rad), instead of a fan; as many as rays.", "items": {"type": "number"}, "minItems": 1, "maxItems": 16}),
+            ),
+            (
                 "noise",
                 non_negative("Additive noise on each distance (m).", 0.0),
             ),
             ("timing", timing()),
         ],
+    );
+    let goal_radar = requiring(
+        table(
+            "A goal radar: four pie slices (front, left, back, right), the goal's reads 1.",
+            vec![
+                (
+                    "goal",
+                    json!({"type": "array", "description": "The goal [x, y] (m).", "items": {"type": "number", "minimum": -COORDINATE, "maximum": COORDINATE}, "minItems": 2, "maxItems": 2}),
+                ),
+                (
+                    "range",
+                    positive("Farthest goal that lights a slice (m). Default: no limit.", 1.0),
+                ),
+                ("timing", timing()),
+            ],
+        ),
+        &["goal"],
     );
     let compass = table(
         "A compass (fitted only when declared).",
@@ -380,6 +401,7 @@ fn robot() -> Value {
             ("compass", compass),
             ("bumpers", tables("Bumpers.", bumper)),
             ("range_and_bearing", rab),
+            ("goal_radar", goal_radar),
             ("odometer", odometer),
         ],
     )
@@ -586,6 +608,14 @@ fn task_shared() -> Vec<(&'static str, Value)> {
                 &["zero-trial", "forfeit-rest"],
             ),
         ),
+        (
+            "descriptor",
+            json!({"type": "string", "description": "The behaviour descriptor each trial reports, for quality-diversity and novelty search. Default none.", "enum": ["final-position", "trajectory", "motion"]}),
+        ),
+        (
+            "descriptor_samples",
+            integer_in("Positions a trajectory descriptor samples.", 10, 1, 1000),
+        ),
     ]
 }
 
@@ -646,6 +676,26 @@ fn task() -> Value {
                 ),
             )],
         ),
+        (
+            "reach-goal",
+            vec![
+                (
+                    "goal",
+                    json!({"type": "array", "description": "The goal [x, y] (m). Default: the goal radar's.", "items": {"type": "number", "minimum": -COORDINATE, "maximum": COORDINATE}, "minItems": 2, "maxItems": 2}),
+                ),
+                (
+                    "success_radius",
+                    positive("Coming this near the goal reaches it (m).", 0.125),
+                ),
+                (
+                    "reference_distance",
+                    positive(
+                        "The end distance that scores 0 (m). Default: the arena's diagonal.",
+                        1.0,
+                    ),
+                ),
+            ],
+        ),
     ];
     let kinds: Vec<Value> = own
         .into_iter()
@@ -661,7 +711,7 @@ fn task() -> Value {
             }
         })
         .collect();
-    json!({"description": "The task: fitness function, trials, start poses; `kind` obstacle-avoidance (default), homing, exploration, wall-following, aggregation or dispersion, with its own keys.",
+    json!({"description": "The task: fitness function, trials, start poses; `kind` obstacle-avoidance (default), homing, exploration, wall-following, aggregation, dispersion or reach-goal, with its own keys.",
            "oneOf": kinds})
 }
 
@@ -719,7 +769,69 @@ fn optimizer() -> Value {
         ("epsilon", positive("Adam's epsilon.", 1e-8)),
         ("init", one_of("Where the centre starts.", "zero", &["zero", "uniform"])),
     ]);
+    let cells = || {
+        json!({"description": "Cells per descriptor dimension: one number, or one per dimension.", "default": 10,
+               "oneOf": [{"type": "integer", "minimum": 1}, {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 1}]})
+    };
+    let init = || one_of("Where the initial genomes start.", "uniform", &["uniform", "zero"]);
+    let qd_offset = || number("The offset of the QD-score, sum(fitness - qd_offset).", 0.0);
+    let variation = || {
+        vec![
+            ("batch", integer_in("Genomes per generation after the first.", 100, 1, 1_000_000)),
+            ("initial", integer_in("Random genomes of generation 0.", 100, 1, 1_000_000)),
+            ("variation", one_of("How an elite is varied.", "iso-line-dd", &["gaussian", "iso-line-dd"])),
+            ("sigma", positive("Gaussian variation's standard deviation (fraction of each gene's width).", 0.05)),
+            ("iso_sigma", non_negative("iso-line-dd's isotropic standard deviation (fraction of each gene's width).", 0.01)),
+            ("line_sigma", non_negative("iso-line-dd's standard deviation along the line between two elites.", 0.2)),
+        ]
+    };
+    let mut me = vec![("kind", json!({"const": "map-elites"}))];
+    me.extend(budget());
+    me.extend(vec![("cells", cells()), ("init", init()), ("qd_offset", qd_offset())]);
+    me.extend(variation());
+    let mut cvt = vec![("kind", json!({"const": "cvt-map-elites"}))];
+    cvt.extend(budget());
+    cvt.extend(vec![
+        ("centroids", integer_from("Number of centroids (cells).", 100, 1)),
+        ("samples", integer_derived("Points of the k-means sample. Default: 100 per centroid.", 1)),
+        ("iterations", integer_from("Lloyd iterations of k-means.", 20, 1)),
+        ("init", init()),
+        ("qd_offset", qd_offset()),
+    ]);
+    cvt.extend(variation());
+    let mut cma_me = vec![("kind", json!({"const": "cma-me"}))];
+    cma_me.extend(budget());
+    cma_me.extend(vec![
+        ("cells", cells()),
+        ("init", init()),
+        ("emitters", integer_in("Number of CMA-ES emitters.", 5, 1, 1000)),
+        ("batch", integer_in("Genomes each emitter asks for per generation.", 36, 2, 1_000_000)),
+        ("sigma", positive("Each emitter's initial step (fraction of each gene's width).", 0.1)),
+        ("qd_offset", qd_offset()),
+    ]);
+    let mut ns: Vec<(&str, Value)> = ga
+        .iter()
+        .filter(|(k, _)| *k != "kind")
+        .cloned()
+        .collect();
+    ns.insert(0, ("kind", json!({"const": "novelty-search"})));
+    ns.extend(vec![
+        ("k", integer_in("Nearest behaviours novelty averages over.", 15, 1, 1000)),
+        ("archive", one_of("How behaviours enter the archive.", "threshold", &["threshold", "probability"])),
+        ("threshold", positive("The initial novelty threshold (normalised units).", 0.03)),
+        ("threshold_min", positive("The threshold's floor.", 1e-6)),
+        ("threshold_raise", json!({"type": "number", "description": "Factor raising the threshold after a crowded generation.", "default": 1.2, "minimum": 1})),
+        ("threshold_lower", json!({"type": "number", "description": "Factor lowering it after stale generations.", "default": 0.95, "exclusiveMinimum": 0, "maximum": 1})),
+        ("threshold_crowd", integer_from("More entries than this in a generation raise the threshold.", 4, 0)),
+        ("threshold_stale", integer_from("Generations without entries that lower it.", 10, 1)),
+        ("archive_probability", number_in("Probability of entering with archive = probability.", 0.01, 0.0, 1.0)),
+        ("qd_offset", qd_offset()),
+    ]);
     let kinds = vec![
+        requiring(table("MAP-Elites on a grid archive.", me), &["kind"]),
+        requiring(table("MAP-Elites on CVT centroids.", cvt), &["kind"]),
+        requiring(table("CMA-ME: CMA-ES improvement emitters.", cma_me), &["kind"]),
+        requiring(table("Novelty search through the GA's operators.", ns), &["kind"]),
         requiring(table("The genetic algorithm.", ga), &["kind"]),
         requiring(table("CMA-ES, full covariance.", cmaes("cmaes")), &["kind"]),
         requiring(
