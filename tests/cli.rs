@@ -20,6 +20,8 @@ mod evolve;
 mod inputs;
 #[path = "cli/plot.rs"]
 mod plot;
+#[path = "cli/qd.rs"]
+mod qd;
 #[path = "cli/run_folder.rs"]
 mod run_folder;
 #[path = "cli/streaming.rs"]

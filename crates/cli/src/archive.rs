@@ -166,3 +166,57 @@ pub fn stored_optimizer(experiment: &Experiment, dir: &Path) -> Result<AnyOptimi
     AnyOptimizer::with_centroids(&c.optimizer, bounds, &space, c.seed, file.centroids)
         .map_err(|e| bad(e.to_string()))
 }
+
+/// Reads `archive.json` from the run folder `dir`.
+pub fn read_archive(dir: &Path) -> Result<ArchiveFile, Failure> {
+    let path = dir.join(ARCHIVE_FILE);
+    let bad = |why: String| Failure::bad_input(format!("{}: {why}", path.display()));
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        bad(format!(
+            "cannot read the run's archive: {e}; --elite needs a run folder of a \
+             quality-diversity or novelty-search run"
+        ))
+    })?;
+    let file: ArchiveFile =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not an ares archive: {e}")))?;
+    if file.format != ARCHIVE_FORMAT {
+        return Err(bad(format!(
+            "format {:?} is not supported: this ares reads {ARCHIVE_FORMAT:?}",
+            file.format
+        )));
+    }
+    Ok(file)
+}
+
+/// The run's champion replaced by elite `index` of its archive (in `archive.json`'s order):
+/// its genome, and the generation, trials and fitness of its evaluation, so that replaying
+/// its trial i replays trial i of that evaluation.
+pub fn elite_as_champion(
+    mut loaded: ares_validate::LoadedChampion,
+    dir: &Path,
+    index: usize,
+) -> Result<ares_validate::LoadedChampion, Failure> {
+    let archive = read_archive(dir)?;
+    let count = archive.elites.len();
+    let Some(elite) = archive.elites.into_iter().nth(index) else {
+        return Err(Failure::bad_input(format!(
+            "--elite {index}: the archive has {count} elites: give 0 to {}",
+            count.saturating_sub(1)
+        )));
+    };
+    let network = loaded
+        .experiment
+        .checked_spec()
+        .decode(&elite.genome)
+        .map_err(|e| Failure::bad_input(format!("--elite {index}: {e}")))?;
+    let c = &mut loaded.champion;
+    c.generation = elite.generation;
+    c.individual = elite.individual;
+    c.fitness = elite.fitness;
+    c.trials = elite.trials;
+    c.genome = elite.genome;
+    c.network = network;
+    c.selection_fitness = None;
+    c.measured_fitness = None;
+    Ok(loaded)
+}

@@ -34,6 +34,10 @@ pub struct ReplayArgs {
     /// validate's (prefer --trials-seed).
     #[arg(long, hide = true)]
     seed: Option<u64>,
+    /// Replay elite N of the run's archive (`archive.json`, 0-based) instead of its champion:
+    /// --trial i is then trial i of that elite's evaluation.
+    #[arg(long, value_name = "N")]
+    elite: Option<usize>,
     /// Write a self-contained HTML page here that animates the trial (open it in a browser).
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
@@ -144,7 +148,11 @@ fn replay_for_viewer(
 
 /// Runs `ares replay`.
 pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
-    let loaded = load_champion(&args.target).map_err(Failure::bad_input)?;
+    let mut loaded = load_champion(&args.target).map_err(Failure::bad_input)?;
+    if let Some(n) = args.elite {
+        let dir = loaded.path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        loaded = crate::archive::elite_as_champion(loaded, &dir, n)?;
+    }
     args.outputs.check()?;
     let mut paths = IoPaths::new();
     paths.input("the champion file", &loaded.path);

@@ -268,7 +268,10 @@ fn robot() -> Value {
                 ),
                 (
                     "range",
-                    positive("Farthest goal that lights a slice (m). Default: no limit.", 1.0),
+                    positive(
+                        "Farthest goal that lights a slice (m). Default: no limit.",
+                        1.0,
+                    ),
                 ),
                 ("timing", timing()),
             ],
@@ -773,28 +776,81 @@ fn optimizer() -> Value {
         json!({"description": "Cells per descriptor dimension: one number, or one per dimension.", "default": 10,
                "oneOf": [{"type": "integer", "minimum": 1}, {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 1}]})
     };
-    let init = || one_of("Where the initial genomes start.", "uniform", &["uniform", "zero"]);
+    let init = || {
+        one_of(
+            "Where the initial genomes start.",
+            "uniform",
+            &["uniform", "zero"],
+        )
+    };
     let qd_offset = || number("The offset of the QD-score, sum(fitness - qd_offset).", 0.0);
     let variation = || {
         vec![
-            ("batch", integer_in("Genomes per generation after the first.", 100, 1, 1_000_000)),
-            ("initial", integer_in("Random genomes of generation 0.", 100, 1, 1_000_000)),
-            ("variation", one_of("How an elite is varied.", "iso-line-dd", &["gaussian", "iso-line-dd"])),
-            ("sigma", positive("Gaussian variation's standard deviation (fraction of each gene's width).", 0.05)),
-            ("iso_sigma", non_negative("iso-line-dd's isotropic standard deviation (fraction of each gene's width).", 0.01)),
-            ("line_sigma", non_negative("iso-line-dd's standard deviation along the line between two elites.", 0.2)),
+            (
+                "batch",
+                integer_in("Genomes per generation after the first.", 100, 1, 1_000_000),
+            ),
+            (
+                "initial",
+                integer_in("Random genomes of generation 0.", 100, 1, 1_000_000),
+            ),
+            (
+                "variation",
+                one_of(
+                    "How an elite is varied.",
+                    "iso-line-dd",
+                    &["gaussian", "iso-line-dd"],
+                ),
+            ),
+            (
+                "sigma",
+                positive(
+                    "Gaussian variation's standard deviation (fraction of each gene's width).",
+                    0.05,
+                ),
+            ),
+            (
+                "iso_sigma",
+                non_negative(
+                    "iso-line-dd's isotropic standard deviation (fraction of each gene's width).",
+                    0.01,
+                ),
+            ),
+            (
+                "line_sigma",
+                non_negative(
+                    "iso-line-dd's standard deviation along the line between two elites.",
+                    0.2,
+                ),
+            ),
         ]
     };
     let mut me = vec![("kind", json!({"const": "map-elites"}))];
     me.extend(budget());
-    me.extend(vec![("cells", cells()), ("init", init()), ("qd_offset", qd_offset())]);
+    me.extend(vec![
+        ("cells", cells()),
+        ("init", init()),
+        ("qd_offset", qd_offset()),
+    ]);
     me.extend(variation());
     let mut cvt = vec![("kind", json!({"const": "cvt-map-elites"}))];
     cvt.extend(budget());
     cvt.extend(vec![
-        ("centroids", integer_from("Number of centroids (cells).", 100, 1)),
-        ("samples", integer_derived("Points of the k-means sample. Default: 100 per centroid.", 1)),
-        ("iterations", integer_from("Lloyd iterations of k-means.", 20, 1)),
+        (
+            "centroids",
+            integer_from("Number of centroids (cells).", 100, 1),
+        ),
+        (
+            "samples",
+            integer_derived(
+                "Points of the k-means sample. Default: 100 per centroid.",
+                1,
+            ),
+        ),
+        (
+            "iterations",
+            integer_from("Lloyd iterations of k-means.", 20, 1),
+        ),
         ("init", init()),
         ("qd_offset", qd_offset()),
     ]);
@@ -804,16 +860,29 @@ fn optimizer() -> Value {
     cma_me.extend(vec![
         ("cells", cells()),
         ("init", init()),
-        ("emitters", integer_in("Number of CMA-ES emitters.", 5, 1, 1000)),
-        ("batch", integer_in("Genomes each emitter asks for per generation.", 36, 2, 1_000_000)),
-        ("sigma", positive("Each emitter's initial step (fraction of each gene's width).", 0.1)),
+        (
+            "emitters",
+            integer_in("Number of CMA-ES emitters.", 5, 1, 1000),
+        ),
+        (
+            "batch",
+            integer_in(
+                "Genomes each emitter asks for per generation.",
+                36,
+                2,
+                1_000_000,
+            ),
+        ),
+        (
+            "sigma",
+            positive(
+                "Each emitter's initial step (fraction of each gene's width).",
+                0.1,
+            ),
+        ),
         ("qd_offset", qd_offset()),
     ]);
-    let mut ns: Vec<(&str, Value)> = ga
-        .iter()
-        .filter(|(k, _)| *k != "kind")
-        .cloned()
-        .collect();
+    let mut ns: Vec<(&str, Value)> = ga.iter().filter(|(k, _)| *k != "kind").cloned().collect();
     ns.insert(0, ("kind", json!({"const": "novelty-search"})));
     ns.extend(vec![
         ("k", integer_in("Nearest behaviours novelty averages over.", 15, 1, 1000)),
@@ -830,8 +899,14 @@ fn optimizer() -> Value {
     let kinds = vec![
         requiring(table("MAP-Elites on a grid archive.", me), &["kind"]),
         requiring(table("MAP-Elites on CVT centroids.", cvt), &["kind"]),
-        requiring(table("CMA-ME: CMA-ES improvement emitters.", cma_me), &["kind"]),
-        requiring(table("Novelty search through the GA's operators.", ns), &["kind"]),
+        requiring(
+            table("CMA-ME: CMA-ES improvement emitters.", cma_me),
+            &["kind"],
+        ),
+        requiring(
+            table("Novelty search through the GA's operators.", ns),
+            &["kind"],
+        ),
         requiring(table("The genetic algorithm.", ga), &["kind"]),
         requiring(table("CMA-ES, full covariance.", cmaes("cmaes")), &["kind"]),
         requiring(
