@@ -53,6 +53,12 @@ pub struct CompareArgs {
     /// Threads (default: all cores). Results do not depend on it.
     #[arg(short = 'j', long)]
     threads: Option<usize>,
+    /// A run has solved the task when a generation's best fitness reaches this (e.g. 1 for
+    /// the deceptive maze's reach-goal): the groups' solved counts are compared by Fisher's
+    /// exact test, their evaluations to solve (unsolved runs at their budget) by Mann-Whitney
+    /// and A12.
+    #[arg(long, value_name = "FITNESS")]
+    solved_at: Option<f64>,
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
@@ -239,7 +245,7 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
     let quiet = args.quiet || !cluster.is_coordinator();
     let bar = progress(args.trials * champions as u64, quiet);
     let clock = Instant::now();
-    let c = compare(
+    let mut c = compare(
         &groups,
         baseline.as_ref(),
         args.trials,
@@ -255,6 +261,11 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
     let seconds = clock.elapsed().as_secs_f64();
     let named_curves: Vec<(String, Vec<Vec<GenerationStats>>)> =
         groups.iter().map(|g| g.name.clone()).zip(curves).collect();
+    let search = ares_validate::search::search_report(&named_curves, args.solved_at);
+    let qd = search.groups.iter().all(|g| g.qd_score.is_some());
+    if args.solved_at.is_some() || qd {
+        c.search = Some(search);
+    }
     let curves_svg = crate::compare_plot::curves_svg(&named_curves)?;
     let box_svg = crate::compare_plot::box_svg(&c)?;
     let text = serde_json::to_string_pretty(&c).context("encoding the comparison")?;
@@ -266,6 +277,9 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
         (paths[0].clone(), text + "\n"),
     ])?;
     let mut table = table(&c, threads, seconds);
+    if let Some(search) = &c.search {
+        table.push_str(&crate::compare_search::table(search));
+    }
     let _ = writeln!(
         table,
         "wrote {}, {} and {}",

@@ -21,6 +21,7 @@ mod clock;
 mod cluster;
 mod compare;
 mod compare_plot;
+mod compare_search;
 mod completions;
 mod evolve;
 mod failure;

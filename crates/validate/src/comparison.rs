@@ -160,6 +160,11 @@ pub struct Comparison {
     pub pairs: Vec<PairReport>,
     /// The baseline, if one was given.
     pub baseline: Option<BaselineReport>,
+    /// How the groups searched, from their fitness logs (solved counts with `--solved-at`,
+    /// QD-score and coverage of quality-diversity runs); written when there is something to
+    /// say beyond best fitness.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<crate::search::SearchReport>,
 }
 
 /// The level a champion was evolved at: its own noise, every source.
@@ -318,6 +323,7 @@ pub fn compare(
         groups: reports,
         pairs,
         baseline,
+        search: None,
     })
 }
 

@@ -35,6 +35,7 @@ pub mod a12;
 pub mod champion;
 pub mod comparison;
 pub mod error;
+pub mod fisher;
 pub mod group_matrix;
 pub mod keys;
 pub mod level;
@@ -44,6 +45,7 @@ pub mod median_ci;
 pub mod noise_grid;
 pub mod quantiles;
 pub mod replay;
+pub mod search;
 pub mod stats;
 pub mod validation;
 

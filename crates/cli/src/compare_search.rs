@@ -1,0 +1,71 @@
+//! The printed part of `ares compare` on how the groups searched (see
+//! [`ares_validate::search`]).
+
+use ares_validate::quantiles::Spread;
+use ares_validate::search::{SearchReport, Test};
+use std::fmt::Write;
+
+fn spread(s: &Option<Spread>) -> String {
+    s.map_or_else(
+        || "-".into(),
+        |s| format!("{:.4} [{:.4}, {:.4}]", s.median, s.q1, s.q3),
+    )
+}
+
+fn test(name: &str, t: &Option<Test>) -> String {
+    t.as_ref().map_or_else(String::new, |t| {
+        format!(
+            ", {name}: p = {:.4} ({}), A12 = {:.3} ({})",
+            t.p, t.method, t.a12, t.magnitude
+        )
+    })
+}
+
+/// The table of the groups' searches and their pairwise tests.
+pub fn table(s: &SearchReport) -> String {
+    let mut t = match s.solved_at {
+        Some(f) => format!("search (from the fitness logs; solved: a generation's best >= {f})\n"),
+        None => "search (from the fitness logs)\n".to_string(),
+    };
+    let _ = writeln!(
+        t,
+        "{:<16} {:>7}  {:<34} {:<28} {:<28} {}",
+        "group",
+        "solved",
+        "evaluations to solve median [IQR]",
+        "best fitness median [IQR]",
+        "QD-score median [IQR]",
+        "coverage median [IQR]"
+    );
+    for g in &s.groups {
+        let solved = g
+            .solved
+            .map_or_else(|| "-".into(), |k| format!("{k}/{}", g.runs.len()));
+        let _ = writeln!(
+            t,
+            "{:<16} {:>7}  {:<34} {:<28} {:<28} {}",
+            g.name,
+            solved,
+            spread(&g.evaluations_to_solve),
+            spread(&Some(g.best_fitness)),
+            spread(&g.qd_score),
+            spread(&g.coverage)
+        );
+    }
+    for p in &s.pairs {
+        let fisher = p
+            .solved_p
+            .map_or_else(String::new, |q| format!(", solved: Fisher p = {q:.4}"));
+        let _ = writeln!(
+            t,
+            "{} vs {}{fisher}{}{}{}{}",
+            p.a,
+            p.b,
+            test("evaluations to solve", &p.evaluations_to_solve),
+            test("best fitness", &p.best_fitness),
+            test("QD-score", &p.qd_score),
+            test("coverage", &p.coverage)
+        );
+    }
+    t
+}
