@@ -29,13 +29,12 @@ pub fn table(s: &SearchReport) -> String {
     };
     let _ = writeln!(
         t,
-        "{:<16} {:>7}  {:<34} {:<28} {:<28} {}",
+        "{:<16} {:>7}  {:<34} {:<28} {:<28} coverage median [IQR]",
         "group",
         "solved",
         "evaluations to solve median [IQR]",
         "best fitness median [IQR]",
         "QD-score median [IQR]",
-        "coverage median [IQR]"
     );
     for g in &s.groups {
         let solved = g
