@@ -207,3 +207,48 @@ fn quality_diversity_without_a_descriptor_or_with_bad_cells_is_refused_at_its_li
     );
     assert!(!dir.join("results").exists(), "nothing written");
 }
+
+#[test]
+fn validate_re_measures_every_elite_beside_the_recorded_figures() {
+    let dir = TempDir::new("qd-validate");
+    let file = dir.write("qd.toml", &qd_experiment(&dir.join("results"), MAP_ELITES));
+    let run = dir.join("run");
+    evolve_new(&file, &run, &[]);
+    let out = ares([
+        "validate".as_ref(),
+        run.as_os_str(),
+        "--trials".as_ref(),
+        "3".as_ref(),
+        "-q".as_ref(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let archive = json(&run.join("archive.json"));
+    let v = json(&run.join("archive-validation.json"));
+    let n = archive["elites"].as_array().unwrap().len();
+    assert_eq!(v["elites"].as_u64(), Some(n as u64));
+    assert_eq!(v["trials"], 3);
+    assert_eq!(v["recorded_coverage"], archive["coverage"]);
+    assert_eq!(v["recorded_qd_score"], archive["qd_score"]);
+    let fitness = v["fitness"].as_array().unwrap();
+    assert_eq!(fitness.len(), n);
+    assert!(
+        fitness
+            .iter()
+            .all(|f| (0.0..=1.0).contains(&f.as_f64().unwrap()))
+    );
+    // The re-measured archive keeps the fittest elite of each fresh cell.
+    let coverage = v["coverage"].as_f64().unwrap();
+    assert!(coverage > 0.0 && coverage <= n as f64 / 25.0, "{coverage}");
+    let best: f64 = fitness
+        .iter()
+        .map(|f| f.as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(v["qd_score"].as_f64().unwrap() >= best);
+    assert!(
+        stdout(&out).contains(&format!(
+            "archive: {n} elites re-measured on 3 fresh trials"
+        )),
+        "{}",
+        stdout(&out)
+    );
+}

@@ -220,3 +220,166 @@ pub fn elite_as_champion(
     c.measured_fitness = None;
     Ok(loaded)
 }
+
+/// The file `ares validate` writes beside `archive.json`.
+pub const ARCHIVE_VALIDATION_FILE: &str = "archive-validation.json";
+/// Its format tag.
+pub const ARCHIVE_VALIDATION_FORMAT: &str = "ares-archive-validation/1";
+
+/// An archive re-measured on fresh trials: each elite's fitness and descriptor anew, and the
+/// archive they would make (an archive's figures are as optimistic as a champion's: each elite
+/// won its cell on the trials it was evaluated on).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArchiveValidation {
+    /// [`ARCHIVE_VALIDATION_FORMAT`].
+    pub format: String,
+    /// Fresh trials per elite, at the noise the run was evolved with.
+    pub trials: u64,
+    /// The seed of the fresh trials (`ares validate --trials-seed`).
+    pub trials_seed: u64,
+    /// Elites re-measured.
+    pub elites: usize,
+    /// The recorded coverage and QD-score (`archive.json`).
+    pub recorded_coverage: Option<f64>,
+    /// The recorded QD-score.
+    pub recorded_qd_score: f64,
+    /// The coverage of the re-measured elites (each in the cell of its fresh descriptor, the
+    /// fitter kept where two meet); None for a novelty archive.
+    pub coverage: Option<f64>,
+    /// Their QD-score, with the recorded offset.
+    pub qd_score: f64,
+    /// Each elite's fresh fitness, in `archive.json`'s order.
+    pub fitness: Vec<f64>,
+    /// Each elite's fresh descriptor (the mean over the trials).
+    pub descriptors: Vec<Vec<f64>>,
+}
+
+/// Re-measures every elite of `archive` on `trials` fresh trials of `trials_seed` (the keys of
+/// `ares validate`), on `evaluator`'s workers.
+pub fn remeasure(
+    experiment: &Experiment,
+    archive: &ArchiveFile,
+    trials: u64,
+    trials_seed: u64,
+    evaluator: &impl ares_evo::Evaluator,
+) -> ArchiveValidation {
+    let keys: Vec<_> = (0..trials)
+        .map(|t| ares_validate::keys::validation_key(trials_seed, t))
+        .collect();
+    let measured: Vec<(f64, Vec<f64>)> = evaluator.map(&archive.elites, &|_, e| {
+        let Ok(network) = experiment.checked_spec().decode(&e.genome) else {
+            return (f64::NAN, Vec::new());
+        };
+        let (fits, descriptors): (Vec<f64>, Vec<Vec<f64>>) = keys
+            .iter()
+            .map(|k| {
+                let (o, d) = experiment.run_described_trial(&mut network.clone(), k);
+                (o.fitness, d)
+            })
+            .unzip();
+        let fitness = experiment.combine_fitness(&fits);
+        (fitness, ares_evo::mean_descriptor(&descriptors))
+    });
+    let (fitness, descriptors): (Vec<f64>, Vec<Vec<f64>>) = measured.into_iter().unzip();
+    let (coverage, qd_score) = refill(archive, &fitness, &descriptors);
+    ArchiveValidation {
+        format: ARCHIVE_VALIDATION_FORMAT.into(),
+        trials,
+        trials_seed,
+        elites: archive.elites.len(),
+        recorded_coverage: archive.coverage,
+        recorded_qd_score: archive.qd_score,
+        coverage,
+        qd_score,
+        fitness,
+        descriptors,
+    }
+}
+
+/// The coverage and QD-score of an archive refilled with these fitnesses and descriptors.
+fn refill(archive: &ArchiveFile, fitness: &[f64], descriptors: &[Vec<f64>]) -> (Option<f64>, f64) {
+    let bounds = archive.descriptor.bounds.clone();
+    let tessellation = if !archive.grid.is_empty() {
+        Some(ares_evo::Tessellation::Grid {
+            dims: archive.grid.clone(),
+            bounds,
+        })
+    } else if !archive.centroids.is_empty() {
+        Some(ares_evo::Tessellation::cvt(
+            archive.centroids.clone(),
+            bounds,
+        ))
+    } else {
+        None
+    };
+    let offset = archive.qd_offset;
+    let Some(t) = tessellation else {
+        // A novelty archive has no cells: every entry counts.
+        let qd = fitness
+            .iter()
+            .filter(|f| f.is_finite())
+            .map(|f| f - offset)
+            .sum();
+        return (None, qd);
+    };
+    let mut best: std::collections::BTreeMap<usize, f64> = Default::default();
+    for (f, d) in fitness.iter().zip(descriptors) {
+        if f.is_finite() && d.len() == archive.descriptor.bounds.len() {
+            let slot = best.entry(t.cell_of(d)).or_insert(f64::NEG_INFINITY);
+            *slot = slot.max(*f);
+        }
+    }
+    let qd = best.values().map(|f| f - offset).sum();
+    (Some(best.len() as f64 / archive.cells.max(1) as f64), qd)
+}
+
+/// For a champion in a run folder with an archive: every elite re-measured on the validation's
+/// fresh trials (the champion's seed when `trials_seed` is None). None without an archive.
+pub fn remeasure_run(
+    loaded: &ares_validate::LoadedChampion,
+    trials: u64,
+    trials_seed: Option<u64>,
+    evaluator: &impl ares_evo::Evaluator,
+) -> Result<Option<ArchiveValidation>, Failure> {
+    let dir = loaded.path.parent().unwrap_or(Path::new("."));
+    if !dir.join(ARCHIVE_FILE).is_file() {
+        return Ok(None);
+    }
+    let archive = read_archive(dir)?;
+    let seed = trials_seed.unwrap_or(loaded.champion.seed);
+    Ok(Some(remeasure(
+        &loaded.experiment,
+        &archive,
+        trials,
+        seed,
+        evaluator,
+    )))
+}
+
+/// Writes `v` into `folder` (if `write`) and gives the line `ares validate` prints of it.
+pub fn report_remeasured(
+    v: &ArchiveValidation,
+    folder: &Path,
+    write: bool,
+) -> Result<String, Failure> {
+    let path = folder.join(ARCHIVE_VALIDATION_FILE);
+    if write {
+        write_json(&path, v)?;
+    }
+    let coverage = |c: Option<f64>| c.map_or_else(|| "-".into(), |c| format!("{:.1}%", 100.0 * c));
+    Ok(format!(
+        "archive: {} elites re-measured on {} fresh trials each: coverage {} (recorded {}), \
+         QD-score {:.4} (recorded {:.4}){}\n",
+        v.elites,
+        v.trials,
+        coverage(v.coverage),
+        coverage(v.recorded_coverage),
+        v.qd_score,
+        v.recorded_qd_score,
+        if write {
+            format!("; wrote {}", path.display())
+        } else {
+            String::new()
+        }
+    ))
+}

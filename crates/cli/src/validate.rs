@@ -218,6 +218,8 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
         &|| bar.inc(1),
     )
     .map_err(Failure::bad_input)?;
+    let archive =
+        crate::archive::remeasure_run(&loaded, args.trials, args.trials_seed, &evaluator)?;
     bar.finish_and_clear();
     if !cluster.is_coordinator() {
         return Ok(());
@@ -266,6 +268,10 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
         );
     }
     let _ = writeln!(table, "{}", written_line(&dest, Some(&plot)));
+    if let Some(a) = &archive {
+        let folder = out.parent().unwrap_or(Path::new("."));
+        table.push_str(&crate::archive::report_remeasured(a, folder, dest.write)?);
+    }
     write_stdout(&table)
 }
 
