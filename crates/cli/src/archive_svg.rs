@@ -46,22 +46,76 @@ fn colour(t: f64) -> String {
     )
 }
 
+/// How descriptors and fitness become positions and colours.
+struct Frame<'a> {
+    bounds: &'a [(f64, f64)],
+    two_d: bool,
+    low: f64,
+    high: f64,
+}
+
+impl Frame<'_> {
+    /// Descriptor value `v` of dimension `d` in pixels from the plot's edge.
+    fn at(&self, d: usize, v: f64) -> f64 {
+        let (a, b) = self.bounds.get(d).copied().unwrap_or((0.0, 1.0));
+        ((v - a) / (b - a)).clamp(0.0, 1.0) * SIZE
+    }
+
+    fn shade(&self, f: f64) -> String {
+        let (lo, hi) = (self.low, self.high);
+        colour(if hi > lo { (f - lo) / (hi - lo) } else { 1.0 })
+    }
+
+    /// The mark of one elite: its grid cell's square (or strip), or a dot at its descriptor.
+    fn mark(&self, s: &mut String, grid: &[usize], e: &crate::archive::ArchiveElite) {
+        let x = MARGIN + self.at(0, e.descriptor.first().copied().unwrap_or(0.0));
+        let y = if self.two_d {
+            MARGIN + SIZE - self.at(1, e.descriptor[1])
+        } else {
+            MARGIN + SIZE / 2.0
+        };
+        let data = format!(
+            "fill=\"{}\" data-cell=\"{}\" data-fitness=\"{}\"",
+            self.shade(e.fitness),
+            e.cell,
+            e.fitness
+        );
+        if grid.len() != self.bounds.len() || grid.is_empty() {
+            let _ = writeln!(s, "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"3\" {data}/>");
+            return;
+        }
+        let cw = SIZE / grid[0] as f64;
+        let ch = if self.two_d {
+            SIZE / grid[1] as f64
+        } else {
+            SIZE
+        };
+        let cx = ((x - MARGIN) / cw).floor().min(grid[0] as f64 - 1.0) * cw + MARGIN;
+        let cy = if self.two_d {
+            ((y - MARGIN) / ch).floor().min(grid[1] as f64 - 1.0) * ch + MARGIN
+        } else {
+            MARGIN
+        };
+        let _ = writeln!(
+            s,
+            "<rect x=\"{cx:.2}\" y=\"{cy:.2}\" width=\"{cw:.2}\" height=\"{ch:.2}\" {data}/>"
+        );
+    }
+}
+
 /// The SVG text of `archive`.
 pub fn draw(archive: &ArchiveFile) -> String {
-    let names = &archive.descriptor.names;
-    let bounds = &archive.descriptor.bounds;
-    let two_d = bounds.len() >= 2;
-    let (lo, hi) = archive
+    let (low, high) = archive
         .elites
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), e| {
             (l.min(e.fitness), h.max(e.fitness))
         });
-    let shade = |f: f64| colour(if hi > lo { (f - lo) / (hi - lo) } else { 1.0 });
-    // Descriptor units to pixels, along dimension 0 (x) and 1 (y, upwards).
-    let at = |d: usize, v: f64| {
-        let (a, b) = bounds.get(d).copied().unwrap_or((0.0, 1.0));
-        ((v - a) / (b - a)).clamp(0.0, 1.0) * SIZE
+    let frame = Frame {
+        bounds: &archive.descriptor.bounds,
+        two_d: archive.descriptor.bounds.len() >= 2,
+        low,
+        high,
     };
     let (w, h) = (SIZE + 2.0 * MARGIN, SIZE + 2.0 * MARGIN);
     let mut s = format!(
@@ -69,74 +123,52 @@ pub fn draw(archive: &ArchiveFile) -> String {
          <rect width=\"{w}\" height=\"{h}\" fill=\"#ffffff\"/>\n\
          <rect x=\"{MARGIN}\" y=\"{MARGIN}\" width=\"{SIZE}\" height=\"{SIZE}\" fill=\"#eeeeee\" stroke=\"#000000\"/>\n"
     );
-    let grid = &archive.grid;
     for e in &archive.elites {
-        let x = MARGIN + at(0, e.descriptor.first().copied().unwrap_or(0.0));
-        let y = if two_d {
-            MARGIN + SIZE - at(1, e.descriptor[1])
-        } else {
-            MARGIN + SIZE / 2.0
-        };
-        if grid.len() == bounds.len() && !grid.is_empty() {
-            // A grid cell: the square (or strip) of the cell the elite's descriptor lies in.
-            let cw = SIZE / grid[0] as f64;
-            let ch = if two_d { SIZE / grid[1] as f64 } else { SIZE };
-            let cx = ((x - MARGIN) / cw).floor().min(grid[0] as f64 - 1.0) * cw + MARGIN;
-            let cy = if two_d {
-                ((y - MARGIN) / ch).floor().min(grid[1] as f64 - 1.0) * ch + MARGIN
-            } else {
-                MARGIN
-            };
-            let _ = writeln!(
-                s,
-                "<rect x=\"{cx:.2}\" y=\"{cy:.2}\" width=\"{cw:.2}\" height=\"{ch:.2}\" fill=\"{}\" data-cell=\"{}\" data-fitness=\"{}\"/>",
-                shade(e.fitness),
-                e.cell,
-                e.fitness
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"3\" fill=\"{}\" data-cell=\"{}\" data-fitness=\"{}\"/>",
-                shade(e.fitness),
-                e.cell,
-                e.fitness
-            );
-        }
+        frame.mark(&mut s, &archive.grid, e);
     }
+    labels(&mut s, archive, &frame);
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The title (kind, elites, coverage, fitness range) and the axes' names and bounds.
+fn labels(s: &mut String, archive: &ArchiveFile, frame: &Frame<'_>) {
+    let (w, h) = (SIZE + 2.0 * MARGIN, SIZE + 2.0 * MARGIN);
+    let names = &archive.descriptor.names;
     let label = |d: usize| {
         let name = names.get(d).map_or("", String::as_str);
-        let (a, b) = bounds.get(d).copied().unwrap_or((0.0, 1.0));
+        let (a, b) = frame.bounds.get(d).copied().unwrap_or((0.0, 1.0));
         format!("{} [{a}, {b}]", xml(name))
     };
     let coverage = archive
         .coverage
         .map_or_else(String::new, |c| format!(", coverage {:.1}%", 100.0 * c));
+    let font = "text-anchor=\"middle\" font-family=\"sans-serif\"";
     let _ = writeln!(
         s,
-        "<text x=\"{}\" y=\"30\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"14\">{}: {} elites{coverage}, fitness {lo:.3} to {hi:.3}</text>",
+        "<text x=\"{}\" y=\"30\" {font} font-size=\"14\">{}: {} elites{coverage}, fitness {:.3} to {:.3}</text>",
         w / 2.0,
         xml(&archive.kind),
-        archive.elites.len()
+        archive.elites.len(),
+        frame.low,
+        frame.high
     );
     let _ = writeln!(
         s,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"12\">{}</text>",
+        "<text x=\"{}\" y=\"{}\" {font} font-size=\"12\">{}</text>",
         w / 2.0,
         h - 20.0,
         label(0)
     );
-    if two_d {
+    if frame.two_d {
         let _ = writeln!(
             s,
-            "<text x=\"20\" y=\"{}\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"12\" transform=\"rotate(-90 20 {})\">{}</text>",
+            "<text x=\"20\" y=\"{}\" {font} font-size=\"12\" transform=\"rotate(-90 20 {})\">{}</text>",
             h / 2.0,
             h / 2.0,
             label(1)
         );
     }
-    s.push_str("</svg>\n");
-    s
 }
 
 fn xml(text: &str) -> String {
