@@ -590,14 +590,14 @@ fn evolve(
     });
     let seed = experiment.config().seed;
     if !node.writes() {
-        // A worker rank: the same run with nothing written; it takes part in the champion's
-        // re-measurement as in every evaluation.
-        let mut champion = ChampionWriter::silent(experiment, evaluator);
+        // A worker rank: the same run with nothing written (the executor measures the champion
+        // on every rank, as it evaluates).
         let executor = Executor::new(optimizer, experiment, evaluator, seed)
-            .champion_policy(experiment.champion_policy());
+            .champion_policy(experiment.champion_policy())
+            .measure_champion(experiment.measure_champion());
         let clock = Instant::now();
         executor
-            .run(state, budget, &mut [&mut champion])
+            .run(state, budget, &mut [])
             .map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
         node.cluster
             .report_traffic(evaluator, clock.elapsed().as_secs_f64());
@@ -606,7 +606,7 @@ fn evolve(
     write_json(&dir.join(RUN_FILE), record)?;
     let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE), dir.join(FITNESS_LOG_FILE));
-    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment, evaluator);
+    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment);
     let clock = Instant::now();
     let mut run_record = RunRecordWriter {
         path: dir.join(RUN_FILE),
@@ -618,6 +618,7 @@ fn evolve(
     };
     let executor = Executor::new(optimizer, experiment, evaluator, seed)
         .champion_policy(experiment.champion_policy())
+        .measure_champion(experiment.measure_champion())
         .checkpoint_to(
             dir.join(CHECKPOINT_FILE),
             run_record.record.fingerprint.clone(),

@@ -17,6 +17,11 @@ pub struct Champion {
     /// [`ChampionPolicy::BestEvaluation`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub selection_fitness: Option<f64>,
+    /// Its fitness measured when the session ended, on trials that chose nothing
+    /// ([`EvalPurpose::Measurement`](crate::EvalPurpose::Measurement)); None until then, or
+    /// when the executor does not measure. Not part of a checkpoint's decisions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured_fitness: Option<f64>,
 }
 
 impl Champion {

@@ -104,6 +104,7 @@ pub struct Executor<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator>
     seed: u64,
     policy: ChampionPolicy,
     checkpoint: Option<CheckpointPlan>,
+    measure: bool,
 }
 
 impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O, F, E> {
@@ -119,7 +120,17 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             seed,
             policy: ChampionPolicy::BestEvaluation,
             checkpoint: None,
+            measure: false,
         }
+    }
+
+    /// When a session ends, measures the champion once more through the evaluator, with
+    /// [`EvalPurpose::Measurement`] (trials that chose nothing: an honest figure for a champion
+    /// picked as the best of many noisy ones), into its `measured_fitness`. Every process of a
+    /// distributed run takes part, as in every evaluation.
+    pub fn measure_champion(mut self, measure: bool) -> Self {
+        self.measure = measure;
+        self
     }
 
     /// Picks the champion by `policy`.
@@ -193,10 +204,26 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             }
         }
         self.write_checkpoint(&state)?;
+        self.measure(&mut state.progress);
         for observer in observers.iter_mut() {
             observer.finish(&state.progress)?;
         }
         Ok(state)
+    }
+
+    /// The champion's measurement (see [`Executor::measure_champion`]).
+    fn measure(&self, p: &mut Progress) {
+        let Some(c) = p.champion.as_mut().filter(|_| self.measure) else {
+            return;
+        };
+        let context = EvalContext {
+            purpose: EvalPurpose::Measurement,
+            ..EvalContext::evaluation(self.seed, c.generation, c.individual)
+        };
+        let fitness =
+            self.evaluator
+                .evaluate(self.fitness, std::slice::from_ref(&c.genome), &[context]);
+        c.measured_fitness = fitness.first().copied();
     }
 
     /// One generation: the new state, and whether the champion changed.
@@ -240,6 +267,7 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
                 generation,
                 individual: i as u64,
                 selection_fitness: None,
+                measured_fitness: None,
             });
         }
         let changed = self.update_champion(&mut p, generation, &genomes, &fitness, &ranking);
@@ -316,6 +344,7 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
                 generation,
                 individual: i as u64,
                 selection_fitness: Some(score),
+                measured_fitness: None,
             });
             changed = true;
         }

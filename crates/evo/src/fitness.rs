@@ -30,6 +30,9 @@ pub enum EvalPurpose {
     Evaluation,
     /// A re-test on the fixed selection trials (the same for every candidate of the run).
     Selection,
+    /// The champion's measurement when a session ends, on trials that chose nothing (see
+    /// [`Executor::measure_champion`](crate::Executor::measure_champion)).
+    Measurement,
 }
 
 impl EvalContext {

@@ -213,7 +213,7 @@ fn the_retest_policy_chooses_on_the_selection_trials() {
     // best on gene 1 among each generation's top 5 by gene 0.
     let f = |g: &[f64], ctx: &EvalContext| match ctx.purpose {
         EvalPurpose::Evaluation => g[0],
-        EvalPurpose::Selection => g[1],
+        EvalPurpose::Selection | EvalPurpose::Measurement => g[1],
     };
     let o = optimizer(&every_optimizer()[0], 2);
     let run = Executor::new(&o, &f, &SerialEvaluator, 2)

@@ -155,6 +155,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         generation: 0,
         individual: 0,
         selection_fitness: Some(fitness),
+        measured_fitness: None,
     };
     let mut file = ChampionFile::of(&experiment, &champion).ok_or("no champion")?;
     file.selection_trials = TUNING_TRIALS;

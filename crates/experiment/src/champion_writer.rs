@@ -3,83 +3,55 @@
 //! The executor picks the champion (see [`Experiment::champion_policy`]) and holds it in
 //! memory; this observer only writes it, with its evaluation's trials, whenever it changes,
 //! and once at the start of a resumed session so that the file carries the current experiment.
-//! When a session ends it re-measures the champion on fresh trials (`task.measure_trials`):
-//! the figure a champion was chosen by is the best of many noisy measurements, so it is
-//! optimistic; the re-measured one is not.
+//! When a session ends it writes the champion's measurement on fresh trials
+//! (`task.measure_trials`), which the executor made ([`Experiment::measure_champion`]): the
+//! figure a champion was chosen by is the best of many noisy measurements, so it is optimistic;
+//! the measured one is not.
 
 use crate::champion::{CHAMPION_FORMAT, ChampionFile};
 use crate::experiment::Experiment;
-use ares_evo::{Champion, Evaluator, EvoError, GenerationReport, Observer, Progress};
+use ares_evo::{Champion, EvoError, GenerationReport, Observer, Progress};
 use std::path::PathBuf;
 
-/// Writes the champion, atomically, whenever it changes, and re-measures it when a session
-/// ends (on `evaluator`'s workers).
-pub struct ChampionWriter<'a, E: Evaluator> {
-    /// None: a silent writer.
-    path: Option<PathBuf>,
+/// Writes `champion.json` whenever the executor's champion changes.
+pub struct ChampionWriter<'a> {
+    path: PathBuf,
     experiment: &'a Experiment,
-    evaluator: &'a E,
 }
 
-impl<'a, E: Evaluator> ChampionWriter<'a, E> {
-    /// A writer of `path` for a run of `experiment`.
-    pub fn new(path: PathBuf, experiment: &'a Experiment, evaluator: &'a E) -> Self {
-        Self {
-            path: Some(path),
-            experiment,
-            evaluator,
-        }
+impl<'a> ChampionWriter<'a> {
+    /// A writer of `experiment`'s champion to `path`.
+    pub fn new(path: PathBuf, experiment: &'a Experiment) -> Self {
+        Self { path, experiment }
     }
 
-    /// A writer that writes nothing but takes its part in the re-measurement, as a worker rank
-    /// of a distributed run must (every rank makes the same evaluations).
-    pub fn silent(experiment: &'a Experiment, evaluator: &'a E) -> Self {
-        Self {
-            path: None,
-            experiment,
-            evaluator,
-        }
-    }
-
-    fn write(&self, champion: &Champion, measure: bool) -> Result<(), EvoError> {
-        let Some(path) = &self.path else {
-            // The same network as the file's (decoded, its evaluation replayed), measured the
-            // same way.
-            if measure && let Ok(mut network) = self.experiment.spec().decode(&champion.genome) {
-                let _ = self
-                    .experiment
-                    .evaluate_network(&mut network, champion.generation);
-                let _ = self.experiment.measured_fitness(&network, self.evaluator);
-            }
-            return Ok(());
-        };
+    fn write(&self, champion: &Champion) -> Result<(), EvoError> {
         let mut file = ChampionFile::of(self.experiment, champion).ok_or_else(|| {
             EvoError::Io("the champion's genome does not decode into its network".into())
         })?;
-        if measure {
-            file.measured_fitness = self
-                .experiment
-                .measured_fitness(&file.network, self.evaluator);
+        if champion.measured_fitness.is_some() {
+            file.measured_fitness = champion.measured_fitness;
             file.measured_trials = self.experiment.config().task.measure_trials;
         }
         let text = serde_json::to_string_pretty(&file)
             .map_err(|e| EvoError::Io(format!("encoding the champion: {e}")))?;
+        let path = &self.path;
         ares_sim::export::write_atomic(path, format!("{text}\n").as_bytes())
             .map_err(|e| EvoError::Io(format!("{}: {e}", path.display())))
     }
 }
 
-impl<E: Evaluator> Observer for ChampionWriter<'_, E> {
+impl Observer for ChampionWriter<'_> {
     fn start(&mut self, progress: &Progress, _until: u64) -> Result<(), EvoError> {
         match &progress.champion {
-            Some(champion) => self.write(champion, false),
+            Some(champion) => self.write(champion),
             None => Ok(()),
         }
     }
 
     fn finish(&mut self, progress: &Progress) -> Result<(), EvoError> {
         match &progress.champion {
-            Some(champion) => self.write(champion, true),
+            Some(champion) => self.write(champion),
             None => Ok(()),
         }
     }
@@ -90,7 +62,7 @@ impl<E: Evaluator> Observer for ChampionWriter<'_, E> {
         report: &GenerationReport<'_>,
     ) -> Result<(), EvoError> {
         match &progress.champion {
-            Some(champion) if report.champion_changed => self.write(champion, false),
+            Some(champion) if report.champion_changed => self.write(champion),
             _ => Ok(()),
         }
     }

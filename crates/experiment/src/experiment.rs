@@ -282,6 +282,12 @@ impl Experiment {
             .collect()
     }
 
+    /// Whether the executor measures the champion when a session ends
+    /// ([`ares_evo::Executor::measure_champion`]): when `task.measure_trials` is above 0.
+    pub fn measure_champion(&self) -> bool {
+        self.config.task.measure_trials > 0
+    }
+
     /// How the run's champion is chosen: re-tested on the selection set when there is one
     /// (`task.selection_candidates` of each generation's best), else the best evaluation.
     pub fn champion_policy(&self) -> ChampionPolicy {

@@ -12,6 +12,7 @@ impl Experiment {
         match ctx.purpose {
             EvalPurpose::Evaluation => self.trial_key(ctx.generation, trial),
             EvalPurpose::Selection => self.trial_key(Self::SELECTION_GENERATION, trial),
+            EvalPurpose::Measurement => self.trial_key(Self::MEASURE_GENERATION, trial),
         }
     }
 }
@@ -36,11 +37,13 @@ impl FitnessFunction for Experiment {
         self.combine_parts(ctx, &values)
     }
 
-    /// The evaluation's trials: `task.trials`, or `task.selection_trials` for a re-test.
+    /// The evaluation's trials: `task.trials`, `task.selection_trials` for a re-test, or
+    /// `task.measure_trials` for the champion's measurement.
     fn parts(&self, ctx: &EvalContext) -> u64 {
         match ctx.purpose {
             EvalPurpose::Evaluation => self.config.task.trials,
             EvalPurpose::Selection => self.config.task.selection_trials,
+            EvalPurpose::Measurement => self.config.task.measure_trials,
         }
         .max(1)
     }

@@ -72,6 +72,7 @@ fn population(e: &Experiment) -> (Vec<Vec<f64>>, Vec<f64>, Progress) {
         generation: 2,
         individual: 1,
         selection_fitness: None,
+        measured_fitness: None,
     };
     let progress = Progress {
         generation: 3,
@@ -255,7 +256,7 @@ fn the_writer_writes_when_the_champion_changes_and_when_a_session_starts() {
     let e = experiment();
     let dir = scratch("writer");
     let path = dir.join("champion.json");
-    let mut writer = ChampionWriter::new(path.clone(), &e, &ares_evo::SerialEvaluator);
+    let mut writer = ChampionWriter::new(path.clone(), &e);
     let (genomes, fitness, mut p) = population(&e);
     let stats = GenerationStats::from_fitness(2, &fitness, 0, 12, 0.0);
 
@@ -281,6 +282,7 @@ fn the_writer_writes_when_the_champion_changes_and_when_a_session_starts() {
         generation: 2,
         individual: 3,
         selection_fitness: Some(0.25),
+        measured_fitness: None,
     });
     writer.generation(&p, &report(&stats, true)).unwrap();
     let (second, _) = ChampionFile::load(&path).unwrap_or_else(|err| panic!("{err}"));
@@ -344,8 +346,34 @@ fn the_selection_set_is_fixed_and_evaluated_as_the_executor_asks() {
             generation: 2,
             individual: 1,
             selection_fitness: Some(direct),
+            measured_fitness: None,
         },
     )
     .unwrap();
     assert_eq!(c.selection_trials, 3);
+}
+
+#[test]
+fn the_executors_measurement_is_the_experiments_measured_fitness() {
+    let e = experiment();
+    let c = e.config();
+    assert!(e.measure_champion());
+    let optimizer = ares_evo::AnyOptimizer::new(&c.optimizer, e.spec().bounds(), c.seed).unwrap();
+    let run = ares_evo::Executor::new(&optimizer, &e, &ares_evo::SerialEvaluator, c.seed)
+        .champion_policy(e.champion_policy())
+        .measure_champion(true);
+    let budget = ares_evo::Budget {
+        generations: 2,
+        evaluations: 0,
+    };
+    let done = run.run(run.initial_state(), budget, &mut []).unwrap();
+    let champion = done.progress.champion.unwrap();
+    let network = e.spec().decode(&champion.genome).unwrap();
+    let expected = e
+        .measured_fitness(&network, &ares_evo::SerialEvaluator)
+        .unwrap();
+    assert_eq!(
+        champion.measured_fitness.map(f64::to_bits),
+        Some(expected.to_bits())
+    );
 }

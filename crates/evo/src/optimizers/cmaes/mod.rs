@@ -402,6 +402,7 @@ impl CmaEs {
                 generation,
                 individual: best as u64,
                 selection_fitness: None,
+                measured_fitness: None,
             });
         }
         s.generations += 1;

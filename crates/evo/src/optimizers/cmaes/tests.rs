@@ -419,6 +419,7 @@ fn corrupt_states_are_refused_with_a_reason() {
         generation: 0,
         individual: 0,
         selection_fitness: None,
+        measured_fitness: None,
     });
     refused(s, "gene 1 = 2 is outside");
     // A separable optimiser refuses a full state.
