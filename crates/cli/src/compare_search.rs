@@ -12,6 +12,14 @@ fn spread(s: &Option<Spread>) -> String {
     )
 }
 
+/// A spread of evaluation counts, in whole evaluations.
+fn counts(s: &Option<Spread>) -> String {
+    s.map_or_else(
+        || "-".into(),
+        |s| format!("{:.0} [{:.0}, {:.0}]", s.median, s.q1, s.q3),
+    )
+}
+
 fn test(name: &str, t: &Option<Test>) -> String {
     t.as_ref().map_or_else(String::new, |t| {
         format!(
@@ -45,7 +53,7 @@ pub fn table(s: &SearchReport) -> String {
             "{:<16} {:>7}  {:<34} {:<28} {:<28} {}",
             g.name,
             solved,
-            spread(&g.evaluations_to_solve),
+            counts(&g.evaluations_to_solve),
             spread(&Some(g.best_fitness)),
             spread(&g.qd_score),
             spread(&g.coverage)

@@ -117,7 +117,7 @@ pub struct PairSearch {
     /// Their evaluations to solve (A12: P(a run of `a` needs fewer)).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub evaluations_to_solve: Option<Test>,
-    /// Their final QD-scores.
+    /// Their final QD-scores (only between archives of one kind: cells, or a novelty archive).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub qd_score: Option<Test>,
     /// Their final coverage.
@@ -167,7 +167,11 @@ fn pair(a: &GroupSearch, b: &GroupSearch, solved_at: Option<f64>) -> PairSearch 
             fisher_exact(sa, a.runs.len() as u64, sb, b.runs.len() as u64)
         }),
         evaluations_to_solve: solved_at.and_then(|_| of(&|r| Some(-r.evaluations_to_solve()))),
-        qd_score: of(&|r| r.qd_score),
+        // A novelty archive's QD-score sums every entry, a grid's or CVT's one elite per cell:
+        // the two are not compared.
+        qd_score: (a.coverage.is_some() == b.coverage.is_some())
+            .then(|| of(&|r| r.qd_score))
+            .flatten(),
         coverage: of(&|r| r.coverage),
     }
 }
