@@ -61,3 +61,23 @@ done
 $ares compare --group range-and-bearing=results/dispersion/dispersion \
   --group ir-only=results/dispersion/dispersion-ir --out results/dispersion --quiet
 $ares replay results/dispersion/dispersion/seed-1 --html results/dispersion/replay.html
+
+# The deceptive maze (Lehman and Stanley 2011): 10 replicates per method at 100,000
+# evaluations each (generations set to reach that budget), compared by how they searched.
+for m in novelty-search map-elites ga cmaes; do
+  rm -rf "results/deceptive-maze/$m"
+  g=400; [ "$m" = cmaes ] && g=4000
+  $ares evolve "experiments/deceptive-maze-$m.toml" --replicates 10 --seed 1 --generations $g \
+    --out "results/deceptive-maze/$m" --quiet --threads 1
+done
+$ares compare --group novelty-search=results/deceptive-maze/novelty-search \
+  --group map-elites=results/deceptive-maze/map-elites --group ga=results/deceptive-maze/ga \
+  --group cmaes=results/deceptive-maze/cmaes --solved-at 1 --trials 1 \
+  --out results/deceptive-maze --quiet
+
+# Exploration by MAP-Elites over the final position, 5 replicates at the shipped CMA-ES run's
+# budget.
+rm -rf results/exploration-map-elites
+$ares evolve experiments/exploration-map-elites.toml --replicates 5 --seed 1 \
+  --out results/exploration-map-elites --quiet
+for s in 1 2 3 4 5; do $ares validate "results/exploration-map-elites/seed-$s" --quiet; done
