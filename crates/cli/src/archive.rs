@@ -4,7 +4,7 @@
 //! back on every resume).
 
 use crate::Failure;
-use crate::evolve::write_json;
+use crate::run_folder::write_json;
 use ares_evo::{AnyOptimizer, AnyState, ArchiveView, DescriptorSpace, Optimizer};
 use ares_experiment::{Experiment, TrialOutcome};
 use serde::{Deserialize, Serialize};

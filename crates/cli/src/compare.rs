@@ -2,12 +2,13 @@
 //! medians and quartiles, Mann-Whitney U tests, Vargha-Delaney A12 effect sizes and pictures.
 
 use crate::Failure;
-use crate::evolve::{
-    CHAMPION_FILE, FITNESS_FILE, REPLICATES_FILE, RUN_FILE, Replicates, RunRecord,
-};
 use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
 use crate::plot::read_curve;
+use crate::run_folder::{
+    CHAMPION_FILE, FITNESS_FILE, REPLICATES_FILE, RUN_FILE, ReadError, Replicates, RunRecord,
+    is_replicates,
+};
 use crate::staging::write_all;
 use crate::validate::progress;
 use anyhow::Context;
@@ -95,20 +96,18 @@ pub(crate) fn item_folders(name: &str, item: &str) -> Result<Vec<PathBuf>, Failu
             dir.display()
         )));
     }
-    let summary = dir.join(REPLICATES_FILE);
-    if !summary.is_file() {
+    if !is_replicates(&dir) {
         return Ok(vec![dir]);
     }
-    let r: Replicates = std::fs::read_to_string(&summary)
-        .map_err(|e| format!("cannot read it: {e}"))
-        .and_then(|t| {
-            serde_json::from_str(&t).map_err(|e| format!("not an ares replicates file: {e}"))
-        })
-        .map_err(|e| Failure::bad_input(format!("group {name}: {}: {e}", summary.display())))?;
-    Ok(r.seeds
-        .iter()
-        .map(|s| dir.join(format!("seed-{s}")))
-        .collect())
+    let r = Replicates::read(&dir).map_err(|e| {
+        let what = match e {
+            ReadError::Io(_) => "cannot read it",
+            ReadError::Json(_) => "not an ares replicates file",
+        };
+        let summary = dir.join(REPLICATES_FILE);
+        Failure::bad_input(format!("group {name}: {}: {what}: {e}", summary.display()))
+    })?;
+    Ok(r.folders(&dir))
 }
 
 /// The run folders of a group's spec: replicates folders and run folders separated by commas.
@@ -137,10 +136,13 @@ fn load_run(name: &str, folder: &Path) -> Result<(RunInput, Vec<GenerationStats>
     }
     let champion = load_champion(folder).map_err(|e| bad(e.to_string()))?;
     let record_path = folder.join(RUN_FILE);
-    let record: RunRecord = std::fs::read_to_string(&record_path)
-        .map_err(|e| format!("cannot read it: {e}"))
-        .and_then(|t| serde_json::from_str(&t).map_err(|e| format!("not a run record: {e}")))
-        .map_err(|e| bad(format!("{}: {e}", record_path.display())))?;
+    let record = RunRecord::read(folder).map_err(|e| {
+        let what = match e {
+            ReadError::Io(_) => "cannot read it",
+            ReadError::Json(_) => "not a run record",
+        };
+        bad(format!("{}: {what}: {e}", record_path.display()))
+    })?;
     let curve = read_curve(folder).map_err(|e| bad(e.to_string()))?;
     let run = RunInput {
         folder: folder.display().to_string(),

@@ -3,34 +3,23 @@
 use crate::clock::now_utc;
 use crate::output::write_stdout;
 use crate::progress_bar::ProgressBar;
-use crate::run_lock::{RunLock, in_use, is_housekeeping, sweep_temp_files};
+use crate::run_folder::{
+    CHAMPION_FILE, CHECKPOINT_FILE, ChampionSummary, FITNESS_FILE, FITNESS_LOG_FILE,
+    REPLICATES_FILE, RUN_FILE, ReadError, Replicates, RunRecord, Session, claim, claim_run_folder,
+    lock_for_resume, replicate_folder, write_json,
+};
+use crate::run_lock::RunLock;
 use crate::{Cluster, Engine, Failure};
-use anyhow::Context;
 use ares_evo::Optimizer;
 use ares_evo::{
     AnyOptimizer, AnyState, Executor, FitnessCurveWriter, GenerationReport, Observer, Progress,
     RunState,
 };
 use ares_experiment::{ChampionWriter, Experiment, ExperimentConfig};
-use ares_sim::export::write_atomic;
 use ares_sim::scenario::{locate_problem, parse_toml};
 use clap::Args;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-/// The files of a run folder.
-pub const RUN_FILE: &str = "run.json";
-/// The fitness curve (written when a session ends).
-pub const FITNESS_FILE: &str = "fitness.json";
-/// The fitness log: one JSON line per generation, appended as the run goes.
-pub const FITNESS_LOG_FILE: &str = "fitness.jsonl";
-/// The champion.
-pub const CHAMPION_FILE: &str = "champion.json";
-/// The latest checkpoint.
-pub const CHECKPOINT_FILE: &str = "checkpoint.json";
-/// The summary of a replicates folder.
-pub const REPLICATES_FILE: &str = "replicates.json";
 
 /// Arguments of `ares evolve`.
 #[derive(Debug, Args)]
@@ -62,81 +51,6 @@ pub struct EvolveArgs {
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
-}
-
-/// `run.json`: what was run, how, when, and how fast.
-#[derive(Debug, Serialize, Deserialize)]
-pub struct RunRecord {
-    /// The ares version.
-    pub ares_version: String,
-    /// The experiment with every default filled in.
-    pub experiment: ExperimentConfig,
-    /// The master seed.
-    pub seed: u64,
-    /// The experiment's fingerprint (checkpoints must carry the same).
-    pub fingerprint: String,
-    /// Threads used by the latest session.
-    pub threads: usize,
-    /// When the run started.
-    pub started: String,
-    /// When it last ended; None while running (or if killed).
-    pub finished: Option<String>,
-    /// Generations completed.
-    pub generations: u64,
-    /// Genome evaluations in all.
-    pub evaluations: u64,
-    /// Fitnesses that came out NaN or infinite (scored as the worst).
-    pub non_finite_fitness: u64,
-    /// The optimiser's kind.
-    #[serde(default)]
-    pub optimizer: String,
-    /// Best fitness of any evaluation (the GA's own record; often a lucky one).
-    pub best_fitness: Option<f64>,
-    /// The champion (champion.json): its generation, individual, evaluation fitness and
-    /// selection-set fitness.
-    #[serde(default)]
-    pub champion: Option<ChampionSummary>,
-    /// Wall time of the sessions (s).
-    pub seconds: f64,
-    /// Evaluations per second over the sessions.
-    pub evaluations_per_second: f64,
-    /// Robot-steps simulated (champion re-evaluations included).
-    pub robot_steps: u64,
-    /// Robot-steps per second over the sessions.
-    pub robot_steps_per_second: f64,
-    /// Each session: start time, threads, generations reached.
-    pub sessions: Vec<Session>,
-}
-
-/// The champion as run.json records it.
-#[derive(Debug, Serialize, Deserialize)]
-pub struct ChampionSummary {
-    /// Generation of its evaluation.
-    pub generation: u64,
-    /// Its index there.
-    pub individual: u64,
-    /// Its fitness in that evaluation.
-    pub fitness: f64,
-    /// Its fitness on the selection set, by which it was chosen.
-    pub selection_fitness: Option<f64>,
-}
-
-/// One invocation of `ares evolve` on a run.
-#[derive(Debug, Serialize, Deserialize)]
-pub struct Session {
-    /// When it started.
-    pub started: String,
-    /// Threads.
-    pub threads: usize,
-    /// Generation count it ran to.
-    pub until_generation: u64,
-}
-
-pub(crate) fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Failure> {
-    let text = serde_json::to_string_pretty(value).context("encoding JSON")?;
-    write_atomic(path, format!("{text}\n").as_bytes())
-        .with_context(|| format!("{}: cannot write the file", path.display()))?;
-    Ok(())
 }
 
 /// Runs `ares evolve` (on every rank of an MPI job: rank 0 alone writes and prints).
@@ -175,66 +89,6 @@ impl Node<'_> {
     }
 }
 
-/// `replicates.json`: the runs of one experiment with consecutive seeds.
-#[derive(Debug, Serialize, Deserialize)]
-pub struct Replicates {
-    /// Always "ares-replicates-1".
-    pub format: String,
-    /// The experiment's name.
-    pub experiment: String,
-    /// The seeds, in order.
-    pub seeds: Vec<u64>,
-    /// One entry per replicate, filled in as each finishes.
-    pub runs: Vec<ReplicateSummary>,
-}
-
-/// One replicate as `replicates.json` records it.
-#[derive(Debug, Serialize, Deserialize)]
-pub struct ReplicateSummary {
-    /// Its seed.
-    pub seed: u64,
-    /// Its folder, relative to the replicates folder.
-    pub folder: String,
-    /// Generations completed.
-    pub generations: u64,
-    /// Evaluations spent.
-    pub evaluations: u64,
-    /// The champion's evaluation fitness and selection-set fitness.
-    pub champion: Option<ChampionSummary>,
-}
-
-fn replicate_folder(seed: u64) -> String {
-    format!("seed-{seed}")
-}
-
-fn summarise(dir: &Path, seed: u64) -> ReplicateSummary {
-    let folder = replicate_folder(seed);
-    let record: Option<RunRecord> = std::fs::read_to_string(dir.join(&folder).join(RUN_FILE))
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
-    ReplicateSummary {
-        seed,
-        folder,
-        generations: record.as_ref().map_or(0, |r| r.generations),
-        evaluations: record.as_ref().map_or(0, |r| r.evaluations),
-        champion: record.and_then(|r| r.champion),
-    }
-}
-
-fn write_replicates(dir: &Path, experiment: &str, seeds: &[u64]) -> Result<(), Failure> {
-    let summary = Replicates {
-        format: "ares-replicates-1".into(),
-        experiment: experiment.into(),
-        seeds: seeds.to_vec(),
-        runs: seeds
-            .iter()
-            .filter(|&&s| dir.join(replicate_folder(s)).join(RUN_FILE).exists())
-            .map(|&s| summarise(dir, s))
-            .collect(),
-    };
-    write_json(&dir.join(REPLICATES_FILE), &summary)
-}
-
 fn start_replicates(n: u64, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure> {
     if !(1..=10_000).contains(&n) {
         return Err(Failure::bad_input(format!(
@@ -257,7 +111,7 @@ fn start_replicates(n: u64, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Fa
         })?;
     let (dir, _lock) = if node.writes() {
         let (dir, lock) = claim_run_folder(args.out.as_deref(), &config)?;
-        write_replicates(&dir, &config.name, &seeds)?;
+        Replicates::write(&dir, &config.name, &seeds)?;
         (dir, Some(lock))
     } else {
         (PathBuf::new(), None)
@@ -275,7 +129,7 @@ fn start_replicates(n: u64, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Fa
         };
         run_new(&experiment, &one, node, args.quiet)?;
         if node.writes() {
-            write_replicates(&dir, &config.name, &seeds)?;
+            Replicates::write(&dir, &config.name, &seeds)?;
         }
     }
     if !node.writes() {
@@ -297,15 +151,12 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
     } else {
         None
     };
-    let summary: Replicates = std::fs::read_to_string(&path)
-        .map_err(|e| e.to_string())
-        .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
-        .map_err(|e| {
-            Failure::bad_input(format!(
-                "{}: not an ares replicates file: {e}",
-                path.display()
-            ))
-        })?;
+    let summary = Replicates::read(dir).map_err(|e| {
+        Failure::bad_input(format!(
+            "{}: not an ares replicates file: {e}",
+            path.display()
+        ))
+    })?;
     for &seed in &summary.seeds {
         let one = dir.join(replicate_folder(seed));
         if one.join(RUN_FILE).exists() {
@@ -313,15 +164,12 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
         } else {
             // Killed before this replicate began: start it afresh from the first one's record.
             let first = dir.join(replicate_folder(summary.seeds[0]));
-            let record: RunRecord = std::fs::read_to_string(first.join(RUN_FILE))
-                .ok()
-                .and_then(|t| serde_json::from_str(&t).ok())
-                .ok_or_else(|| {
-                    Failure::bad_input(format!(
-                        "{}: no run record to restart replicate {seed} from",
-                        first.display()
-                    ))
-                })?;
+            let record = RunRecord::read(&first).ok().ok_or_else(|| {
+                Failure::bad_input(format!(
+                    "{}: no run record to restart replicate {seed} from",
+                    first.display()
+                ))
+            })?;
             let mut config = record.experiment;
             config.seed = seed;
             if let Some(g) = args.generations {
@@ -338,7 +186,7 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
             run_new(&experiment, &one, node, args.quiet)?;
         }
         if node.writes() {
-            write_replicates(dir, &summary.experiment, &summary.seeds)?;
+            Replicates::write(dir, &summary.experiment, &summary.seeds)?;
         }
     }
     Ok(())
@@ -382,28 +230,9 @@ fn run_new(
 ) -> Result<(), Failure> {
     let threads = node.threads;
     let started = now_utc();
-    let mut record = RunRecord {
-        ares_version: env!("CARGO_PKG_VERSION").into(),
-        experiment: experiment.config().clone(),
-        seed: experiment.config().seed,
-        fingerprint: experiment.fingerprint(),
-        threads,
-        started: started.clone(),
-        finished: None,
-        generations: 0,
-        evaluations: 0,
-        non_finite_fitness: 0,
-        optimizer: experiment.config().optimizer.kind().into(),
-        best_fitness: None,
-        champion: None,
-        seconds: 0.0,
-        evaluations_per_second: 0.0,
-        robot_steps: 0,
-        robot_steps_per_second: 0.0,
-        sessions: Vec::new(),
-    };
+    let mut record = RunRecord::new(experiment, threads, started.clone());
     if node.writes() {
-        write_json(&dir.join(RUN_FILE), &record)?;
+        record.write(dir)?;
     }
     let optimizer = optimizer(experiment)?;
     if node.writes() {
@@ -434,23 +263,16 @@ fn resume(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(), Failure>
     }
     // Locked before anything is read: what is read is not being written.
     let _lock = if node.writes() {
-        let lock = RunLock::acquire(dir)?;
-        sweep_temp_files(dir)?;
-        Some(lock)
+        Some(lock_for_resume(dir)?)
     } else {
         None
     };
-    let text = std::fs::read_to_string(&run_path).map_err(|e| {
-        Failure::bad_input(format!(
-            "{}: cannot read the run record: {e}",
-            run_path.display()
-        ))
-    })?;
-    let mut record: RunRecord = serde_json::from_str(&text).map_err(|e| {
-        Failure::bad_input(format!(
-            "{}: not an ares run record: {e}",
-            run_path.display()
-        ))
+    let mut record = RunRecord::read(dir).map_err(|e| {
+        let what = match e {
+            ReadError::Io(_) => "cannot read the run record",
+            ReadError::Json(_) => "not an ares run record",
+        };
+        Failure::bad_input(format!("{}: {what}: {e}", run_path.display()))
     })?;
     let mut config = record.experiment.clone();
     // Run records written while `[task]` was one flat table hold every task's keys.
@@ -603,7 +425,7 @@ fn evolve(
             .report_traffic(evaluator, clock.elapsed().as_secs_f64());
         return Ok(());
     }
-    write_json(&dir.join(RUN_FILE), record)?;
+    record.write(dir)?;
     let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE), dir.join(FITNESS_LOG_FILE));
     let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment, evaluator);
@@ -658,76 +480,4 @@ fn evolve(
             .collect::<Vec<_>>()
             .join(", "),
     ))
-}
-
-/// Whether `dir` holds a run, or anything else that is not ares's housekeeping (the lock, the
-/// temporary files of a killed writer).
-fn holds_files(dir: &Path) -> bool {
-    dir.exists()
-        && std::fs::read_dir(dir).map_or(true, |entries| {
-            entries
-                .flatten()
-                .any(|e| !is_housekeeping(&e.file_name().to_string_lossy()))
-        })
-}
-
-fn not_empty(dir: &Path) -> Failure {
-    Failure::bad_input(format!(
-        "{}: the folder exists and is not empty; a run never overwrites another: choose another --out, or continue it with --resume {}",
-        dir.display(),
-        dir.display()
-    ))
-}
-
-/// Makes the new run folder `dir`, locks it and checks, under the lock, that it holds no
-/// files, then sweeps a killed writer's temporary files. Refused (exit code 2) if another
-/// command holds the folder or it holds files.
-fn claim(dir: &Path) -> Result<RunLock, Failure> {
-    if holds_files(dir) {
-        return Err(if RunLock::is_held(dir) {
-            in_use(dir)
-        } else {
-            not_empty(dir)
-        });
-    }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
-    let lock = RunLock::acquire(dir)?;
-    if holds_files(dir) {
-        return Err(not_empty(dir));
-    }
-    sweep_temp_files(dir)?;
-    Ok(lock)
-}
-
-/// The run folder, claimed ([`claim`]): `--out` if given (refused if it holds anything), else
-/// the first free one of `<output>/<name>`, `<output>/<name>-2`, ...
-fn claim_run_folder(
-    out: Option<&Path>,
-    config: &ExperimentConfig,
-) -> Result<(PathBuf, RunLock), Failure> {
-    if let Some(dir) = out {
-        return Ok((dir.to_path_buf(), claim(dir)?));
-    }
-    let base = Path::new(&config.output);
-    for i in 1..10_000 {
-        let dir = if i == 1 {
-            base.join(&config.name)
-        } else {
-            base.join(format!("{}-{i}", config.name))
-        };
-        if holds_files(&dir) {
-            continue;
-        }
-        // Taken by a command that started at the same moment: try the next name.
-        match claim(&dir) {
-            Ok(lock) => return Ok((dir, lock)),
-            Err(Failure::BadInput(_)) => continue,
-            Err(e) => return Err(e),
-        }
-    }
-    Err(Failure::bad_input(format!(
-        "{}: no free run folder name left",
-        base.display()
-    )))
 }

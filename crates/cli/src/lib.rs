@@ -34,6 +34,7 @@ mod progress_bar;
 mod replay;
 mod replay_team;
 mod resume_state;
+mod run_folder;
 mod run_lock;
 mod schema;
 mod simulate;

@@ -53,8 +53,8 @@ pub(crate) fn plot_error<E: std::fmt::Display>(e: E) -> Failure {
 /// A run's fitness curve, refused with a clear message if missing or empty: the fitness log
 /// when there is one (current while the run goes, and after a kill), else `fitness.json`.
 pub fn read_curve(run: &Path) -> Result<Vec<GenerationStats>, Failure> {
-    let log = run.join(crate::evolve::FITNESS_LOG_FILE);
-    let path = run.join(crate::evolve::FITNESS_FILE);
+    let log = run.join(crate::run_folder::FITNESS_LOG_FILE);
+    let path = run.join(crate::run_folder::FITNESS_FILE);
     let (path, curve) = if log.exists() {
         let curve = ares_evo::read_fitness_log(&log).map_err(Failure::bad_input)?;
         (log, curve)
@@ -190,7 +190,7 @@ fn robot_colour(i: usize) -> RGBColor {
 /// The champion's trial 0, as its evaluation ran it, drawn in its arena (every robot of a
 /// team, each in its own colour).
 pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
-    let champion_path = run.join(crate::evolve::CHAMPION_FILE);
+    let champion_path = run.join(crate::run_folder::CHAMPION_FILE);
     if !champion_path.exists() {
         return Ok(None);
     }
@@ -414,7 +414,7 @@ pub fn run_pictures(run: &Path, prefix: &str) -> Result<Vec<(String, String)>, F
     if let Some(svg) = trajectory_svg(run)? {
         pictures.push((trajectory, svg));
     }
-    let validation = run.join("validation.json");
+    let validation = run.join(crate::run_folder::VALIDATION_FILE);
     if let Ok(text) = std::fs::read_to_string(&validation) {
         let v: Validation = serde_json::from_str(&text).map_err(|e| {
             Failure::bad_input(format!(
@@ -468,9 +468,18 @@ fn check_outputs(args: &PlotArgs, out: &Path, labels: &[String]) -> Result<(), F
     paths.output("--out", &out.join("fitness.svg"));
     for (run, label) in args.runs.iter().zip(labels) {
         paths
-            .input("a fitness curve", &run.join(crate::evolve::FITNESS_FILE))
-            .input("a champion file", &run.join(crate::evolve::CHAMPION_FILE))
-            .input("a validation file", &run.join("validation.json"));
+            .input(
+                "a fitness curve",
+                &run.join(crate::run_folder::FITNESS_FILE),
+            )
+            .input(
+                "a champion file",
+                &run.join(crate::run_folder::CHAMPION_FILE),
+            )
+            .input(
+                "a validation file",
+                &run.join(crate::run_folder::VALIDATION_FILE),
+            );
         let prefix = if single {
             String::new()
         } else {

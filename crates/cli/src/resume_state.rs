@@ -3,7 +3,7 @@
 //! anything is written, so that a refused resume changes no file.
 
 use crate::Failure;
-use crate::evolve::{CHAMPION_FILE, CHECKPOINT_FILE, FITNESS_LOG_FILE, RUN_FILE, RunRecord};
+use crate::run_folder::{CHAMPION_FILE, CHECKPOINT_FILE, FITNESS_LOG_FILE, RUN_FILE, RunRecord};
 use ares_evo::{AnyOptimizer, AnyState, Checkpoint, Optimizer, RunState, restore_history};
 use ares_experiment::{ChampionFile, Experiment};
 use std::path::Path;

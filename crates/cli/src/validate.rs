@@ -193,7 +193,7 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
     let dest = destination(
         args.out.as_deref(),
         loaded.path.parent().unwrap_or(Path::new(".")),
-        "validation.json",
+        crate::run_folder::VALIDATION_FILE,
     );
     let out = dest.json.clone();
     let plot = out.with_extension("svg");
@@ -289,7 +289,7 @@ fn matrix(
     if args
         .targets
         .iter()
-        .any(|t| t.join(crate::evolve::REPLICATES_FILE).is_file())
+        .any(|t| crate::run_folder::is_replicates(t))
     {
         return group_matrix(args, cluster, evaluator, quiet);
     }
