@@ -66,7 +66,8 @@ pub fn in_use(dir: &Path) -> Failure {
 }
 
 /// Whether `name` is a file ares may leave in a run folder without it being a run's: the lock,
-/// or the temporary file of an atomic write (`.<name>.<pid>[-<n>].tmp`).
+/// or the temporary file of an atomic write (`.<name>.<random>.tmp`; earlier versions wrote
+/// `.<name>.<pid>[-<n>].tmp`).
 pub fn is_housekeeping(name: &str) -> bool {
     name == LOCK_FILE || is_temp_file(name)
 }
@@ -76,14 +77,20 @@ fn is_temp_file(name: &str) -> bool {
 }
 
 /// Removes the temporary files of atomic writes that a killed command left in `dir` (call it
-/// with the folder locked, so no live writer's file goes). Returns what was removed.
+/// with the folder locked, so no live writer's file goes), and links planted at such names
+/// (the link goes, never what it points to). Returns what was removed.
 pub fn sweep_temp_files(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
     let mut removed = Vec::new();
     let entries = std::fs::read_dir(dir)
         .map_err(|e| Failure::Other(anyhow::anyhow!("{}: cannot list: {e}", dir.display())))?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        if is_temp_file(&name) && entry.file_type().is_ok_and(|t| t.is_file()) {
+        // The entry's own type: a link is not followed.
+        if is_temp_file(&name)
+            && entry
+                .file_type()
+                .is_ok_and(|t| t.is_file() || t.is_symlink())
+        {
             let path = entry.path();
             std::fs::remove_file(&path).map_err(|e| {
                 Failure::Other(anyhow::anyhow!("{}: cannot remove: {e}", path.display()))
@@ -113,6 +120,15 @@ mod tests {
         let removed = sweep_temp_files(&dir).unwrap();
         assert_eq!(removed, vec![dir.join(".checkpoint.json.123-4.tmp")]);
         assert!(dir.join("run.json").exists() && dir.join(LOCK_FILE).exists());
+        #[cfg(unix)]
+        {
+            let victim = dir.join("victim.txt");
+            std::fs::write(&victim, "precious").unwrap();
+            std::os::unix::fs::symlink(&victim, dir.join(".run.json.9-9.tmp")).unwrap();
+            let removed = sweep_temp_files(&dir).unwrap();
+            assert_eq!(removed, vec![dir.join(".run.json.9-9.tmp")]);
+            assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+        }
         drop(again);
         std::fs::remove_dir_all(dir).unwrap();
     }

@@ -5,47 +5,32 @@
 
 use crate::Failure;
 use anyhow::Context;
+use ares_rng::atomic::{NamedTempFile, temporary_beside, temporary_in};
 use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The temporary files of one command's outputs, and the scratch files it writes on the way.
+/// Each is created exclusively under an unpredictable name ([`ares_rng::atomic`]) and removed
+/// when dropped unless moved into place.
 #[derive(Debug, Default)]
 pub struct Staging {
     /// Temporary files and the destinations they are renamed to.
-    staged: Vec<(PathBuf, PathBuf)>,
+    staged: Vec<(NamedTempFile, PathBuf)>,
     /// Files removed at the end whatever happens.
-    scratch: Vec<PathBuf>,
+    scratch: Vec<NamedTempFile>,
 }
 
-/// A hidden name in `dir` for a temporary of the file `name`, unique to this process and call.
-fn temporary(dir: &Path, name: &str, label: &str) -> PathBuf {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    dir.join(format!(".{name}.{}.{n}.{label}tmp", std::process::id()))
-}
-
-/// A temporary name beside `dest`, so that renaming it to `dest` stays on one disk.
-fn beside(dest: &Path, label: &str) -> PathBuf {
-    let dir = match dest.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = dest
-        .file_name()
-        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
-    temporary(dir, &name, label)
-}
-
-fn open(path: &Path, dest: &Path) -> Result<File, Failure> {
-    let file = File::options()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(true)
-        .open(path)
+/// A handle on the temporary `tmp` (which stays with the [`Staging`]), for writing `dest`.
+fn handle(tmp: &NamedTempFile, dest: &Path) -> Result<File, Failure> {
+    let file = tmp
+        .as_file()
+        .try_clone()
         .with_context(|| format!("{}: cannot write the file", dest.display()))?;
     Ok(file)
+}
+
+fn cannot_write(dest: &Path) -> impl FnOnce() -> String + '_ {
+    move || format!("{}: cannot write the file", dest.display())
 }
 
 impl Staging {
@@ -56,8 +41,8 @@ impl Staging {
 
     /// A new temporary file for the contents of `dest`, renamed to `dest` by [`Staging::commit`].
     pub fn create(&mut self, dest: &Path) -> Result<File, Failure> {
-        let tmp = beside(dest, "");
-        let file = open(&tmp, dest)?;
+        let tmp = temporary_beside(dest, "").with_context(cannot_write(dest))?;
+        let file = handle(&tmp, dest)?;
         self.staged.push((tmp, dest.to_path_buf()));
         Ok(file)
     }
@@ -68,11 +53,12 @@ impl Staging {
     pub fn scratch(&mut self, dest: &Path, label: &str) -> Result<File, Failure> {
         let label = format!("{label}.");
         let tmp = if dest == Path::new("-") {
-            temporary(&std::env::temp_dir(), "ares-stdout", &label)
+            temporary_in(&std::env::temp_dir(), "ares-stdout", &label)
         } else {
-            beside(dest, &label)
-        };
-        let file = open(&tmp, dest)?;
+            temporary_beside(dest, &label)
+        }
+        .with_context(cannot_write(dest))?;
+        let file = handle(&tmp, dest)?;
         self.scratch.push(tmp);
         Ok(file)
     }
@@ -81,27 +67,17 @@ impl Staging {
     /// renamed to their destinations.
     pub fn commit(mut self) -> Result<(), Failure> {
         for (tmp, dest) in &self.staged {
-            File::open(tmp)
-                .and_then(|f| f.sync_all())
-                .with_context(|| format!("{}: cannot write the file", dest.display()))?;
+            tmp.as_file().sync_all().with_context(cannot_write(dest))?;
         }
         for (tmp, dest) in std::mem::take(&mut self.staged) {
-            if let Err(e) = std::fs::rename(&tmp, &dest) {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(anyhow::Error::new(e)
+            // A failed rename hands the temporary back, and dropping it removes it.
+            if let Err(e) = tmp.persist(&dest) {
+                return Err(anyhow::Error::new(e.error)
                     .context(format!("{}: cannot write the file", dest.display()))
                     .into());
             }
         }
         Ok(())
-    }
-}
-
-impl Drop for Staging {
-    fn drop(&mut self) {
-        for path in self.staged.iter().map(|(tmp, _)| tmp).chain(&self.scratch) {
-            let _ = std::fs::remove_file(path);
-        }
     }
 }
 

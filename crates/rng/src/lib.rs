@@ -14,6 +14,11 @@
 //! let b: f64 = key.stream(Purpose::Breeding).random();
 //! assert_eq!(a, b);
 //! ```
+//!
+//! It also holds the one atomic file writer of ares ([`atomic`]), here because it is the crate
+//! below both the simulator and the optimisers.
+
+pub mod atomic;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
