@@ -206,10 +206,8 @@ fn check_outputs(
     io.check()
 }
 
-/// Runs `ares compare` (on every rank of an MPI job: rank 0 alone writes and prints).
-pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> {
-    crate::validate::check_trials(args.trials)?;
-    let threads = crate::threads(args.threads)?;
+/// Refuses fewer than 2 things to compare, and an `--out` that is a file.
+fn check_args(args: &CompareArgs) -> Result<(), Failure> {
     let things = args.groups.len() + usize::from(args.baseline.is_some());
     if things < 2 {
         return Err(Failure::bad_input(format!(
@@ -224,6 +222,34 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
             args.out.display()
         )));
     }
+    Ok(())
+}
+
+/// Writes the comparison `c` and its pictures to `paths` (comparison, curves, box plot) in
+/// the folder `out` (made if missing), all or nothing.
+fn write_outputs(
+    out: &Path,
+    paths: &[PathBuf; 3],
+    c: &Comparison,
+    named_curves: &[(String, Vec<Vec<GenerationStats>>)],
+) -> Result<(), Failure> {
+    let curves_svg = crate::compare_plot::curves_svg(named_curves)?;
+    let box_svg = crate::compare_plot::box_svg(c)?;
+    let text = serde_json::to_string_pretty(c).context("encoding the comparison")?;
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create the folder", out.display()))?;
+    write_all(&[
+        (paths[1].clone(), curves_svg),
+        (paths[2].clone(), box_svg),
+        (paths[0].clone(), text + "\n"),
+    ])
+}
+
+/// Runs `ares compare` (on every rank of an MPI job: rank 0 alone writes and prints).
+pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> {
+    crate::validate::check_trials(args.trials)?;
+    let threads = crate::threads(args.threads)?;
+    check_args(args)?;
     let loaded = load_groups(args)?;
     let baseline: Option<LoadedChampion> = match &args.baseline {
         Some(path) => {
@@ -268,16 +294,7 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
     if args.solved_at.is_some() || qd {
         c.search = Some(search);
     }
-    let curves_svg = crate::compare_plot::curves_svg(&named_curves)?;
-    let box_svg = crate::compare_plot::box_svg(&c)?;
-    let text = serde_json::to_string_pretty(&c).context("encoding the comparison")?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
-    write_all(&[
-        (paths[1].clone(), curves_svg),
-        (paths[2].clone(), box_svg),
-        (paths[0].clone(), text + "\n"),
-    ])?;
+    write_outputs(&args.out, &paths, &c, &named_curves)?;
     let mut table = table(&c, threads, seconds);
     if let Some(search) = &c.search {
         table.push_str(&crate::compare_search::table(search));

@@ -2,10 +2,11 @@
 //! interquartile band of their runs) and a box plot of their runs' fresh-trial fitness.
 
 use crate::Failure;
-use crate::plot::{COLOURS, category_label, plot_error};
+use crate::plot::{COLOURS, Chart, category_label, plot_error};
 use crate::plot_range::bounded;
 use ares_evo::GenerationStats;
 use ares_validate::Comparison;
+use ares_validate::comparison::GroupReport;
 use ares_validate::quantiles::Spread;
 use plotters::prelude::*;
 
@@ -122,6 +123,79 @@ pub fn curves_svg(groups: &[(String, Vec<Vec<GenerationStats>>)]) -> Result<Stri
     Ok(svg)
 }
 
+/// Group `i`'s box: its quartiles, median and whiskers to the extremes, and a dot per run.
+fn draw_box(chart: &mut Chart<'_, '_>, i: usize, g: &GroupReport) -> Result<(), Failure> {
+    let colour = COLOURS[i % COLOURS.len()];
+    let x = i as f64;
+    let runs = g.fitnesses();
+    let (min, max) = runs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    let s = &g.fitness;
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(x - 0.25, bounded(s.q1)), (x + 0.25, bounded(s.q3))],
+            colour.mix(0.25).filled(),
+        )))
+        .map_err(plot_error)?
+        .label(g.name.clone())
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.filled()));
+    let stroke = colour.stroke_width(2);
+    let lines = [
+        vec![(x - 0.25, bounded(s.median)), (x + 0.25, bounded(s.median))],
+        vec![(x, bounded(s.q3)), (x, bounded(max))],
+        vec![(x, bounded(s.q1)), (x, bounded(min))],
+        vec![(x - 0.1, bounded(max)), (x + 0.1, bounded(max))],
+        vec![(x - 0.1, bounded(min)), (x + 0.1, bounded(min))],
+    ];
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(x - 0.25, bounded(s.q1)), (x + 0.25, bounded(s.q3))],
+            stroke,
+        )))
+        .map_err(plot_error)?;
+    chart
+        .draw_series(lines.into_iter().map(|l| PathElement::new(l, stroke)))
+        .map_err(plot_error)?;
+    let k = runs.len();
+    chart
+        .draw_series(runs.iter().enumerate().map(|(j, &v)| {
+            let dx = if k > 1 {
+                -0.15 + 0.3 * j as f64 / (k - 1) as f64
+            } else {
+                0.0
+            };
+            Circle::new((x + dx, bounded(v)), 4, colour.filled())
+        }))
+        .map_err(plot_error)?;
+    Ok(())
+}
+
+/// The baseline's mean `b`, dashed across the `n` groups, with its label.
+fn draw_baseline(chart: &mut Chart<'_, '_>, b: f64, n: usize) -> Result<(), Failure> {
+    let grey = RGBColor(60, 60, 60);
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(-0.5, bounded(b)), (n as f64 - 0.5, bounded(b))],
+            8,
+            5,
+            grey.stroke_width(2),
+        ))
+        .map_err(plot_error)?
+        .label(format!("baseline ({b:.4})"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2)));
+    chart
+        .draw_series(std::iter::once(Text::new(
+            "baseline",
+            (-0.45, bounded(b)),
+            ("sans-serif", 14).into_font().color(&grey),
+        )))
+        .map_err(plot_error)?;
+    Ok(())
+}
+
 /// A box plot per group of its runs' fresh-trial mean fitness: the box spans the quartiles,
 /// a line marks the median, whiskers reach the lowest and highest run, each run is a dot; the
 /// baseline, if any, is a dashed horizontal line.
@@ -166,75 +240,10 @@ pub fn box_svg(c: &Comparison) -> Result<String, Failure> {
             .draw()
             .map_err(plot_error)?;
         for (i, g) in c.groups.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
-            let x = i as f64;
-            let runs = g.fitnesses();
-            let (min, max) = runs
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                    (lo.min(v), hi.max(v))
-                });
-            let s = &g.fitness;
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(x - 0.25, bounded(s.q1)), (x + 0.25, bounded(s.q3))],
-                    colour.mix(0.25).filled(),
-                )))
-                .map_err(plot_error)?
-                .label(g.name.clone())
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.filled())
-                });
-            let stroke = colour.stroke_width(2);
-            let lines = [
-                vec![(x - 0.25, bounded(s.median)), (x + 0.25, bounded(s.median))],
-                vec![(x, bounded(s.q3)), (x, bounded(max))],
-                vec![(x, bounded(s.q1)), (x, bounded(min))],
-                vec![(x - 0.1, bounded(max)), (x + 0.1, bounded(max))],
-                vec![(x - 0.1, bounded(min)), (x + 0.1, bounded(min))],
-            ];
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(x - 0.25, bounded(s.q1)), (x + 0.25, bounded(s.q3))],
-                    stroke,
-                )))
-                .map_err(plot_error)?;
-            chart
-                .draw_series(lines.into_iter().map(|l| PathElement::new(l, stroke)))
-                .map_err(plot_error)?;
-            let k = runs.len();
-            chart
-                .draw_series(runs.iter().enumerate().map(|(j, &v)| {
-                    let dx = if k > 1 {
-                        -0.15 + 0.3 * j as f64 / (k - 1) as f64
-                    } else {
-                        0.0
-                    };
-                    Circle::new((x + dx, bounded(v)), 4, colour.filled())
-                }))
-                .map_err(plot_error)?;
+            draw_box(&mut chart, i, g)?;
         }
         if let Some(b) = baseline {
-            let grey = RGBColor(60, 60, 60);
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(-0.5, bounded(b)), (n as f64 - 0.5, bounded(b))],
-                    8,
-                    5,
-                    grey.stroke_width(2),
-                ))
-                .map_err(plot_error)?
-                .label(format!("baseline ({b:.4})"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(2))
-                });
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    "baseline",
-                    (-0.45, bounded(b)),
-                    ("sans-serif", 14).into_font().color(&grey),
-                )))
-                .map_err(plot_error)?;
+            draw_baseline(&mut chart, b, n)?;
         }
         chart
             .configure_series_labels()

@@ -12,8 +12,8 @@ use crate::run_lock::RunLock;
 use crate::{Cluster, Engine, Failure};
 use ares_evo::Optimizer;
 use ares_evo::{
-    AnyOptimizer, AnyState, Executor, FitnessCurveWriter, GenerationReport, Observer, Progress,
-    RunState,
+    AnyOptimizer, AnyState, Budget, Executor, FitnessCurveWriter, GenerationReport, Observer,
+    Progress, RunState,
 };
 use ares_experiment::{ChampionWriter, Experiment, ExperimentConfig};
 use ares_sim::scenario::{locate_problem, parse_toml};
@@ -384,6 +384,86 @@ impl Observer for RunRecordWriter<'_> {
     }
 }
 
+/// A worker rank's session: the same run with nothing written; it takes part in the
+/// champion's re-measurement as in every evaluation.
+fn run_worker(
+    experiment: &Experiment,
+    optimizer: &AnyOptimizer,
+    state: RunState<AnyState>,
+    budget: Budget,
+    node: &Node<'_>,
+) -> Result<(), Failure> {
+    let evaluator = node.evaluator;
+    let seed = experiment.config().seed;
+    let mut champion = ChampionWriter::silent(experiment, evaluator);
+    let executor = Executor::new(optimizer, experiment, evaluator, seed)
+        .champion_policy(experiment.champion_policy());
+    let clock = Instant::now();
+    executor
+        .run(state, budget, &mut [&mut champion])
+        .map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
+    node.cluster
+        .report_traffic(evaluator, clock.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// What a session did, for its closing lines.
+struct Summary {
+    /// Generations done before the session.
+    done_before: u64,
+    /// Evaluations done before the session.
+    evaluations_before: u64,
+    /// The session's wall time (s).
+    seconds: f64,
+    /// Threads per process.
+    threads: usize,
+}
+
+impl Summary {
+    /// The lines printed at the end of a session: the run folder, the work done and how fast,
+    /// the champion and the pictures.
+    fn text(
+        &self,
+        dir: &Path,
+        experiment: &Experiment,
+        optimizer: &AnyOptimizer,
+        state: &RunState<AnyState>,
+        pictures: &[PathBuf],
+    ) -> String {
+        let Self {
+            done_before,
+            evaluations_before,
+            seconds,
+            threads,
+        } = *self;
+        let generations = state.progress.generation;
+        let new_evaluations = state.progress.evaluations - evaluations_before;
+        let best = state.progress.champion.as_ref();
+        format!(
+            "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads, {})\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\npictures    {}\n",
+            dir.display(),
+            generations,
+            generations.saturating_sub(done_before),
+            new_evaluations,
+            seconds,
+            new_evaluations as f64 / seconds.max(1e-9),
+            experiment.robot_steps() as f64 / seconds.max(1e-9),
+            threads,
+            optimizer.kind(),
+            best.map_or(f64::NAN, |b| b.fitness),
+            best.map_or(0, |b| b.generation),
+            best.map_or(0, |b| b.individual),
+            best.and_then(|b| b.selection_fitness)
+                .map_or_else(|| "not tested".to_string(), |f| format!("{f:.6}")),
+            pictures
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        )
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn evolve(
     experiment: &Experiment,
@@ -412,18 +492,7 @@ fn evolve(
     });
     let seed = experiment.config().seed;
     if !node.writes() {
-        // A worker rank: the same run with nothing written; it takes part in the champion's
-        // re-measurement as in every evaluation.
-        let mut champion = ChampionWriter::silent(experiment, evaluator);
-        let executor = Executor::new(optimizer, experiment, evaluator, seed)
-            .champion_policy(experiment.champion_policy());
-        let clock = Instant::now();
-        executor
-            .run(state, budget, &mut [&mut champion])
-            .map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;
-        node.cluster
-            .report_traffic(evaluator, clock.elapsed().as_secs_f64());
-        return Ok(());
+        return run_worker(experiment, optimizer, state, budget, node);
     }
     record.write(dir)?;
     let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
@@ -454,30 +523,12 @@ fn evolve(
     crate::archive::write_archive(dir, experiment, optimizer, &state.optimizer)?;
     let seconds = clock.elapsed().as_secs_f64();
     node.cluster.report_traffic(evaluator, seconds);
-    let generations = state.progress.generation;
-    let new_evaluations = state.progress.evaluations - evaluations_before;
-    let best = state.progress.champion.as_ref();
     let pictures = crate::plot::write_run_pictures(dir)?;
-    write_stdout(&format!(
-        "run folder  {}\ngenerations {} (this session {}), {} evaluations in {:.1} s ({:.0} evaluations/s, {:.3e} robot-steps/s, {} threads, {})\nchampion    fitness {:.6} (generation {}, individual {}), {} on the selection set\npictures    {}\n",
-        dir.display(),
-        generations,
-        generations.saturating_sub(done_before),
-        new_evaluations,
+    let summary = Summary {
+        done_before,
+        evaluations_before,
         seconds,
-        new_evaluations as f64 / seconds.max(1e-9),
-        experiment.robot_steps() as f64 / seconds.max(1e-9),
         threads,
-        optimizer.kind(),
-        best.map_or(f64::NAN, |b| b.fitness),
-        best.map_or(0, |b| b.generation),
-        best.map_or(0, |b| b.individual),
-        best.and_then(|b| b.selection_fitness)
-            .map_or_else(|| "not tested".to_string(), |f| format!("{f:.6}")),
-        pictures
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", "),
-    ))
+    };
+    write_stdout(&summary.text(dir, experiment, optimizer, &state, &pictures))
 }

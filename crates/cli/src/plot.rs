@@ -10,6 +10,7 @@ use anyhow::{Context, anyhow};
 use ares_evo::GenerationStats;
 use ares_validate::{Validation, load_champion, replay};
 use clap::Args;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -88,6 +89,70 @@ pub fn read_curve(run: &Path) -> Result<Vec<GenerationStats>, Failure> {
     Ok(curve)
 }
 
+/// The last generation of any run, and the lowest minimum and highest best fitness of any.
+fn curve_extent(runs: &[(String, Vec<GenerationStats>)]) -> (u64, f64, f64) {
+    let last = runs
+        .iter()
+        .flat_map(|(_, c)| c.iter().map(|g| g.generation))
+        .max()
+        .unwrap_or(0);
+    let (lo, hi) = runs
+        .iter()
+        .flat_map(|(_, c)| c.iter())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), g| {
+            (lo.min(g.min), hi.max(g.best))
+        });
+    (last, lo, hi)
+}
+
+/// The curve of run `k` (labelled `label`): best and mean per generation, and the min-max
+/// band if `with_band` (when it is the only run).
+fn draw_curve(
+    chart: &mut Chart<'_, '_>,
+    k: usize,
+    label: &str,
+    curve: &[GenerationStats],
+    with_band: bool,
+) -> Result<(), Failure> {
+    let colour = COLOURS[k % COLOURS.len()];
+    if with_band {
+        let mut band: Vec<(f64, f64)> = curve
+            .iter()
+            .map(|g| (g.generation as f64, bounded(g.best)))
+            .collect();
+        band.extend(
+            curve
+                .iter()
+                .rev()
+                .map(|g| (g.generation as f64, bounded(g.min))),
+        );
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                band,
+                colour.mix(0.15).filled(),
+            )))
+            .map_err(plot_error)?
+            .label("min-max")
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.mix(0.15).filled())
+            });
+    }
+    let best = curve.iter().map(|g| (g.generation as f64, bounded(g.best)));
+    chart
+        .draw_series(LineSeries::new(best, colour.stroke_width(2)))
+        .map_err(plot_error)?
+        .label(format!("{label} best"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+    let mean = curve.iter().map(|g| (g.generation as f64, bounded(g.mean)));
+    let faint = colour.mix(0.6);
+    chart
+        .draw_series(LineSeries::new(mean, faint.stroke_width(1)))
+        .map_err(plot_error)?
+        .label(format!("{label} mean"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], faint.stroke_width(1)));
+    Ok(())
+}
+
 /// The fitness curves of `runs` (label, curve) in one plot: best (solid) and mean (dashed-looking
 /// thinner line) per generation, and for a single run the band between min and max.
 pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Failure> {
@@ -95,17 +160,7 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
     {
         let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let last = runs
-            .iter()
-            .flat_map(|(_, c)| c.iter().map(|g| g.generation))
-            .max()
-            .unwrap_or(0);
-        let (lo, hi) = runs
-            .iter()
-            .flat_map(|(_, c)| c.iter())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), g| {
-                (lo.min(g.min), hi.max(g.best))
-            });
+        let (last, lo, hi) = curve_extent(runs);
         let y_range = axis(lo, hi, 0.05, 1e-3);
         let title = if runs.len() == 1 {
             format!("{}: fitness per generation", runs[0].0)
@@ -127,46 +182,7 @@ pub fn fitness_svg(runs: &[(String, Vec<GenerationStats>)]) -> Result<String, Fa
             .draw()
             .map_err(plot_error)?;
         for (k, (label, curve)) in runs.iter().enumerate() {
-            let colour = COLOURS[k % COLOURS.len()];
-            if runs.len() == 1 {
-                let mut band: Vec<(f64, f64)> = curve
-                    .iter()
-                    .map(|g| (g.generation as f64, bounded(g.best)))
-                    .collect();
-                band.extend(
-                    curve
-                        .iter()
-                        .rev()
-                        .map(|g| (g.generation as f64, bounded(g.min))),
-                );
-                chart
-                    .draw_series(std::iter::once(Polygon::new(
-                        band,
-                        colour.mix(0.15).filled(),
-                    )))
-                    .map_err(plot_error)?
-                    .label("min-max")
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.mix(0.15).filled())
-                    });
-            }
-            let best = curve.iter().map(|g| (g.generation as f64, bounded(g.best)));
-            chart
-                .draw_series(LineSeries::new(best, colour.stroke_width(2)))
-                .map_err(plot_error)?
-                .label(format!("{label} best"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-            let mean = curve.iter().map(|g| (g.generation as f64, bounded(g.mean)));
-            let faint = colour.mix(0.6);
-            chart
-                .draw_series(LineSeries::new(mean, faint.stroke_width(1)))
-                .map_err(plot_error)?
-                .label(format!("{label} mean"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], faint.stroke_width(1))
-                });
+            draw_curve(&mut chart, k, label, curve, runs.len() == 1)?;
         }
         chart
             .configure_series_labels()
@@ -187,6 +203,123 @@ fn robot_colour(i: usize) -> RGBColor {
     RGBColor(byte(0), byte(2), byte(4))
 }
 
+/// The chart every picture of this module draws on: metres against metres, or any two
+/// real-valued axes.
+pub(crate) type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Each robot of a replay (the champion first) with its path's x and y columns.
+type TeamPaths<'a> = Vec<(&'a ares_sim::World, Vec<f64>, Vec<f64>)>;
+
+fn team_paths(r: &ares_validate::Replay) -> TeamPaths<'_> {
+    std::iter::once((&r.world, &r.record))
+        .chain(r.others.iter().map(|(w, rec)| (w, rec)))
+        .map(|(w, rec)| {
+            let xs = rec.column("x").unwrap_or_default();
+            (w, xs, rec.column("y").unwrap_or_default())
+        })
+        .collect()
+}
+
+/// The square the trajectory picture shows: its centre (x, y) and side (m), holding the arena
+/// and every robot's path.
+fn view_square(arena: &ares_sim::Arena, radius: f64, team: &TeamPaths<'_>) -> (f64, f64, f64) {
+    let (mut lo, mut hi) = arena.bounds().unwrap_or_default();
+    for (_, xs, ys) in team {
+        for (&x, &y) in xs.iter().zip(ys) {
+            lo = ares_sim::Vec2::new(lo.x.min(x - radius), lo.y.min(y - radius));
+            hi = ares_sim::Vec2::new(hi.x.max(x + radius), hi.y.max(y + radius));
+        }
+    }
+    let (lo, hi) = (
+        ares_sim::Vec2::new(bounded(lo.x), bounded(lo.y)),
+        ares_sim::Vec2::new(bounded(hi.x), bounded(hi.y)),
+    );
+    let side =
+        ((hi.x - lo.x).max(hi.y - lo.y).max(1e-3) * 1.04).min(4.0 * crate::plot_range::MAX_AXIS);
+    let (cx, cy) = ((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0);
+    (cx, cy, side)
+}
+
+/// The trajectory picture's caption: the experiment, who is drawn, and trial 0's outcome.
+fn trajectory_caption(name: &str, team: usize, o: &ares_experiment::TrialOutcome) -> String {
+    let who = match team {
+        1 => "champion".to_string(),
+        n => format!("champion's team of {n}"),
+    };
+    format!(
+        "{name}: {who}, trial 0 (fitness {:.3}{})",
+        o.fitness,
+        if o.collided { ", collided" } else { "" }
+    )
+}
+
+/// The arena's obstacles (grey) and lights (yellow).
+fn draw_arena(chart: &mut Chart<'_, '_>, arena: &ares_sim::Arena) -> Result<(), Failure> {
+    let grey = RGBColor(154, 154, 154);
+    chart
+        .draw_series(arena.polygons().iter().map(|poly| {
+            Polygon::new(
+                poly.iter().map(|p| (p.x, p.y)).collect::<Vec<_>>(),
+                grey.filled(),
+            )
+        }))
+        .map_err(plot_error)?;
+    let light = RGBColor(245, 196, 0);
+    chart
+        .draw_series(
+            arena
+                .lights()
+                .iter()
+                .map(|l| Circle::new((l.x, l.y), 6, light.filled())),
+        )
+        .map_err(plot_error)?;
+    Ok(())
+}
+
+/// One robot of the trajectory picture: its path, its body and nose at the end, and a dot
+/// where it started; `r_px`: its body's radius in pixels.
+fn draw_robot(
+    chart: &mut Chart<'_, '_>,
+    (world, xs, ys): &(&ares_sim::World, Vec<f64>, Vec<f64>),
+    (path, body): (RGBColor, RGBColor),
+    radius: f64,
+    r_px: i32,
+) -> Result<(), Failure> {
+    chart
+        .draw_series(LineSeries::new(
+            xs.iter()
+                .map(|&x| bounded(x))
+                .zip(ys.iter().map(|&y| bounded(y))),
+            path.stroke_width(2),
+        ))
+        .map_err(plot_error)?;
+    let pose = world.state().pose;
+    let nose = (
+        pose.x + radius * pose.heading.cos(),
+        pose.y + radius * pose.heading.sin(),
+    );
+    chart
+        .draw_series(std::iter::once(Circle::new(
+            (pose.x, pose.y),
+            r_px,
+            body.stroke_width(2),
+        )))
+        .map_err(plot_error)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(pose.x, pose.y), nose],
+            body.stroke_width(2),
+        )))
+        .map_err(plot_error)?;
+    if let (Some(&x0), Some(&y0)) = (xs.first(), ys.first()) {
+        chart
+            .draw_series(std::iter::once(Circle::new((x0, y0), 4, BLACK.filled())))
+            .map_err(plot_error)?;
+    }
+    Ok(())
+}
+
 /// The champion's trial 0, as its evaluation ran it, drawn in its arena (every robot of a
 /// team, each in its own colour).
 pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
@@ -204,43 +337,15 @@ pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
     }
     let arena = r.world.arena();
     let radius = r.world.robot().body.radius;
-    let team: Vec<(&ares_sim::World, Vec<f64>, Vec<f64>)> = std::iter::once((&r.world, &r.record))
-        .chain(r.others.iter().map(|(w, rec)| (w, rec)))
-        .map(|(w, rec)| {
-            let xs = rec.column("x").unwrap_or_default();
-            (w, xs, rec.column("y").unwrap_or_default())
-        })
-        .collect();
-    let (mut lo, mut hi) = arena.bounds().unwrap_or_default();
-    for (_, xs, ys) in &team {
-        for (&x, &y) in xs.iter().zip(ys) {
-            lo = ares_sim::Vec2::new(lo.x.min(x - radius), lo.y.min(y - radius));
-            hi = ares_sim::Vec2::new(hi.x.max(x + radius), hi.y.max(y + radius));
-        }
-    }
-    let (lo, hi) = (
-        ares_sim::Vec2::new(bounded(lo.x), bounded(lo.y)),
-        ares_sim::Vec2::new(bounded(hi.x), bounded(hi.y)),
-    );
-    let side =
-        ((hi.x - lo.x).max(hi.y - lo.y).max(1e-3) * 1.04).min(4.0 * crate::plot_range::MAX_AXIS);
-    let (cx, cy) = ((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0);
+    let team = team_paths(&r);
+    let (cx, cy, side) = view_square(arena, radius, &team);
     let px = 600.0;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (640, 680)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let name = &loaded.experiment.config().name;
-        let o = r.outcome;
-        let who = match team.len() {
-            1 => "champion".to_string(),
-            n => format!("champion's team of {n}"),
-        };
-        let caption = format!(
-            "{name}: {who}, trial 0 (fitness {:.3}{})",
-            o.fitness,
-            if o.collided { ", collided" } else { "" }
-        );
+        let caption = trajectory_caption(name, team.len(), &r.outcome);
         let mut chart = ChartBuilder::on(&root)
             .caption(caption, ("sans-serif", 18))
             .margin(10)
@@ -258,64 +363,17 @@ pub fn trajectory_svg(run: &Path) -> Result<Option<String>, Failure> {
             .y_desc("y (m)")
             .draw()
             .map_err(plot_error)?;
-        let grey = RGBColor(154, 154, 154);
-        chart
-            .draw_series(arena.polygons().iter().map(|poly| {
-                Polygon::new(
-                    poly.iter().map(|p| (p.x, p.y)).collect::<Vec<_>>(),
-                    grey.filled(),
-                )
-            }))
-            .map_err(plot_error)?;
-        let light = RGBColor(245, 196, 0);
-        chart
-            .draw_series(
-                arena
-                    .lights()
-                    .iter()
-                    .map(|l| Circle::new((l.x, l.y), 6, light.filled())),
-            )
-            .map_err(plot_error)?;
+        draw_arena(&mut chart, arena)?;
         let lone = team.len() == 1;
-        for (i, (world, xs, ys)) in team.iter().enumerate() {
+        for (i, robot) in team.iter().enumerate() {
             // A lone robot keeps the picture it always had: blue path, green body.
-            let (path, body) = if lone {
+            let colours = if lone {
                 (COLOURS[0], RGBColor(46, 139, 87))
             } else {
                 (robot_colour(i), robot_colour(i))
             };
-            chart
-                .draw_series(LineSeries::new(
-                    xs.iter()
-                        .map(|&x| bounded(x))
-                        .zip(ys.iter().map(|&y| bounded(y))),
-                    path.stroke_width(2),
-                ))
-                .map_err(plot_error)?;
-            let pose = world.state().pose;
             let r_px = (radius / side * px).max(2.0) as i32;
-            let nose = (
-                pose.x + radius * pose.heading.cos(),
-                pose.y + radius * pose.heading.sin(),
-            );
-            chart
-                .draw_series(std::iter::once(Circle::new(
-                    (pose.x, pose.y),
-                    r_px,
-                    body.stroke_width(2),
-                )))
-                .map_err(plot_error)?;
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    vec![(pose.x, pose.y), nose],
-                    body.stroke_width(2),
-                )))
-                .map_err(plot_error)?;
-            if let (Some(&x0), Some(&y0)) = (xs.first(), ys.first()) {
-                chart
-                    .draw_series(std::iter::once(Circle::new((x0, y0), 4, BLACK.filled())))
-                    .map_err(plot_error)?;
-            }
+            draw_robot(&mut chart, robot, colours, radius, r_px)?;
         }
         root.present().map_err(plot_error)?;
     }

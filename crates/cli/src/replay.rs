@@ -146,8 +146,9 @@ fn replay_for_viewer(
     Ok((played, sink, html))
 }
 
-/// Runs `ares replay`.
-pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
+/// The champion `args` names (an archive's elite with `--elite`), with the outputs checked
+/// against it and each other.
+fn load_target(args: &ReplayArgs) -> Result<LoadedChampion, Failure> {
     let mut loaded = load_champion(&args.target).map_err(Failure::bad_input)?;
     if let Some(n) = args.elite {
         let dir = loaded.path.parent().unwrap_or(Path::new(".")).to_path_buf();
@@ -162,18 +163,30 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
         paths.output("--html", html);
     }
     paths.check()?;
-    let mut staging = Staging::new();
-    let (r, sink, html) = if loaded.experiment.team_size() > 1 {
-        let key = trial_key(&loaded, args)?;
-        let recorded = recorded(&loaded, args);
+    Ok(loaded)
+}
+
+/// A replayed trial, its trace sink, and the viewer page with its path if `--html` asks.
+type Replayed<'a> = (Played, Option<TraceSink>, Option<(&'a PathBuf, String)>);
+
+/// Replays the trial `args` asks for: a team's, or a lone robot's (streamed, or kept whole
+/// for the viewer).
+fn play<'a>(
+    loaded: &LoadedChampion,
+    args: &'a ReplayArgs,
+    staging: &mut Staging,
+) -> Result<Replayed<'a>, Failure> {
+    Ok(if loaded.experiment.team_size() > 1 {
+        let key = trial_key(loaded, args)?;
+        let recorded = recorded(loaded, args);
         let caption = (args.trial, args.fresh_seed(), recorded);
         let t = crate::replay_team::replay_team(
-            &loaded,
+            loaded,
             &key,
             caption,
             &args.outputs,
             args.html.is_some(),
-            &mut staging,
+            staging,
         )?;
         let played = Played {
             trial: args.trial,
@@ -186,34 +199,94 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     } else {
         match &args.html {
             Some(path) => {
-                let (played, sink, html) = replay_for_viewer(&loaded, args, &mut staging)?;
+                let (played, sink, html) = replay_for_viewer(loaded, args, staging)?;
                 (played, sink, Some((path, html)))
             }
             None => {
-                let (played, sink) = replay_streaming(&loaded, args, &mut staging)?;
+                let (played, sink) = replay_streaming(loaded, args, staging)?;
                 (played, sink, None)
             }
         }
+    })
+}
+
+/// The JSON trace's document around its record.
+fn trace_document(
+    loaded: &LoadedChampion,
+    args: &ReplayArgs,
+    r: &Played,
+) -> Result<String, Failure> {
+    let doc = json!({
+        "ares_version": env!("CARGO_PKG_VERSION"),
+        "champion": loaded.path.display().to_string(),
+        "trial": r.trial,
+        "fresh_seed": r.fresh_seed,
+        "trial_set": match args.set() {
+            TrialSet::Evaluation => "evaluation",
+            TrialSet::Validation(_) => "validation",
+            TrialSet::Replay(_) => "replay",
+        },
+        "outcome": r.outcome,
+        "recorded": r.recorded,
+        "record": RECORD_SLOT,
+    });
+    let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
+    Ok(text + "\n")
+}
+
+/// The summary printed when nothing went to standard output: which trial, its outcome, and
+/// whether it matches the recorded one.
+fn summary(loaded: &LoadedChampion, args: &ReplayArgs, r: &Played) -> String {
+    let o = &r.outcome;
+    let which = match args.set() {
+        TrialSet::Validation(seed) => {
+            format!("validation trial {} (trials seed {seed})", r.trial)
+        }
+        TrialSet::Replay(seed) => format!("fresh trial {} (seed {seed})", r.trial),
+        TrialSet::Evaluation => format!(
+            "trial {} of the evaluation in generation {}",
+            r.trial, loaded.champion.generation
+        ),
     };
+    let recorded = match r.recorded {
+        Some(rec) => format!(
+            "; recorded fitness {} ({})",
+            rec.fitness,
+            if rec.fitness.to_bits() == o.fitness.to_bits() {
+                "identical"
+            } else {
+                "DIFFERENT"
+            }
+        ),
+        None => String::new(),
+    };
+    let which = match r.robots.len() {
+        1 => which,
+        n => format!("{which}, a team of {n} robots"),
+    };
+    format!(
+        "{}: {which}\nfitness {} (success {:.3}, {} steps, {}){recorded}\n",
+        loaded.path.display(),
+        o.fitness,
+        o.success,
+        o.steps,
+        if o.collided {
+            "collided"
+        } else {
+            "no collision"
+        }
+    )
+}
+
+/// Runs `ares replay`.
+pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
+    let loaded = load_target(args)?;
+    let mut staging = Staging::new();
+    let (r, sink, html) = play(&loaded, args, &mut staging)?;
     let mut to_stdout = false;
     if let Some(sink) = sink {
         to_stdout = sink.finish(&r.robots, &mut staging, || {
-            let doc = json!({
-                "ares_version": env!("CARGO_PKG_VERSION"),
-                "champion": loaded.path.display().to_string(),
-                "trial": r.trial,
-                "fresh_seed": r.fresh_seed,
-                "trial_set": match args.set() {
-                    TrialSet::Evaluation => "evaluation",
-                    TrialSet::Validation(_) => "validation",
-                    TrialSet::Replay(_) => "replay",
-                },
-                "outcome": r.outcome,
-                "recorded": r.recorded,
-                "record": RECORD_SLOT,
-            });
-            let text = serde_json::to_string_pretty(&doc).context("encoding the JSON output")?;
-            Ok(text + "\n")
+            trace_document(&loaded, args, &r)
         })?;
     }
     if let Some((path, html)) = html {
@@ -229,45 +302,7 @@ pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
     }
     staging.commit()?;
     if !to_stdout {
-        let o = &r.outcome;
-        let which = match args.set() {
-            TrialSet::Validation(seed) => {
-                format!("validation trial {} (trials seed {seed})", r.trial)
-            }
-            TrialSet::Replay(seed) => format!("fresh trial {} (seed {seed})", r.trial),
-            TrialSet::Evaluation => format!(
-                "trial {} of the evaluation in generation {}",
-                r.trial, loaded.champion.generation
-            ),
-        };
-        let recorded = match r.recorded {
-            Some(rec) => format!(
-                "; recorded fitness {} ({})",
-                rec.fitness,
-                if rec.fitness.to_bits() == o.fitness.to_bits() {
-                    "identical"
-                } else {
-                    "DIFFERENT"
-                }
-            ),
-            None => String::new(),
-        };
-        let which = match r.robots.len() {
-            1 => which,
-            n => format!("{which}, a team of {n} robots"),
-        };
-        write_stdout(&format!(
-            "{}: {which}\nfitness {} (success {:.3}, {} steps, {}){recorded}\n",
-            loaded.path.display(),
-            o.fitness,
-            o.success,
-            o.steps,
-            if o.collided {
-                "collided"
-            } else {
-                "no collision"
-            }
-        ))?;
+        write_stdout(&summary(&loaded, args, &r))?;
     }
     Ok(())
 }

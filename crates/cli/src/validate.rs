@@ -168,6 +168,148 @@ fn written_line(dest: &Destination, plot: Option<&Path>) -> String {
     }
 }
 
+/// The printed table of a validation: a line per level, then what was written.
+fn validation_table(
+    champion: &Path,
+    trials: u64,
+    threads: usize,
+    seconds: f64,
+    v: &ares_validate::Validation,
+    dest: &Destination,
+    plot: &Path,
+) -> String {
+    let mut table = format!(
+        "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8} {:>9}\n",
+        champion.display(),
+        trials,
+        "level",
+        "mean",
+        "std",
+        "95% CI",
+        "min",
+        "max",
+        "collided",
+        "success",
+        "complete"
+    );
+    for l in &v.levels {
+        let m = &l.summary;
+        let label = if l.matched {
+            format!("{} (matched)", l.label)
+        } else {
+            l.label.clone()
+        };
+        let _ = writeln!(
+            table,
+            "{label:<28} {:>8.4} {:>8.4} [{:>7.4}, {:>7.4}] {:>7.4} {:>7.4} {:>8.1}% {:>8.3} {:>8.1}%",
+            m.mean,
+            m.std,
+            m.ci95[0],
+            m.ci95[1],
+            m.min,
+            m.max,
+            100.0 * m.collision_rate,
+            m.success,
+            100.0 * m.complete
+        );
+    }
+    let _ = writeln!(table, "{}", written_line(dest, Some(plot)));
+    table
+}
+
+/// The printed table of a reality-gap matrix: rows evolved with, columns tested with.
+fn matrix_table(m: &ares_validate::RealityGapMatrix, trials: u64, dest: &Destination) -> String {
+    let mut table = format!(
+        "mean fitness over {} fresh trials (collision rate); rows: evolved with, columns: tested with\n{:<20}",
+        trials, ""
+    );
+    for r in &m.runs {
+        let _ = write!(table, " {:>18}", r.label);
+    }
+    table.push('\n');
+    for (r, row) in m.runs.iter().zip(&m.cells) {
+        let _ = write!(table, "{:<20}", r.label);
+        for c in row {
+            let _ = write!(
+                table,
+                " {:>9.4} ({:>5.1}%)",
+                c.mean,
+                100.0 * c.collision_rate
+            );
+        }
+        table.push('\n');
+    }
+    let _ = writeln!(table, "{}", written_line(dest, None));
+    table
+}
+
+/// The printed table of a group matrix: rows evolved at, columns tested at.
+fn group_matrix_table(
+    m: &ares_validate::GroupMatrix,
+    trials: u64,
+    trials_seed: u64,
+    dest: &Destination,
+    plot: &Path,
+) -> String {
+    let mut table = format!(
+        "median fresh-trial fitness of each group's champions over {} trials (seed {trials_seed}) [95% interval of the median] A12 against the column's diagonal; rows: evolved at, columns: tested at\n{:<14}",
+        trials, ""
+    );
+    for g in &m.groups {
+        let _ = write!(table, " {:>30}", g.label);
+    }
+    table.push('\n');
+    for (g, row) in m.groups.iter().zip(&m.cells) {
+        let _ = write!(table, "{:<14}", g.label);
+        for c in row {
+            let _ = write!(
+                table,
+                " {:>7.4} [{:.3}, {:.3}] {:>5.2}",
+                c.spread.median, c.median_interval.low, c.median_interval.high, c.a12_vs_diagonal
+            );
+        }
+        table.push('\n');
+    }
+    let _ = writeln!(table, "{}", written_line(dest, Some(plot)));
+    table
+}
+
+/// The groups of `--matrix` over replicates folders: each folder's champions, labelled by
+/// its name.
+fn matrix_groups(targets: &[PathBuf]) -> Result<Vec<ares_validate::MatrixGroup>, Failure> {
+    let mut groups = Vec::new();
+    for target in targets {
+        let label = target.file_name().map_or_else(
+            || target.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let champions = crate::compare::item_folders(&label, &target.display().to_string())?
+            .iter()
+            .map(|run| load_champion(run))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(Failure::bad_input)?;
+        groups.push(ares_validate::MatrixGroup { label, champions });
+    }
+    Ok(groups)
+}
+
+/// The runs of `--matrix`: each champion, labelled by its run folder's name.
+fn matrix_runs(
+    targets: &[PathBuf],
+) -> Result<Vec<(String, ares_validate::LoadedChampion)>, Failure> {
+    targets
+        .iter()
+        .map(|t| {
+            let label = t.file_name().map_or_else(
+                || t.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            load_champion(t).map(|l| (label, l))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(Failure::bad_input)
+}
+
 /// Runs `ares validate` (on every rank of an MPI job: rank 0 alone writes and prints).
 pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
     check_trials(args.trials)?;
@@ -230,42 +372,15 @@ pub fn run(args: &ValidateArgs, cluster: &Cluster) -> Result<(), Failure> {
             (plot.clone(), crate::plot::validation_svg(&v)?),
         ])?;
     }
-    let mut table = format!(
-        "{}: {} fresh trials per level, {threads} threads, {seconds:.2} s\n{:<28} {:>8} {:>8} {:>19} {:>7} {:>7} {:>9} {:>8} {:>9}\n",
-        loaded.path.display(),
+    let table = validation_table(
+        &loaded.path,
         args.trials,
-        "level",
-        "mean",
-        "std",
-        "95% CI",
-        "min",
-        "max",
-        "collided",
-        "success",
-        "complete"
+        threads,
+        seconds,
+        &v,
+        &dest,
+        &plot,
     );
-    for l in &v.levels {
-        let m = &l.summary;
-        let label = if l.matched {
-            format!("{} (matched)", l.label)
-        } else {
-            l.label.clone()
-        };
-        let _ = writeln!(
-            table,
-            "{label:<28} {:>8.4} {:>8.4} [{:>7.4}, {:>7.4}] {:>7.4} {:>7.4} {:>8.1}% {:>8.3} {:>8.1}%",
-            m.mean,
-            m.std,
-            m.ci95[0],
-            m.ci95[1],
-            m.min,
-            m.max,
-            100.0 * m.collision_rate,
-            m.success,
-            100.0 * m.complete
-        );
-    }
-    let _ = writeln!(table, "{}", written_line(&dest, Some(&plot)));
     write_stdout(&table)
 }
 
@@ -293,18 +408,7 @@ fn matrix(
     {
         return group_matrix(args, cluster, evaluator, quiet);
     }
-    let runs = args
-        .targets
-        .iter()
-        .map(|t| {
-            let label = t.file_name().map_or_else(
-                || t.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            );
-            load_champion(t).map(|l| (label, l))
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(Failure::bad_input)?;
+    let runs = matrix_runs(&args.targets)?;
     let dest = destination(
         args.out.as_deref(),
         args.targets[0].parent().unwrap_or(Path::new(".")),
@@ -334,27 +438,7 @@ fn matrix(
         let text = serde_json::to_string_pretty(&m).context("encoding the matrix")?;
         write(&out, &(text + "\n"))?;
     }
-    let mut table = format!(
-        "mean fitness over {} fresh trials (collision rate); rows: evolved with, columns: tested with\n{:<20}",
-        args.trials, ""
-    );
-    for r in &m.runs {
-        let _ = write!(table, " {:>18}", r.label);
-    }
-    table.push('\n');
-    for (r, row) in m.runs.iter().zip(&m.cells) {
-        let _ = write!(table, "{:<20}", r.label);
-        for c in row {
-            let _ = write!(
-                table,
-                " {:>9.4} ({:>5.1}%)",
-                c.mean,
-                100.0 * c.collision_rate
-            );
-        }
-        table.push('\n');
-    }
-    let _ = writeln!(table, "{}", written_line(&dest, None));
+    let table = matrix_table(&m, args.trials, &dest);
     write_stdout(&table)
 }
 
@@ -366,19 +450,7 @@ fn group_matrix(
     evaluator: &Engine,
     quiet: bool,
 ) -> Result<(), Failure> {
-    let mut groups = Vec::new();
-    for target in &args.targets {
-        let label = target.file_name().map_or_else(
-            || target.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        let champions = crate::compare::item_folders(&label, &target.display().to_string())?
-            .iter()
-            .map(|run| load_champion(run))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(Failure::bad_input)?;
-        groups.push(ares_validate::MatrixGroup { label, champions });
-    }
+    let groups = matrix_groups(&args.targets)?;
     let dest = destination(
         args.out.as_deref(),
         args.targets[0].parent().unwrap_or(Path::new(".")),
@@ -425,25 +497,6 @@ fn group_matrix(
             (out.clone(), text + "\n"),
         ])?;
     }
-    let mut table = format!(
-        "median fresh-trial fitness of each group's champions over {} trials (seed {trials_seed}) [95% interval of the median] A12 against the column's diagonal; rows: evolved at, columns: tested at\n{:<14}",
-        args.trials, ""
-    );
-    for g in &m.groups {
-        let _ = write!(table, " {:>30}", g.label);
-    }
-    table.push('\n');
-    for (g, row) in m.groups.iter().zip(&m.cells) {
-        let _ = write!(table, "{:<14}", g.label);
-        for c in row {
-            let _ = write!(
-                table,
-                " {:>7.4} [{:.3}, {:.3}] {:>5.2}",
-                c.spread.median, c.median_interval.low, c.median_interval.high, c.a12_vs_diagonal
-            );
-        }
-        table.push('\n');
-    }
-    let _ = writeln!(table, "{}", written_line(&dest, Some(&plot)));
+    let table = group_matrix_table(&m, args.trials, trials_seed, &dest, &plot);
     write_stdout(&table)
 }

@@ -140,30 +140,9 @@ pub fn replay_html(replay: &Replay, title: &str) -> Result<String, Failure> {
     )
 }
 
-/// The HTML page that animates a team's trial: `robots` are the team's worlds at the trial's
-/// end and `records` each robot's record, in team order (one of each for a lone robot, whose
-/// page is [`replay_html`]'s). The charts show robot 0's readings and signals.
-///
-/// Fails as bad input if robot 0's record has fewer than two rows: there would be nothing to
-/// play.
-pub fn team_html(
-    caption: &TrialCaption,
-    robots: &[World],
-    records: &[MotionRecord],
-    title: &str,
-) -> Result<String, Failure> {
-    let (Some(world), Some(record)) = (robots.first(), records.first()) else {
-        return Err(Failure::bad_input("--html: the trial has no robot"));
-    };
-    if record.len() < 2 {
-        return Err(Failure::bad_input(format!(
-            "--html: the trial recorded {} row(s); the viewer needs at least 2 (the start and one step)",
-            record.len()
-        )));
-    }
-    let column = |name: &str| column(record, name);
-    let robot = world.robot();
-
+/// The charts of a viewer page: robot 0's readings, one chart per kind of sensor, and its
+/// motor signals.
+fn charts(world: &World, record: &MotionRecord) -> Result<Vec<Chart>, Failure> {
     // The brain inputs are the columns right after `vy`, in `input_names` order (see
     // MotionRecord); taken by position, since `odo_x` may appear twice.
     let first_input = record
@@ -194,14 +173,56 @@ pub fn team_html(
         series: vec![
             Series {
                 name: "sigL".into(),
-                values: column("sigL")?,
+                values: column(record, "sigL")?,
             },
             Series {
                 name: "sigR".into(),
-                values: column("sigR")?,
+                values: column(record, "sigR")?,
             },
         ],
     });
+    Ok(charts)
+}
+
+/// The IR sensors of `robot`, as the page draws them.
+fn ir_drawings(robot: &ares_sim::RobotConfig) -> Vec<IrDrawing> {
+    robot
+        .ir_sensors
+        .iter()
+        .map(|s| IrDrawing {
+            angle: s.angle,
+            opening: s.opening,
+            rays: s.rays,
+            range: s.range,
+        })
+        .collect()
+}
+
+/// The HTML page that animates a team's trial: `robots` are the team's worlds at the trial's
+/// end and `records` each robot's record, in team order (one of each for a lone robot, whose
+/// page is [`replay_html`]'s). The charts show robot 0's readings and signals.
+///
+/// Fails as bad input if robot 0's record has fewer than two rows: there would be nothing to
+/// play.
+pub fn team_html(
+    caption: &TrialCaption,
+    robots: &[World],
+    records: &[MotionRecord],
+    title: &str,
+) -> Result<String, Failure> {
+    let (Some(world), Some(record)) = (robots.first(), records.first()) else {
+        return Err(Failure::bad_input("--html: the trial has no robot"));
+    };
+    if record.len() < 2 {
+        return Err(Failure::bad_input(format!(
+            "--html: the trial recorded {} row(s); the viewer needs at least 2 (the start and one step)",
+            record.len()
+        )));
+    }
+    let column = |name: &str| column(record, name);
+    let robot = world.robot();
+
+    let charts = charts(world, record)?;
 
     let others = records[1..]
         .iter()
@@ -226,16 +247,7 @@ pub fn team_html(
             .map(|p| p.iter().map(|v| [v.x, v.y]).collect())
             .collect(),
         lights: world.arena().lights().iter().map(|l| [l.x, l.y]).collect(),
-        ir: robot
-            .ir_sensors
-            .iter()
-            .map(|s| IrDrawing {
-                angle: s.angle,
-                opening: s.opening,
-                rays: s.rays,
-                range: s.range,
-            })
-            .collect(),
+        ir: ir_drawings(robot),
         // A halted robot's own clock stops; a team's page runs on the team's.
         time: match others.is_empty() {
             true => column("time")?,

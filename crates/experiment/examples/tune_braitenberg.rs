@@ -70,12 +70,9 @@ struct Tuning {
     evaluations: u64,
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let [file, out] = &args[..] else {
-        eprintln!("usage: tune_braitenberg EXPERIMENT.toml OUT_DIR");
-        std::process::exit(2);
-    };
+/// The experiment of `file` made the baseline's: a linear network with clamped outputs, the
+/// tuning seed, its own name.
+fn baseline_experiment(file: &str) -> Result<Experiment, Box<dyn std::error::Error>> {
     let src = std::fs::read_to_string(file)?;
     let mut config: ExperimentConfig = parse_toml(&src, Path::new(file))?;
     config.name = format!("{}-braitenberg", config.name);
@@ -92,9 +89,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         4,
         "the baseline expects 4 IR sensors"
     );
-    let evaluator = ParallelEvaluator::new(0)?;
-    let mut evaluations = 0u64;
+    Ok(experiment)
+}
 
+/// The best gains of the grid on the first `GRID_TRIALS` trials, with their fitness;
+/// `evaluations` counts the gains scored.
+fn grid_search(
+    experiment: &Experiment,
+    evaluator: &impl Evaluator,
+    evaluations: &mut u64,
+) -> (Gains, f64) {
     let gains = [-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0];
     let mut best = ([0.0; 5], f64::MIN);
     for b in [0.4, 0.6, 0.8, 1.0] {
@@ -103,8 +107,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 for qf in gains {
                     for qs in gains {
                         let g = [b, pf, ps, qf, qs];
-                        let f = score(&experiment, &evaluator, &g, GRID_TRIALS);
-                        evaluations += 1;
+                        let f = score(experiment, evaluator, &g, GRID_TRIALS);
+                        *evaluations += 1;
                         if f > best.1 {
                             best = (g, f);
                         }
@@ -113,11 +117,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
-    let grid_best = best;
-    let mut current = (
-        grid_best.0,
-        score(&experiment, &evaluator, &grid_best.0, TUNING_TRIALS),
-    );
+    best
+}
+
+/// The coordinate search from `start` on all `TUNING_TRIALS` trials: each gain moved by
+/// +-step while that helps, the step halved from 0.5 down to 1/32.
+fn coordinate_search(
+    experiment: &Experiment,
+    evaluator: &impl Evaluator,
+    start: Gains,
+    evaluations: &mut u64,
+) -> (Gains, f64) {
+    let mut current = (start, score(experiment, evaluator, &start, TUNING_TRIALS));
     let mut step = 0.5;
     while step >= 1.0 / 32.0 {
         let mut improved = true;
@@ -127,8 +138,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 for sign in [1.0, -1.0] {
                     let mut g = current.0;
                     g[k] = (g[k] + sign * step).clamp(-5.0, 5.0);
-                    let f = score(&experiment, &evaluator, &g, TUNING_TRIALS);
-                    evaluations += 1;
+                    let f = score(experiment, evaluator, &g, TUNING_TRIALS);
+                    *evaluations += 1;
                     if f > current.1 {
                         current = (g, f);
                         improved = true;
@@ -138,15 +149,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         step /= 2.0;
     }
-    let (g, fitness) = current;
-    eprintln!(
-        "grid best {:?} {:.4}; tuned {g:?} {fitness:.4}",
-        grid_best.0, grid_best.1
-    );
+    current
+}
 
-    let dir = PathBuf::from(out);
-    std::fs::create_dir_all(&dir)?;
-    let genome = genome(&experiment, &g);
+/// Writes the champion file of the gains `g` (of tuning fitness `fitness`) to `dir`.
+fn write_champion(
+    experiment: &Experiment,
+    evaluator: &impl Evaluator,
+    g: &Gains,
+    fitness: f64,
+    dir: &Path,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let genome = genome(experiment, g);
     let mut network = experiment.spec().decode(&genome)?;
     let (generation_fitness, _) = experiment.evaluate_network(&mut network, 0);
     let champion = Champion {
@@ -156,14 +170,37 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         individual: 0,
         selection_fitness: Some(fitness),
     };
-    let mut file = ChampionFile::of(&experiment, &champion).ok_or("no champion")?;
+    let mut file = ChampionFile::of(experiment, &champion).ok_or("no champion")?;
     file.selection_trials = TUNING_TRIALS;
-    file.measured_fitness = experiment.measured_fitness(&file.network, &evaluator);
+    file.measured_fitness = experiment.measured_fitness(&file.network, evaluator);
     file.measured_trials = experiment.config().task.measure_trials;
     std::fs::write(
         dir.join("champion.json"),
         serde_json::to_string_pretty(&file)? + "\n",
     )?;
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let [file, out] = &args[..] else {
+        eprintln!("usage: tune_braitenberg EXPERIMENT.toml OUT_DIR");
+        std::process::exit(2);
+    };
+    let experiment = baseline_experiment(file)?;
+    let evaluator = ParallelEvaluator::new(0)?;
+    let mut evaluations = 0u64;
+
+    let grid_best = grid_search(&experiment, &evaluator, &mut evaluations);
+    let (g, fitness) = coordinate_search(&experiment, &evaluator, grid_best.0, &mut evaluations);
+    eprintln!(
+        "grid best {:?} {:.4}; tuned {g:?} {fitness:.4}",
+        grid_best.0, grid_best.1
+    );
+
+    let dir = PathBuf::from(out);
+    std::fs::create_dir_all(&dir)?;
+    write_champion(&experiment, &evaluator, &g, fitness, &dir)?;
     let tuning = Tuning {
         procedure: "grid (b in {0.4,0.6,0.8,1.0}, gains in {-2,-1,-0.5,0,0.5,1,2}) on the first \
                     grid_trials tuning trials, then coordinate search (steps 0.5 to 1/32) on all \

@@ -235,60 +235,19 @@ impl EdgeGrid {
         }
         // Clip the segment to the grid; outside it there are no edges.
         let d = b - a;
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        let lo = self.origin;
-        let hi = Vec2::new(
-            lo.x + self.cols as f64 * self.cell,
-            lo.y + self.rows as f64 * self.cell,
-        );
-        for (p, dp, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
-            if dp == 0.0 {
-                if p < l || p > h {
-                    return false;
-                }
-            } else {
-                let (ta, tb) = ((l - p) / dp, (h - p) / dp);
-                t0 = t0.max(ta.min(tb));
-                t1 = t1.min(ta.max(tb));
-            }
-        }
-        // (NaN from a non-finite segment fails this too.)
-        if t0.partial_cmp(&t1).is_none_or(|o| o.is_gt()) {
+        let Some((t0, t1)) = self.clip(a, d) else {
             return false;
-        }
-        let start = a + d * t0;
+        };
         let last_col = self.cols as i64 - 1;
         let last_row = self.rows as i64 - 1;
-        let mut col = (((start.x - lo.x) * self.inv_cell).floor() as i64).clamp(0, last_col);
-        let mut row = (((start.y - lo.y) * self.inv_cell).floor() as i64).clamp(0, last_row);
-        let end = a + d * t1;
-        let end_col = (((end.x - lo.x) * self.inv_cell).floor() as i64).clamp(0, last_col);
-        let end_row = (((end.y - lo.y) * self.inv_cell).floor() as i64).clamp(0, last_row);
+        let (mut col, mut row) = self.cell_at(a + d * t0);
+        let (end_col, end_row) = self.cell_at(a + d * t1);
         let step_col: i64 = if d.x > 0.0 { 1 } else { -1 };
         let step_row: i64 = if d.y > 0.0 { 1 } else { -1 };
-        // Parameter t at which the walk crosses the next column and row boundary.
-        let boundary =
-            |i: i64, step: i64, origin: f64| origin + (i + i64::from(step > 0)) as f64 * self.cell;
-        let mut next_x = if d.x != 0.0 {
-            (boundary(col, step_col, lo.x) - a.x) / d.x
-        } else {
-            f64::INFINITY
-        };
-        let mut next_y = if d.y != 0.0 {
-            (boundary(row, step_row, lo.y) - a.y) / d.y
-        } else {
-            f64::INFINITY
-        };
-        let dt_x = if d.x != 0.0 {
-            self.cell / d.x.abs()
-        } else {
-            f64::INFINITY
-        };
-        let dt_y = if d.y != 0.0 {
-            self.cell / d.y.abs()
-        } else {
-            f64::INFINITY
-        };
+        // Parameter t at which the walk crosses the next column and row boundary, and between
+        // two crossings.
+        let (mut next_x, dt_x) = self.crossings(col, step_col, self.origin.x, a.x, d.x);
+        let (mut next_y, dt_y) = self.crossings(row, step_row, self.origin.y, a.y, d.y);
         // At most every column and row once: the walk ends even if rounding misses the end cell.
         for _ in 0..(self.cols + self.rows) {
             let cell = row as usize * self.cols + col as usize;
@@ -310,6 +269,59 @@ impl EdgeGrid {
             }
         }
         false
+    }
+
+    /// The part `t0..=t1` of the segment from `a` along `d` inside the grid, or None if it
+    /// misses the grid (or is not finite).
+    #[inline]
+    fn clip(&self, a: Vec2, d: Vec2) -> Option<(f64, f64)> {
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        let lo = self.origin;
+        let hi = Vec2::new(
+            lo.x + self.cols as f64 * self.cell,
+            lo.y + self.rows as f64 * self.cell,
+        );
+        for (p, dp, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
+            if dp == 0.0 {
+                if p < l || p > h {
+                    return None;
+                }
+            } else {
+                let (ta, tb) = ((l - p) / dp, (h - p) / dp);
+                t0 = t0.max(ta.min(tb));
+                t1 = t1.min(ta.max(tb));
+            }
+        }
+        // (NaN from a non-finite segment fails this too.)
+        if t0.partial_cmp(&t1).is_none_or(|o| o.is_gt()) {
+            return None;
+        }
+        Some((t0, t1))
+    }
+
+    /// The (column, row) of the cell holding `p`, clamped to the grid.
+    #[inline]
+    fn cell_at(&self, p: Vec2) -> (i64, i64) {
+        let lo = self.origin;
+        let last_col = self.cols as i64 - 1;
+        let last_row = self.rows as i64 - 1;
+        (
+            (((p.x - lo.x) * self.inv_cell).floor() as i64).clamp(0, last_col),
+            (((p.y - lo.y) * self.inv_cell).floor() as i64).clamp(0, last_row),
+        )
+    }
+
+    /// Along one axis, for a walk from `p` moving `dp` per unit t, in cell `i` stepping by
+    /// `step`: the t at which it crosses the next cell boundary (the grid starting at
+    /// `origin`), and the t between two crossings (infinite when it does not move).
+    #[inline]
+    fn crossings(&self, i: i64, step: i64, origin: f64, p: f64, dp: f64) -> (f64, f64) {
+        if dp != 0.0 {
+            let boundary = origin + (i + i64::from(step > 0)) as f64 * self.cell;
+            ((boundary - p) / dp, self.cell / dp.abs())
+        } else {
+            (f64::INFINITY, f64::INFINITY)
+        }
     }
 }
 

@@ -175,6 +175,60 @@ fn list_reach(reach: f64) -> f64 {
     reach * (1.0 + SKIN_PER_REACH * (1.0 + SKIN_SLACK))
 }
 
+/// The fitted sensors, each prepared for `arena` (so that no step allocates), with its
+/// schedule at time step `dt` and its sight widened by `widening` (m); also the input slots
+/// they fill, their sights, and the farthest sight centre from the body's (m).
+fn fit_sensors(
+    fitted: Vec<Sensor>,
+    arena: &Arena,
+    dt: f64,
+    widening: f64,
+) -> (Vec<Timed>, usize, Sights, f64) {
+    let mut slots = 0;
+    let mut sights = Sights::default();
+    let mut sight_arm: f64 = 0.0;
+    let sensors: Vec<Timed> = fitted
+        .into_iter()
+        .map(|sensor| {
+            sensor.prepare(arena); // so that no step allocates
+            let inputs = sensor.inputs();
+            slots += inputs;
+            let sight = sensor.sight().map(|d| {
+                sight_arm = sight_arm.max(d.centre.norm_sq().sqrt());
+                Disc {
+                    radius: d.radius + widening,
+                    ..d
+                }
+            });
+            Timed {
+                schedule: schedule(sensor.timing(), dt),
+                sight_bit: sights.add(sight),
+                sensor,
+                inputs,
+            }
+        })
+        .collect();
+    (sensors, slots, sights, sight_arm)
+}
+
+/// The noise draws of one step from each source that draws any.
+fn draws_per_step(ir_bank: Option<&IrBank>, robot: &RobotConfig) -> Vec<(NoiseSource, usize)> {
+    [
+        (NoiseSource::Ir, ir_bank.map_or(0, IrBank::draws)),
+        (
+            NoiseSource::Motor,
+            2 * usize::from(robot.motors.torque_noise > 0.0),
+        ),
+        (
+            NoiseSource::Odometer,
+            2 * usize::from(robot.odometer.noise > 0.0),
+        ),
+    ]
+    .into_iter()
+    .filter(|&(_, n)| n > 0)
+    .collect()
+}
+
 /// How far from the robot's centre an edge can matter: to the body or to any sensor.
 fn reach(sensors: &[Sensor], radius: f64) -> f64 {
     sensors
@@ -221,47 +275,11 @@ impl World {
         let dt = config.dt;
         let reach = reach(&fitted, robot.body.radius);
         let robot_reach = robot_reach(&fitted, robot.body.radius);
-        let mut slots = 0;
         let skin = SKIN_PER_REACH * reach;
         let widening = skin * (1.0 + SKIN_SLACK);
-        let mut sights = Sights::default();
-        let mut sight_arm: f64 = 0.0;
-        let sensors: Vec<Timed> = fitted
-            .into_iter()
-            .map(|sensor| {
-                sensor.prepare(&config.arena); // so that no step allocates
-                let inputs = sensor.inputs();
-                slots += inputs;
-                let sight = sensor.sight().map(|d| {
-                    sight_arm = sight_arm.max(d.centre.norm_sq().sqrt());
-                    Disc {
-                        radius: d.radius + widening,
-                        ..d
-                    }
-                });
-                Timed {
-                    schedule: schedule(sensor.timing(), dt),
-                    sight_bit: sights.add(sight),
-                    sensor,
-                    inputs,
-                }
-            })
-            .collect();
+        let (sensors, slots, sights, sight_arm) = fit_sensors(fitted, &config.arena, dt, widening);
         let ir_bank = ir_bank(&sensors);
-        let draws_per_step = [
-            (NoiseSource::Ir, ir_bank.as_ref().map_or(0, IrBank::draws)),
-            (
-                NoiseSource::Motor,
-                2 * usize::from(robot.motors.torque_noise > 0.0),
-            ),
-            (
-                NoiseSource::Odometer,
-                2 * usize::from(robot.odometer.noise > 0.0),
-            ),
-        ]
-        .into_iter()
-        .filter(|&(_, n)| n > 0)
-        .collect();
+        let draws_per_step = draws_per_step(ir_bank.as_ref(), &robot);
         let inputs = slots + if robot.odometer.brain_input { 3 } else { 0 };
         debug_assert_eq!(inputs, robot.input_names().len());
         let start = Pose {

@@ -85,15 +85,8 @@ fn stat(what: &str) -> ValidateError {
     ValidateError::BadRequest(format!("the matrix has no {what} to summarise"))
 }
 
-/// Tests every champion of every group at every group's evolved level on `trials` trials
-/// drawn from `trials_seed`.
-pub fn group_matrix(
-    groups: &[MatrixGroup],
-    trials: u64,
-    trials_seed: u64,
-    evaluator: &impl Evaluator,
-    done: &(dyn Fn() + Sync),
-) -> Result<GroupMatrix, ValidateError> {
+/// Refuses fewer than 2 groups, a group without a champion, or no trials.
+fn check_request(groups: &[MatrixGroup], trials: u64) -> Result<(), ValidateError> {
     if groups.len() < 2 || groups.iter().any(|g| g.champions.is_empty()) {
         return Err(ValidateError::BadRequest(format!(
             "--matrix needs at least 2 groups of runs evolved at different levels, each with a champion; {} given",
@@ -105,12 +98,19 @@ pub fn group_matrix(
             "--trials 0: give at least 1 trial".into(),
         ));
     }
-    let levels: Vec<NoiseConfig> = groups
-        .iter()
-        .map(|g| g.champions[0].experiment.config().noise)
-        .collect();
-    // raw[i][j]: per champion of group i, its summary at level j.
-    let raw = groups
+    Ok(())
+}
+
+/// Every champion of every group measured at every level: `[group][level][champion]`;
+/// `(trials, trials_seed)`: the common trials.
+fn measure(
+    groups: &[MatrixGroup],
+    levels: &[NoiseConfig],
+    (trials, trials_seed): (u64, u64),
+    evaluator: &impl Evaluator,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<Vec<Vec<Summary>>>, ValidateError> {
+    groups
         .iter()
         .map(|g| {
             levels
@@ -126,31 +126,53 @@ pub fn group_matrix(
                 })
                 .collect::<Result<Vec<_>, _>>()
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+}
+
+/// One cell: the champions' fitnesses `f` at a level against the `diagonal` (the fitnesses
+/// of the champions evolved at that level), with their `summaries`.
+fn cell(f: Vec<f64>, diagonal: &[f64], summaries: &[Summary]) -> Result<GroupCell, ValidateError> {
+    let collisions: Vec<f64> = summaries.iter().map(|s| s.collision_rate).collect();
+    let a = a12(&f, diagonal).ok_or_else(|| stat("fitness"))?;
+    let p = mann_whitney_u(&f, diagonal)
+        .ok_or_else(|| stat("fitness"))?
+        .p;
+    Ok(GroupCell {
+        spread: Spread::of(&f).ok_or_else(|| stat("fitness"))?,
+        median_interval: median_interval(&f).ok_or_else(|| stat("fitness"))?,
+        median_collision_rate: Spread::of(&collisions)
+            .ok_or_else(|| stat("collision rate"))?
+            .median,
+        a12_vs_diagonal: a,
+        magnitude: Magnitude::of(a),
+        p_vs_diagonal: p,
+        fitness: f,
+        collision_rate: collisions,
+    })
+}
+
+/// Tests every champion of every group at every group's evolved level on `trials` trials
+/// drawn from `trials_seed`.
+pub fn group_matrix(
+    groups: &[MatrixGroup],
+    trials: u64,
+    trials_seed: u64,
+    evaluator: &impl Evaluator,
+    done: &(dyn Fn() + Sync),
+) -> Result<GroupMatrix, ValidateError> {
+    check_request(groups, trials)?;
+    let levels: Vec<NoiseConfig> = groups
+        .iter()
+        .map(|g| g.champions[0].experiment.config().noise)
+        .collect();
+    // raw[i][j]: per champion of group i, its summary at level j.
+    let raw = measure(groups, &levels, (trials, trials_seed), evaluator, done)?;
     let fitness = |i: usize, j: usize| -> Vec<f64> { raw[i][j].iter().map(|s| s.mean).collect() };
     let mut cells = Vec::with_capacity(groups.len());
     for (i, raw_row) in raw.iter().enumerate() {
         let mut row = Vec::with_capacity(groups.len());
         for (j, summaries) in raw_row.iter().enumerate() {
-            let f = fitness(i, j);
-            let diagonal = fitness(j, j);
-            let collisions: Vec<f64> = summaries.iter().map(|s| s.collision_rate).collect();
-            let a = a12(&f, &diagonal).ok_or_else(|| stat("fitness"))?;
-            let p = mann_whitney_u(&f, &diagonal)
-                .ok_or_else(|| stat("fitness"))?
-                .p;
-            row.push(GroupCell {
-                spread: Spread::of(&f).ok_or_else(|| stat("fitness"))?,
-                median_interval: median_interval(&f).ok_or_else(|| stat("fitness"))?,
-                median_collision_rate: Spread::of(&collisions)
-                    .ok_or_else(|| stat("collision rate"))?
-                    .median,
-                a12_vs_diagonal: a,
-                magnitude: Magnitude::of(a),
-                p_vs_diagonal: p,
-                fitness: f,
-                collision_rate: collisions,
-            });
+            row.push(cell(fitness(i, j), &fitness(j, j), summaries)?);
         }
         cells.push(row);
     }

@@ -4,6 +4,7 @@
 //! cells found are exactly those of testing every cell against every edge; the work is bounded
 //! by [`MAX_GRID_TESTS`], so a fine grid over a many-vertex arena is refused, not waited for.
 
+use ares_sim::geometry::Edge;
 use ares_sim::{Arena, Vec2};
 
 /// The most cell-edge tests the grid may take (about a second in an optimised build).
@@ -47,65 +48,8 @@ pub fn exploration_grid(arena: &Arena, cell: f64, radius: f64) -> Option<Grid> {
     let columns = (((hi.x - lo.x) / cell).ceil() as usize).clamp(1, MAX_CELLS);
     let rows = (((hi.y - lo.y) / cell).ceil() as usize).clamp(1, MAX_CELLS / columns.max(1));
 
-    // Edges that may come within `radius` of a row, swept in order of their lowest point; a
-    // margin of a cell keeps rounding from ever leaving out an edge that matters.
-    let edges = arena.edges();
-    let y_range = |i: usize| {
-        let e = &edges[i];
-        let (a, b) = (e.start.y, e.start.y + e.dir.y);
-        (a.min(b), a.max(b))
-    };
-    let mut near_order: Vec<usize> = (0..edges.len()).collect();
-    near_order.sort_by(|&i, &j| y_range(i).0.total_cmp(&y_range(j).0));
-    let margin = radius + cell;
-    // Polygon sides, as the inside test walks them, swept the same way.
-    let sides: Vec<(usize, Vec2, Vec2)> = arena
-        .polygons()
-        .iter()
-        .enumerate()
-        .flat_map(|(k, poly)| {
-            (0..poly.len()).map(move |i| (k, poly[i], poly[(i + 1) % poly.len()]))
-        })
-        .collect();
-    let mut side_order: Vec<usize> = (0..sides.len()).collect();
-    side_order.sort_by(|&i, &j| {
-        let low = |s: usize| sides[s].1.y.min(sides[s].2.y);
-        low(i).total_cmp(&low(j))
-    });
-
-    let sweep = |visit: &mut RowVisit| {
-        let (mut next_near, mut next_side) = (0, 0);
-        let mut near: Vec<usize> = Vec::new();
-        let mut crossing: Vec<usize> = Vec::new();
-        let mut crossings: Vec<(usize, f64)> = Vec::new();
-        for r in 0..rows {
-            let y = lo.y + (r as f64 + 0.5) * cell;
-            while next_near < near_order.len() && y_range(near_order[next_near]).0 <= y + margin {
-                near.push(near_order[next_near]);
-                next_near += 1;
-            }
-            near.retain(|&i| y_range(i).1 >= y - margin);
-            while next_side < side_order.len() && {
-                let s = sides[side_order[next_side]];
-                s.1.y.min(s.2.y) <= y
-            } {
-                crossing.push(side_order[next_side]);
-                next_side += 1;
-            }
-            crossing.retain(|&s| sides[s].1.y.max(sides[s].2.y) >= y);
-            // Where each side the row crosses meets it, computed as the even-odd test does.
-            crossings.clear();
-            crossings.extend(crossing.iter().filter_map(|&s| {
-                let (k, a, b) = sides[s];
-                ((a.y > y) != (b.y > y)).then(|| (k, a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)))
-            }));
-            crossings.sort_by_key(|&(k, _)| k);
-            if !visit(y, &near, &crossings) {
-                return false;
-            }
-        }
-        true
-    };
+    let rows_sweep = RowSweep::new(arena, lo.y, cell, rows, radius);
+    let sweep = |visit: &mut RowVisit| rows_sweep.sweep(visit);
     // The cost first, so that a grid too costly is refused before any of its work is done.
     let mut tests: u64 = 0;
     let affordable = sweep(&mut |_, near, crossings| {
@@ -131,6 +75,111 @@ pub fn exploration_grid(arena: &Arena, cell: f64, radius: f64) -> Option<Grid> {
         rows,
         reachable: reachable.max(1),
     })
+}
+
+/// The rows of a grid, swept in order of y, with the edges and polygon sides each row meets.
+struct RowSweep<'a> {
+    /// The arena's edges.
+    edges: &'a [Edge],
+    /// The edges, in order of their lowest point.
+    near_order: Vec<usize>,
+    /// Polygon sides (polygon, start, end), as the inside test walks them.
+    sides: Vec<(usize, Vec2, Vec2)>,
+    /// The sides, in order of their lowest point.
+    side_order: Vec<usize>,
+    /// How far from a row an edge is near it (m).
+    margin: f64,
+    /// The grid's lowest y (m).
+    lo_y: f64,
+    /// The cell side (m).
+    cell: f64,
+    /// Rows of the grid.
+    rows: usize,
+}
+
+impl<'a> RowSweep<'a> {
+    fn new(arena: &'a Arena, lo_y: f64, cell: f64, rows: usize, radius: f64) -> Self {
+        // Edges that may come within `radius` of a row, swept in order of their lowest point; a
+        // margin of a cell keeps rounding from ever leaving out an edge that matters.
+        let edges = arena.edges();
+        let mut near_order: Vec<usize> = (0..edges.len()).collect();
+        near_order.sort_by(|&i, &j| y_range(&edges[i]).0.total_cmp(&y_range(&edges[j]).0));
+        let margin = radius + cell;
+        // Polygon sides, as the inside test walks them, swept the same way.
+        let sides: Vec<(usize, Vec2, Vec2)> = arena
+            .polygons()
+            .iter()
+            .enumerate()
+            .flat_map(|(k, poly)| {
+                (0..poly.len()).map(move |i| (k, poly[i], poly[(i + 1) % poly.len()]))
+            })
+            .collect();
+        let mut side_order: Vec<usize> = (0..sides.len()).collect();
+        side_order.sort_by(|&i, &j| {
+            let low = |s: usize| sides[s].1.y.min(sides[s].2.y);
+            low(i).total_cmp(&low(j))
+        });
+        Self {
+            edges,
+            near_order,
+            sides,
+            side_order,
+            margin,
+            lo_y,
+            cell,
+            rows,
+        }
+    }
+
+    /// The lowest and highest y of edge `i`.
+    fn y_range(&self, i: usize) -> (f64, f64) {
+        y_range(&self.edges[i])
+    }
+
+    /// Shows `visit` each row in turn; false if it stopped the sweep.
+    fn sweep(&self, visit: &mut RowVisit) -> bool {
+        let (near_order, sides, side_order) = (&self.near_order, &self.sides, &self.side_order);
+        let margin = self.margin;
+        let (mut next_near, mut next_side) = (0, 0);
+        let mut near: Vec<usize> = Vec::new();
+        let mut crossing: Vec<usize> = Vec::new();
+        let mut crossings: Vec<(usize, f64)> = Vec::new();
+        for r in 0..self.rows {
+            let y = self.lo_y + (r as f64 + 0.5) * self.cell;
+            while next_near < near_order.len()
+                && self.y_range(near_order[next_near]).0 <= y + margin
+            {
+                near.push(near_order[next_near]);
+                next_near += 1;
+            }
+            near.retain(|&i| self.y_range(i).1 >= y - margin);
+            while next_side < side_order.len() && {
+                let s = sides[side_order[next_side]];
+                s.1.y.min(s.2.y) <= y
+            } {
+                crossing.push(side_order[next_side]);
+                next_side += 1;
+            }
+            crossing.retain(|&s| sides[s].1.y.max(sides[s].2.y) >= y);
+            // Where each side the row crosses meets it, computed as the even-odd test does.
+            crossings.clear();
+            crossings.extend(crossing.iter().filter_map(|&s| {
+                let (k, a, b) = sides[s];
+                ((a.y > y) != (b.y > y)).then(|| (k, a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)))
+            }));
+            crossings.sort_by_key(|&(k, _)| k);
+            if !visit(y, &near, &crossings) {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// The lowest and highest y of an edge.
+fn y_range(e: &Edge) -> (f64, f64) {
+    let (a, b) = (e.start.y, e.start.y + e.dir.y);
+    (a.min(b), a.max(b))
 }
 
 /// Whether a point at `x` on the row lies inside a polygon: an odd number of its polygon's

@@ -140,6 +140,62 @@ fn copy_points<R: Read + Seek>(
     Ok(())
 }
 
+/// Each robot's IR rays, each to the wall or the other robot's body it meets.
+fn draw_team_rays(s: &mut String, robots: &[World]) {
+    s.push_str("<g id=\"rays\" stroke=\"#000\">\n");
+    let bodies: Vec<Disc> = robots.iter().map(World::body_disc).collect();
+    for (i, w) in robots.iter().enumerate() {
+        let others: Vec<Disc> = bodies
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .map(|(_, &d)| d)
+            .collect();
+        draw_rays(s, w, &others);
+    }
+    s.push_str("</g>\n");
+}
+
+/// Each robot's body and heading at its final pose (filled in red if it touched something),
+/// closing the flipped group, then the robots' indices, upright.
+fn draw_team_bodies(s: &mut String, robots: &[World], radius: f64) {
+    s.push_str("<g id=\"robots\">\n");
+    for (i, w) in robots.iter().enumerate() {
+        let pose = w.state().pose;
+        let nose = Vec2::new(pose.x, pose.y) + Vec2::from_angle(pose.heading) * radius;
+        let fill = if w.collided() { "#c0392b" } else { "none" };
+        let _ = writeln!(
+            s,
+            r#"<g class="robot" id="robot-{i}" stroke="{c}"><circle cx="{}" cy="{}" r="{radius}" fill="{fill}" fill-opacity="0.4"/><line x1="{}" y1="{}" x2="{}" y2="{}"/></g>"#,
+            pose.x,
+            pose.y,
+            pose.x,
+            pose.y,
+            nose.x,
+            nose.y,
+            c = colour(i)
+        );
+    }
+    s.push_str("</g>\n</g>\n");
+    // The labels, outside the flipped group so that the text reads upright.
+    let _ = writeln!(
+        s,
+        r#"<g id="labels" font-family="sans-serif" font-size="{}" text-anchor="middle" dominant-baseline="central">"#,
+        radius
+    );
+    for (i, w) in robots.iter().enumerate() {
+        let pose = w.state().pose;
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}" fill="{}">{i}</text>"#,
+            pose.x,
+            -pose.y,
+            colour(i)
+        );
+    }
+    s.push_str("</g>\n</svg>\n");
+}
+
 /// Writes the SVG drawing of a team's run to `out`: the arena of `robots` (the team's worlds
 /// at the run's end), spanning `lo` to `hi` and a margin, robot i's path (`<polyline
 /// id="path-i">`, and with [`SvgOptions::odometric_ghost`] its odometer's, dashed) read from
@@ -183,54 +239,9 @@ pub fn write_team_svg<R: Read + Seek>(
         )?;
     }
     if options.sensor_rays {
-        s.push_str("<g id=\"rays\" stroke=\"#000\">\n");
-        let bodies: Vec<Disc> = robots.iter().map(World::body_disc).collect();
-        for (i, w) in robots.iter().enumerate() {
-            let others: Vec<Disc> = bodies
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != i)
-                .map(|(_, &d)| d)
-                .collect();
-            draw_rays(&mut s, w, &others);
-        }
-        s.push_str("</g>\n");
+        draw_team_rays(&mut s, robots);
     }
-    s.push_str("<g id=\"robots\">\n");
-    for (i, w) in robots.iter().enumerate() {
-        let pose = w.state().pose;
-        let nose = Vec2::new(pose.x, pose.y) + Vec2::from_angle(pose.heading) * radius;
-        let fill = if w.collided() { "#c0392b" } else { "none" };
-        let _ = writeln!(
-            s,
-            r#"<g class="robot" id="robot-{i}" stroke="{c}"><circle cx="{}" cy="{}" r="{radius}" fill="{fill}" fill-opacity="0.4"/><line x1="{}" y1="{}" x2="{}" y2="{}"/></g>"#,
-            pose.x,
-            pose.y,
-            pose.x,
-            pose.y,
-            nose.x,
-            nose.y,
-            c = colour(i)
-        );
-    }
-    s.push_str("</g>\n</g>\n");
-    // The labels, outside the flipped group so that the text reads upright.
-    let _ = writeln!(
-        s,
-        r#"<g id="labels" font-family="sans-serif" font-size="{}" text-anchor="middle" dominant-baseline="central">"#,
-        radius
-    );
-    for (i, w) in robots.iter().enumerate() {
-        let pose = w.state().pose;
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="{}" fill="{}">{i}</text>"#,
-            pose.x,
-            -pose.y,
-            colour(i)
-        );
-    }
-    s.push_str("</g>\n</svg>\n");
+    draw_team_bodies(&mut s, robots, radius);
     out.write_all(s.as_bytes())
 }
 

@@ -62,17 +62,8 @@ pub fn check_polygons(polygons: &[Vec<[f64; 2]>]) -> Result<(), Problem> {
     Ok(())
 }
 
-/// Checks the polygon written at `key`.
-pub fn check_polygon(key: &str, poly: &[[f64; 2]]) -> Result<(), Problem> {
-    if poly.len() < 3 {
-        return Err(problem(
-            key,
-            format!(
-                "a polygon of {} point(s) is not allowed: give at least 3 [x, y] vertices",
-                poly.len()
-            ),
-        ));
-    }
+/// Each vertex of the polygon `key`: finite, and a coordinate within bounds.
+fn check_vertices(key: &str, poly: &[[f64; 2]]) -> Result<(), Problem> {
     for (j, p) in poly.iter().enumerate() {
         let key = format!("{key}[{j}]");
         if !(p[0].is_finite() && p[1].is_finite()) {
@@ -88,15 +79,11 @@ pub fn check_polygon(key: &str, poly: &[[f64; 2]]) -> Result<(), Problem> {
         check_coordinate(&key, p[0])?;
         check_coordinate(&key, p[1])?;
     }
-    if poly.len() > MAX_POLYGON_VERTICES {
-        return Err(problem(
-            key,
-            format!(
-                "a polygon of {} vertices is not allowed: give at most {MAX_POLYGON_VERTICES}",
-                poly.len()
-            ),
-        ));
-    }
+    Ok(())
+}
+
+/// No two consecutive vertices of the polygon `key` the same, and at least 3 distinct.
+fn check_distinct(key: &str, poly: &[[f64; 2]]) -> Result<(), Problem> {
     let n = poly.len();
     if let Some(j) = (0..n).find(|&j| poly[j] == poly[(j + 1) % n]) {
         return Err(problem(
@@ -122,6 +109,32 @@ pub fn check_polygon(key: &str, poly: &[[f64; 2]]) -> Result<(), Problem> {
             ),
         ));
     }
+    Ok(())
+}
+
+/// Checks the polygon written at `key`.
+pub fn check_polygon(key: &str, poly: &[[f64; 2]]) -> Result<(), Problem> {
+    if poly.len() < 3 {
+        return Err(problem(
+            key,
+            format!(
+                "a polygon of {} point(s) is not allowed: give at least 3 [x, y] vertices",
+                poly.len()
+            ),
+        ));
+    }
+    check_vertices(key, poly)?;
+    if poly.len() > MAX_POLYGON_VERTICES {
+        return Err(problem(
+            key,
+            format!(
+                "a polygon of {} vertices is not allowed: give at most {MAX_POLYGON_VERTICES}",
+                poly.len()
+            ),
+        ));
+    }
+    check_distinct(key, poly)?;
+    let n = poly.len();
     let area = area(poly);
     let (lo, hi) = bounds(poly);
     let diagonal_sq = (hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2);
