@@ -189,9 +189,9 @@ fn arena() -> Value {
     )
 }
 
-/// `[robot]`; `with_pose`: whether `x`, `y`, `heading` may be given.
-fn robot() -> Value {
-    let ir = table(
+/// An IR sensor of `robot.ir_sensors`.
+fn ir_sensor() -> Value {
+    table(
         "An IR proximity sensor (eq. 1.50).",
         vec![
             (
@@ -220,8 +220,12 @@ fn robot() -> Value {
             ),
             ("timing", timing()),
         ],
-    );
-    let light = table(
+    )
+}
+
+/// A light sensor of `robot.light_sensors`.
+fn light_sensor() -> Value {
+    table(
         "A light (homing) sensor (eq. 1.1).",
         vec![
             (
@@ -236,8 +240,12 @@ fn robot() -> Value {
             ("max_reading", positive("The reading saturates here.", 1.0)),
             ("timing", timing()),
         ],
-    );
-    let laser = table(
+    )
+}
+
+/// `robot.laser`.
+fn laser() -> Value {
+    table(
         "A laser range finder: one distance per ray, from the centre.",
         vec![
             ("angle", number("Direction of the middle ray (rad).", 0.0)),
@@ -257,8 +265,12 @@ fn robot() -> Value {
             ),
             ("timing", timing()),
         ],
-    );
-    let goal_radar = requiring(
+    )
+}
+
+/// `robot.goal_radar`.
+fn goal_radar() -> Value {
+    requiring(
         table(
             "A goal radar: four pie slices (front, left, back, right), the goal's reads 1.",
             vec![
@@ -277,15 +289,23 @@ fn robot() -> Value {
             ],
         ),
         &["goal"],
-    );
-    let compass = table(
+    )
+}
+
+/// `robot.compass`.
+fn compass() -> Value {
+    table(
         "A compass (fitted only when declared).",
         vec![
             ("noise", non_negative("Additive noise (rad).", 0.0)),
             ("timing", timing()),
         ],
-    );
-    let bumper = table(
+    )
+}
+
+/// A bumper of `robot.bumpers`.
+fn bumper() -> Value {
+    table(
         "A bumper: 1 when an edge is within `margin` of the rim in its arc.",
         vec![
             ("angle", number("Centre of its arc (rad).", 0.0)),
@@ -299,8 +319,12 @@ fn robot() -> Value {
             ),
             ("timing", timing()),
         ],
-    );
-    let rab = table(
+    )
+}
+
+/// `robot.range_and_bearing`.
+fn range_and_bearing() -> Value {
+    table(
         "A range-and-bearing board: per sector, 1 - d / range for the nearest other robot.",
         vec![
             ("sectors", integer_in("Number of sectors.", 4, 1, 16)),
@@ -311,8 +335,12 @@ fn robot() -> Value {
             ),
             ("timing", timing()),
         ],
-    );
-    let odometer = table(
+    )
+}
+
+/// `robot.odometer`.
+fn odometer() -> Value {
+    table(
         "The odometer (always fitted).",
         vec![
             ("noise", non_negative("Noise per wheel per step (m).", 0.0)),
@@ -325,8 +353,12 @@ fn robot() -> Value {
             ),
             ("timing", timing()),
         ],
-    );
-    let body = table(
+    )
+}
+
+/// `robot.body`.
+fn body() -> Value {
+    table(
         "Mass, size and damping (eqs. 1.35 to 1.43).",
         vec![
             ("mass", positive("Mass (kg).", 3.0)),
@@ -341,8 +373,12 @@ fn robot() -> Value {
             ("alpha", non_negative("Linear drag (kg/s).", 15.0)),
             ("beta", non_negative("Rotational drag (kg m^2/s).", 0.78)),
         ],
-    );
-    let motors = table(
+    )
+}
+
+/// `robot.motors`.
+fn motors() -> Value {
+    table(
         "Both DC motors and their gears (eqs. 1.9 to 1.11).",
         vec![
             ("max_voltage", positive("Voltage at signal 1 (V).", 12.0)),
@@ -377,7 +413,21 @@ fn robot() -> Value {
                 non_negative("Additive torque noise (N m).", 0.0),
             ),
         ],
-    );
+    )
+}
+
+/// `[robot]`; `with_pose`: whether `x`, `y`, `heading` may be given.
+fn robot() -> Value {
+    let ir = ir_sensor();
+    let light = light_sensor();
+    let laser = laser();
+    let goal_radar = goal_radar();
+    let compass = compass();
+    let bumper = bumper();
+    let rab = range_and_bearing();
+    let odometer = odometer();
+    let body = body();
+    let motors = motors();
     table(
         "The robot: hardware, and the lone robot's start pose.",
         vec![
@@ -526,6 +576,43 @@ pub fn scenario() -> Value {
     s
 }
 
+/// `[task.start]`: where trials start.
+fn task_start() -> Value {
+    table(
+        "Where trials start (uniform, rejecting poses too near an edge).",
+        vec![
+            (
+                "x",
+                range(
+                    "Range of x (m). Default: the arena's bounding box.",
+                    -COORDINATE,
+                    COORDINATE,
+                ),
+            ),
+            (
+                "y",
+                range(
+                    "Range of y (m). Default: the arena's bounding box.",
+                    -COORDINATE,
+                    COORDINATE,
+                ),
+            ),
+            (
+                "heading",
+                range(
+                    "Range of the heading (rad). Default [-pi, pi].",
+                    -COORDINATE,
+                    COORDINATE,
+                ),
+            ),
+            (
+                "clearance",
+                non_negative("Least free space to any edge at the start (m).", 0.05),
+            ),
+        ],
+    )
+}
+
 /// The keys every `[task]` table has, whatever its kind.
 fn task_shared() -> Vec<(&'static str, Value)> {
     vec![
@@ -538,42 +625,7 @@ fn task_shared() -> Vec<(&'static str, Value)> {
                 &["mean", "min"],
             ),
         ),
-        (
-            "start",
-            table(
-                "Where trials start (uniform, rejecting poses too near an edge).",
-                vec![
-                    (
-                        "x",
-                        range(
-                            "Range of x (m). Default: the arena's bounding box.",
-                            -COORDINATE,
-                            COORDINATE,
-                        ),
-                    ),
-                    (
-                        "y",
-                        range(
-                            "Range of y (m). Default: the arena's bounding box.",
-                            -COORDINATE,
-                            COORDINATE,
-                        ),
-                    ),
-                    (
-                        "heading",
-                        range(
-                            "Range of the heading (rad). Default [-pi, pi].",
-                            -COORDINATE,
-                            COORDINATE,
-                        ),
-                    ),
-                    (
-                        "clearance",
-                        non_negative("Least free space to any edge at the start (m).", 0.05),
-                    ),
-                ],
-            ),
-        ),
+        ("start", task_start()),
         (
             "max_speed",
             positive(
@@ -622,9 +674,9 @@ fn task_shared() -> Vec<(&'static str, Value)> {
     ]
 }
 
-/// `[task]`: one table per kind, the shared keys and the kind's own.
-fn task() -> Value {
-    let own: Vec<(&str, Vec<(&str, Value)>)> = vec![
+/// Each task kind's own keys, beside the shared ones.
+fn task_own_keys() -> Vec<(&'static str, Vec<(&'static str, Value)>)> {
+    vec![
         ("obstacle-avoidance", vec![]),
         (
             "homing",
@@ -699,7 +751,12 @@ fn task() -> Value {
                 ),
             ],
         ),
-    ];
+    ]
+}
+
+/// `[task]`: one table per kind, the shared keys and the kind's own.
+fn task() -> Value {
+    let own = task_own_keys();
     let kinds: Vec<Value> = own
         .into_iter()
         .map(|(kind, keys)| {
@@ -718,20 +775,101 @@ fn task() -> Value {
            "oneOf": kinds})
 }
 
-/// `[optimizer]`: one table per kind.
-fn optimizer() -> Value {
-    let budget = || {
-        vec![
-            (
-                "generations",
-                integer_from("Generations of a full run.", 100, 1),
+/// The budget keys every optimiser has.
+fn budget() -> Vec<(&'static str, Value)> {
+    vec![
+        (
+            "generations",
+            integer_from("Generations of a full run.", 100, 1),
+        ),
+        (
+            "evaluations",
+            integer_from("Evaluations of a full run (0: no limit).", 0, 0),
+        ),
+    ]
+}
+
+/// `cells` of the grid archives.
+fn cells() -> Value {
+    json!({"description": "Cells per descriptor dimension: one number, or one per dimension.", "default": 10,
+               "oneOf": [{"type": "integer", "minimum": 1}, {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 1}]})
+}
+
+/// `init` of the QD optimisers.
+fn qd_init() -> Value {
+    one_of(
+        "Where the initial genomes start.",
+        "uniform",
+        &["uniform", "zero"],
+    )
+}
+
+/// The variation keys of MAP-Elites and CVT-MAP-Elites.
+fn variation() -> Vec<(&'static str, Value)> {
+    vec![
+        (
+            "batch",
+            integer_in("Genomes per generation after the first.", 100, 1, 1_000_000),
+        ),
+        (
+            "initial",
+            integer_in("Random genomes of generation 0.", 100, 1, 1_000_000),
+        ),
+        (
+            "variation",
+            one_of(
+                "How an elite is varied.",
+                "iso-line-dd",
+                &["gaussian", "iso-line-dd"],
             ),
-            (
-                "evaluations",
-                integer_from("Evaluations of a full run (0: no limit).", 0, 0),
+        ),
+        (
+            "sigma",
+            positive(
+                "Gaussian variation's standard deviation (fraction of each gene's width).",
+                0.05,
             ),
-        ]
-    };
+        ),
+        (
+            "iso_sigma",
+            non_negative(
+                "iso-line-dd's isotropic standard deviation (fraction of each gene's width).",
+                0.01,
+            ),
+        ),
+        (
+            "line_sigma",
+            non_negative(
+                "iso-line-dd's standard deviation along the line between two elites.",
+                0.2,
+            ),
+        ),
+    ]
+}
+
+/// `qd_offset` of the QD optimisers.
+fn qd_offset() -> Value {
+    number("The offset of the QD-score, sum(fitness - qd_offset).", 0.0)
+}
+
+/// The keys of CMA-ES of kind `kind` (full or diagonal covariance).
+fn cmaes(kind: &'static str) -> Vec<(&'static str, Value)> {
+    let mut c = vec![("kind", json!({"const": kind}))];
+    c.extend(budget());
+    c.extend(vec![
+            ("population", integer_derived("Population lambda. Default 4 + floor(3 ln n) for n genes.", 2)),
+            ("sigma", json!({"type": "number", "description": "Initial step, a fraction of each gene's range.", "default": 0.25, "exclusiveMinimum": 0, "maximum": 100})),
+            ("restarts", one_of("Restarts on convergence.", "ipop", &["ipop", "none"])),
+            ("max_restarts", integer_from("Restarts at most (ipop).", 9, 0)),
+            ("population_factor", json!({"type": "number", "description": "Population factor per IPOP restart.", "default": 2.0, "minimum": 1})),
+            ("tol_fun", non_negative("Fitness-range restart tolerance.", 1e-12)),
+            ("tol_x", non_negative("Step-size restart tolerance (fraction of the initial).", 1e-12)),
+        ]);
+    c
+}
+
+/// The genetic algorithm's keys.
+fn ga() -> Vec<(&'static str, Value)> {
     let mut ga = vec![("kind", json!({"const": "ga"}))];
     ga.extend(budget());
     ga.extend(vec![
@@ -746,20 +884,11 @@ fn optimizer() -> Value {
         ("creep_width", positive("Creep standard deviation, relative to the gene's range.", 0.05)),
         ("elites", integer_from("Best individuals copied unchanged (below the population).", 1, 0)),
     ]);
-    let cmaes = |kind: &'static str| {
-        let mut c = vec![("kind", json!({"const": kind}))];
-        c.extend(budget());
-        c.extend(vec![
-            ("population", integer_derived("Population lambda. Default 4 + floor(3 ln n) for n genes.", 2)),
-            ("sigma", json!({"type": "number", "description": "Initial step, a fraction of each gene's range.", "default": 0.25, "exclusiveMinimum": 0, "maximum": 100})),
-            ("restarts", one_of("Restarts on convergence.", "ipop", &["ipop", "none"])),
-            ("max_restarts", integer_from("Restarts at most (ipop).", 9, 0)),
-            ("population_factor", json!({"type": "number", "description": "Population factor per IPOP restart.", "default": 2.0, "minimum": 1})),
-            ("tol_fun", non_negative("Fitness-range restart tolerance.", 1e-12)),
-            ("tol_x", non_negative("Step-size restart tolerance (fraction of the initial).", 1e-12)),
-        ]);
-        c
-    };
+    ga
+}
+
+/// OpenAI-ES's keys.
+fn openai_es() -> Vec<(&'static str, Value)> {
     let mut es = vec![("kind", json!({"const": "openai-es"}))];
     es.extend(budget());
     es.extend(vec![
@@ -772,67 +901,24 @@ fn optimizer() -> Value {
         ("epsilon", positive("Adam's epsilon.", 1e-8)),
         ("init", one_of("Where the centre starts.", "zero", &["zero", "uniform"])),
     ]);
-    let cells = || {
-        json!({"description": "Cells per descriptor dimension: one number, or one per dimension.", "default": 10,
-               "oneOf": [{"type": "integer", "minimum": 1}, {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 1}]})
-    };
-    let init = || {
-        one_of(
-            "Where the initial genomes start.",
-            "uniform",
-            &["uniform", "zero"],
-        )
-    };
-    let qd_offset = || number("The offset of the QD-score, sum(fitness - qd_offset).", 0.0);
-    let variation = || {
-        vec![
-            (
-                "batch",
-                integer_in("Genomes per generation after the first.", 100, 1, 1_000_000),
-            ),
-            (
-                "initial",
-                integer_in("Random genomes of generation 0.", 100, 1, 1_000_000),
-            ),
-            (
-                "variation",
-                one_of(
-                    "How an elite is varied.",
-                    "iso-line-dd",
-                    &["gaussian", "iso-line-dd"],
-                ),
-            ),
-            (
-                "sigma",
-                positive(
-                    "Gaussian variation's standard deviation (fraction of each gene's width).",
-                    0.05,
-                ),
-            ),
-            (
-                "iso_sigma",
-                non_negative(
-                    "iso-line-dd's isotropic standard deviation (fraction of each gene's width).",
-                    0.01,
-                ),
-            ),
-            (
-                "line_sigma",
-                non_negative(
-                    "iso-line-dd's standard deviation along the line between two elites.",
-                    0.2,
-                ),
-            ),
-        ]
-    };
+    es
+}
+
+/// MAP-Elites's keys.
+fn map_elites() -> Vec<(&'static str, Value)> {
     let mut me = vec![("kind", json!({"const": "map-elites"}))];
     me.extend(budget());
     me.extend(vec![
         ("cells", cells()),
-        ("init", init()),
+        ("init", qd_init()),
         ("qd_offset", qd_offset()),
     ]);
     me.extend(variation());
+    me
+}
+
+/// CVT-MAP-Elites's keys.
+fn cvt_map_elites() -> Vec<(&'static str, Value)> {
     let mut cvt = vec![("kind", json!({"const": "cvt-map-elites"}))];
     cvt.extend(budget());
     cvt.extend(vec![
@@ -851,15 +937,20 @@ fn optimizer() -> Value {
             "iterations",
             integer_from("Lloyd iterations of k-means.", 20, 1),
         ),
-        ("init", init()),
+        ("init", qd_init()),
         ("qd_offset", qd_offset()),
     ]);
     cvt.extend(variation());
+    cvt
+}
+
+/// CMA-ME's keys.
+fn cma_me() -> Vec<(&'static str, Value)> {
     let mut cma_me = vec![("kind", json!({"const": "cma-me"}))];
     cma_me.extend(budget());
     cma_me.extend(vec![
         ("cells", cells()),
-        ("init", init()),
+        ("init", qd_init()),
         (
             "emitters",
             integer_in("Number of CMA-ES emitters.", 5, 1, 1000),
@@ -882,6 +973,16 @@ fn optimizer() -> Value {
         ),
         ("qd_offset", qd_offset()),
     ]);
+    cma_me
+}
+
+/// `[optimizer]`: one table per kind.
+fn optimizer() -> Value {
+    let ga = ga();
+    let es = openai_es();
+    let me = map_elites();
+    let cvt = cvt_map_elites();
+    let cma_me = cma_me();
     let mut ns: Vec<(&str, Value)> = ga.iter().filter(|(k, _)| *k != "kind").cloned().collect();
     ns.insert(0, ("kind", json!({"const": "novelty-search"})));
     ns.extend(vec![
@@ -954,8 +1055,8 @@ fn network() -> Value {
     )
 }
 
-/// The schema of experiment files.
-pub fn experiment() -> Value {
+/// `[noise]`: the noise evolved with.
+fn noise() -> Value {
     let noise_keys = [
         ("ir", "IR noise, replacing every IR sensor's."),
         ("odometer", "Odometer noise per wheel per step (m)."),
@@ -973,7 +1074,7 @@ pub fn experiment() -> Value {
             "Per-trial motor torque constant scaled by 1 + e, e ~ N(0, this).",
         ),
     ];
-    let noise = table(
+    table(
         "The noise evolved with; each level replaces that of every sensor of its kind.",
         noise_keys
             .iter()
@@ -984,7 +1085,51 @@ pub fn experiment() -> Value {
                 )
             })
             .collect(),
-    );
+    )
+}
+
+/// `[simulation]`: time step, trial length and physics.
+fn simulation() -> Value {
+    table(
+        "Time step, trial length and physics.",
+        vec![
+            (
+                "dt",
+                json!({"type": "number", "description": "Time step (s).", "default": 0.01, "exclusiveMinimum": 0, "maximum": 1}),
+            ),
+            ("steps", integer_in("Steps per trial.", 1000, 1, 10_000_000)),
+            (
+                "physics",
+                one_of("Physics profile.", "textbook", &["textbook", "arsim-1.1.9"]),
+            ),
+            (
+                "stop_on_collision",
+                boolean("Whether a collision ends a trial.", true),
+            ),
+        ],
+    )
+}
+
+/// `[team]`: the team each trial puts in the arena.
+fn team() -> Value {
+    table(
+        "The team each trial puts in the arena.",
+        vec![
+            ("size", integer_in("Robots per trial.", 1, 1, 10_000)),
+            (
+                "spacing",
+                non_negative(
+                    "Least rim-to-rim space between robots at the start (m). Default: task.start.clearance.",
+                    0.05,
+                ),
+            ),
+        ],
+    )
+}
+
+/// The schema of experiment files.
+pub fn experiment() -> Value {
+    let noise = noise();
     let mut s = table(
         "An ares experiment file (`ares evolve`).",
         vec![
@@ -1001,48 +1146,13 @@ pub fn experiment() -> Value {
                 "output",
                 string("Folder under which run folders are made.", "results"),
             ),
-            (
-                "simulation",
-                table(
-                    "Time step, trial length and physics.",
-                    vec![
-                        (
-                            "dt",
-                            json!({"type": "number", "description": "Time step (s).", "default": 0.01, "exclusiveMinimum": 0, "maximum": 1}),
-                        ),
-                        ("steps", integer_in("Steps per trial.", 1000, 1, 10_000_000)),
-                        (
-                            "physics",
-                            one_of("Physics profile.", "textbook", &["textbook", "arsim-1.1.9"]),
-                        ),
-                        (
-                            "stop_on_collision",
-                            boolean("Whether a collision ends a trial.", true),
-                        ),
-                    ],
-                ),
-            ),
+            ("simulation", simulation()),
             ("arena", arena()),
             ("robot", robot()),
             ("noise", noise),
             ("brain", network()),
             ("task", task()),
-            (
-                "team",
-                table(
-                    "The team each trial puts in the arena.",
-                    vec![
-                        ("size", integer_in("Robots per trial.", 1, 1, 10_000)),
-                        (
-                            "spacing",
-                            non_negative(
-                                "Least rim-to-rim space between robots at the start (m). Default: task.start.clearance.",
-                                0.05,
-                            ),
-                        ),
-                    ],
-                ),
-            ),
+            ("team", team()),
             ("optimizer", optimizer()),
         ],
     );
