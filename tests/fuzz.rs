@@ -142,7 +142,8 @@ fn experiment_case(text: &str) -> Result<(), String> {
                     "accepted, but its fitness is {fitness}\n--- file:\n{text}"
                 ));
             }
-            AnyOptimizer::new(&e.config().optimizer, bounds, e.config().seed)
+            let space = e.descriptor_space();
+            AnyOptimizer::new_described(&e.config().optimizer, bounds, &space, e.config().seed)
                 .map(|_| ())
                 .map_err(|x| {
                     format!("accepted, but its optimiser is refused: {x}\n--- file:\n{text}")

@@ -2,12 +2,13 @@
 //! medians and quartiles, Mann-Whitney U tests, Vargha-Delaney A12 effect sizes and pictures.
 
 use crate::Failure;
-use crate::evolve::{
-    CHAMPION_FILE, FITNESS_FILE, REPLICATES_FILE, RUN_FILE, Replicates, RunRecord,
-};
 use crate::io_paths::IoPaths;
 use crate::output::write_stdout;
 use crate::plot::read_curve;
+use crate::run_folder::{
+    CHAMPION_FILE, FITNESS_FILE, REPLICATES_FILE, RUN_FILE, ReadError, Replicates, RunRecord,
+    is_replicates,
+};
 use crate::staging::write_all;
 use crate::validate::progress;
 use anyhow::Context;
@@ -95,20 +96,18 @@ pub(crate) fn item_folders(name: &str, item: &str) -> Result<Vec<PathBuf>, Failu
             dir.display()
         )));
     }
-    let summary = dir.join(REPLICATES_FILE);
-    if !summary.is_file() {
+    if !is_replicates(&dir) {
         return Ok(vec![dir]);
     }
-    let r: Replicates = std::fs::read_to_string(&summary)
-        .map_err(|e| format!("cannot read it: {e}"))
-        .and_then(|t| {
-            serde_json::from_str(&t).map_err(|e| format!("not an ares replicates file: {e}"))
-        })
-        .map_err(|e| Failure::bad_input(format!("group {name}: {}: {e}", summary.display())))?;
-    Ok(r.seeds
-        .iter()
-        .map(|s| dir.join(format!("seed-{s}")))
-        .collect())
+    let r = Replicates::read(&dir).map_err(|e| {
+        let what = match e {
+            ReadError::Io(_) => "cannot read it",
+            ReadError::Json(_) => "not an ares replicates file",
+        };
+        let summary = dir.join(REPLICATES_FILE);
+        Failure::bad_input(format!("group {name}: {}: {what}: {e}", summary.display()))
+    })?;
+    Ok(r.folders(&dir))
 }
 
 /// The run folders of a group's spec: replicates folders and run folders separated by commas.
@@ -137,10 +136,13 @@ fn load_run(name: &str, folder: &Path) -> Result<(RunInput, Vec<GenerationStats>
     }
     let champion = load_champion(folder).map_err(|e| bad(e.to_string()))?;
     let record_path = folder.join(RUN_FILE);
-    let record: RunRecord = std::fs::read_to_string(&record_path)
-        .map_err(|e| format!("cannot read it: {e}"))
-        .and_then(|t| serde_json::from_str(&t).map_err(|e| format!("not a run record: {e}")))
-        .map_err(|e| bad(format!("{}: {e}", record_path.display())))?;
+    let record = RunRecord::read(folder).map_err(|e| {
+        let what = match e {
+            ReadError::Io(_) => "cannot read it",
+            ReadError::Json(_) => "not a run record",
+        };
+        bad(format!("{}: {what}: {e}", record_path.display()))
+    })?;
     let curve = read_curve(folder).map_err(|e| bad(e.to_string()))?;
     let run = RunInput {
         folder: folder.display().to_string(),
@@ -204,10 +206,8 @@ fn check_outputs(
     io.check()
 }
 
-/// Runs `ares compare` (on every rank of an MPI job: rank 0 alone writes and prints).
-pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> {
-    crate::validate::check_trials(args.trials)?;
-    let threads = crate::threads(args.threads)?;
+/// Refuses fewer than 2 things to compare, and an `--out` that is a file.
+fn check_args(args: &CompareArgs) -> Result<(), Failure> {
     let things = args.groups.len() + usize::from(args.baseline.is_some());
     if things < 2 {
         return Err(Failure::bad_input(format!(
@@ -222,6 +222,34 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
             args.out.display()
         )));
     }
+    Ok(())
+}
+
+/// Writes the comparison `c` and its pictures to `paths` (comparison, curves, box plot) in
+/// the folder `out` (made if missing), all or nothing.
+fn write_outputs(
+    out: &Path,
+    paths: &[PathBuf; 3],
+    c: &Comparison,
+    named_curves: &[(String, Vec<Vec<GenerationStats>>)],
+) -> Result<(), Failure> {
+    let curves_svg = crate::compare_plot::curves_svg(named_curves)?;
+    let box_svg = crate::compare_plot::box_svg(c)?;
+    let text = serde_json::to_string_pretty(c).context("encoding the comparison")?;
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create the folder", out.display()))?;
+    write_all(&[
+        (paths[1].clone(), curves_svg),
+        (paths[2].clone(), box_svg),
+        (paths[0].clone(), text + "\n"),
+    ])
+}
+
+/// Runs `ares compare` (on every rank of an MPI job: rank 0 alone writes and prints).
+pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> {
+    crate::validate::check_trials(args.trials)?;
+    let threads = crate::threads(args.threads)?;
+    check_args(args)?;
     let loaded = load_groups(args)?;
     let baseline: Option<LoadedChampion> = match &args.baseline {
         Some(path) => {
@@ -266,16 +294,7 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
     if args.solved_at.is_some() || qd {
         c.search = Some(search);
     }
-    let curves_svg = crate::compare_plot::curves_svg(&named_curves)?;
-    let box_svg = crate::compare_plot::box_svg(&c)?;
-    let text = serde_json::to_string_pretty(&c).context("encoding the comparison")?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
-    write_all(&[
-        (paths[1].clone(), curves_svg),
-        (paths[2].clone(), box_svg),
-        (paths[0].clone(), text + "\n"),
-    ])?;
+    write_outputs(&args.out, &paths, &c, &named_curves)?;
     let mut table = table(&c, threads, seconds);
     if let Some(search) = &c.search {
         table.push_str(&crate::compare_search::table(search));
