@@ -458,3 +458,69 @@ fn ranks_with_other_inputs_are_refused_clearly() {
         "nothing evaluated or checkpointed"
     );
 }
+
+/// A small experiment of the quality-diversity or novelty kind whose `[optimizer]` lines are
+/// `optimizer`, the final position as its descriptor.
+fn qd_experiment(dir: &TempDir, name: &str, optimizer: &str) -> PathBuf {
+    let text = format!(
+        "name = \"qd-{name}\"\nseed = 5\noutput = '{}'\n[simulation]\nsteps = 80\n[brain]\nhidden = [2]\n\
+         [task]\ntrials = 3\nselection_trials = 2\nmeasure_trials = 3\ndescriptor = \"final-position\"\n\
+         [optimizer]\n{optimizer}\n",
+        dir.join("results").display()
+    );
+    let path = dir.join(&format!("{name}.toml"));
+    std::fs::write(&path, text).expect("write the experiment");
+    path
+}
+
+#[test]
+fn distributed_quality_diversity_runs_are_bit_identical_to_single_process_runs() {
+    let dir = TempDir::new("qd");
+    let kinds = [
+        (
+            "map-elites",
+            "kind = \"map-elites\"\ncells = 4\ninitial = 9\nbatch = 6\ngenerations = 3",
+        ),
+        (
+            "cma-me",
+            "kind = \"cma-me\"\ncells = 4\nemitters = 2\nbatch = 4\ngenerations = 3",
+        ),
+        (
+            "novelty-search",
+            "kind = \"novelty-search\"\npopulation = 8\ngenerations = 3\nk = 3",
+        ),
+        (
+            "cvt-map-elites",
+            "kind = \"cvt-map-elites\"\ncentroids = 8\nsamples = 200\ninitial = 9\nbatch = 6\ngenerations = 3",
+        ),
+    ];
+    for (name, optimizer) in kinds {
+        let file = qd_experiment(&dir, name, optimizer);
+        let (alone, three) = (
+            dir.join(&format!("{name}-1")),
+            dir.join(&format!("{name}-3")),
+        );
+        ares(
+            1,
+            &["evolve", path(&file), "--out", path(&alone), "--quiet"],
+        );
+        ares(
+            3,
+            &[
+                "evolve",
+                path(&file),
+                "--out",
+                path(&three),
+                "--quiet",
+                "--threads",
+                "1",
+            ],
+        );
+        assert_same(&alone, &three, name);
+        assert_eq!(
+            json(&alone.join("archive.json")),
+            json(&three.join("archive.json")),
+            "{name}: archive.json"
+        );
+    }
+}

@@ -190,7 +190,11 @@ fn check_optimizer(
             key,
             value,
             allowed,
-        } => problem(key, format!("{} is not allowed: {allowed}", text(&value))),
+        } => Problem {
+            // A descriptor the file does not name is wanted by the optimiser's kind.
+            fallback: (key == "task.descriptor").then(|| "optimizer.kind".into()),
+            ..problem(key, format!("{} is not allowed: {allowed}", text(&value)))
+        },
         other => problem("optimizer", other.to_string()),
     })
 }

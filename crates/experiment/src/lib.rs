@@ -37,6 +37,7 @@ pub mod experiment;
 mod experiment_check;
 mod fitness;
 pub mod own_keys;
+mod start;
 pub mod task;
 pub mod tasks;
 pub mod team;
