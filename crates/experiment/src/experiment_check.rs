@@ -10,7 +10,7 @@ use ares_evo::DescriptorSpace;
 use ares_sim::scenario::polygon::check_coordinate;
 use ares_sim::scenario::quote::{number, text};
 use ares_sim::scenario::{ArenaConfig, Problem, ScenarioConfig};
-use ares_sim::{Arena, RobotConfig, World, WorldConfig};
+use ares_sim::{RobotConfig, WorldConfig};
 
 /// What the checks give: the parts of a checked experiment.
 pub(crate) struct Checked {
@@ -33,7 +33,7 @@ pub(crate) fn check(c: &ExperimentConfig, tasks: &TaskRegistry) -> Result<Checke
     check_trials(&c.task)?;
     let region = check_start_region(&c.task, &world)?;
     crate::team_check::check_team(c)?;
-    let max_speed = c.task.max_speed.unwrap_or_else(|| top_speed(&world));
+    let max_speed = c.task.max_speed.unwrap_or_else(|| world.top_speed());
     let (task, team_task) = check_task(c, tasks, &world, max_speed)?;
     let describer = check_descriptor(c, &world, max_speed)?;
     check_optimizer(c, &spec, describer.as_ref())?;
@@ -305,33 +305,4 @@ fn check_task(
     };
     let (entry, task) = tasks.build(&c.task, &context)?;
     Ok((task, entry.team))
-}
-
-/// The robot's top speed: its terminal speed with both signals at 1, in open space.
-///
-/// Measured without motor noise, so that experiments that differ only in their noise share
-/// one yardstick of speed (a noisy top speed would normalise their fitness differently).
-fn top_speed(world: &WorldConfig) -> f64 {
-    let mut motors = world.robot.motors;
-    motors.torque_noise = 0.0;
-    let open = WorldConfig {
-        arena: Arena::new(Vec::new(), Vec::new()),
-        robot: ares_sim::RobotConfig {
-            ir_sensors: Vec::new(),
-            light_sensors: Vec::new(),
-            laser: None,
-            bumpers: Vec::new(),
-            motors,
-            ..world.robot.clone()
-        },
-        ..world.clone()
-    };
-    let mut w = World::new(&open, &ares_rng::RngKey::default());
-    let mut full = ares_sim::brains::ConstantBrain([1.0, 1.0]);
-    let steps = (20.0 / open.dt).ceil().min(1e6) as u64;
-    for _ in 0..steps {
-        w.step(&mut full);
-    }
-    let v = w.state().v;
-    if v.is_finite() && v > 0.0 { v } else { 1.0 }
 }

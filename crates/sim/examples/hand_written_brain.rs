@@ -42,13 +42,14 @@ fn main() {
         ],
         ..RobotConfig::default()
     };
-    let config = WorldConfig {
-        dt: 0.01,
-        physics: PhysicsProfile::Textbook,
-        stop_on_collision: true,
-        arena: Arena::preset(ArenaPreset::ArsimDefault),
+    let config = WorldConfig::new(
+        0.01,
+        PhysicsProfile::Textbook,
+        true,
+        Arena::preset(ArenaPreset::ArsimDefault),
         robot,
-    };
+    )
+    .expect("a checked world");
     let mut world = World::new(&config, &RngKey::from_seed(1));
     let mut brain = WallFollower {
         set_point: 0.35,

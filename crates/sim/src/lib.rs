@@ -53,6 +53,7 @@ pub mod swarm;
 pub mod swarm_benchmark;
 pub mod timing;
 pub mod world;
+mod world_config;
 
 pub use arena::{Arena, ArenaPreset, Light};
 pub use ares_rng::{self as rng, Purpose, RngKey};

@@ -17,8 +17,11 @@ use crate::sensors::{IrBank, Odometer, Sensor, SensorTiming, Surroundings, Updat
 use crate::sight::{BodyEdge, Sights};
 use std::sync::Arc;
 
-/// Everything a world is built from (already checked, see [`crate::scenario`]).
+/// Everything a world is built from (already checked, see [`crate::scenario`]). Built outside
+/// this crate only by [`crate::ScenarioConfig::check_world`] or [`WorldConfig::new`], which
+/// check it.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct WorldConfig {
     /// Time step (s).
     pub dt: f64,

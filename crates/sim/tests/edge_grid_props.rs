@@ -91,13 +91,8 @@ proptest! {
             light_sensors: vec![LightSensorConfig::default()],
             ..RobotConfig::default()
         };
-        let config = WorldConfig {
-            dt: 0.01,
-            physics: PhysicsProfile::Textbook,
-            stop_on_collision: false,
-            arena,
-            robot,
-        };
+        let config = WorldConfig::new(0.01, PhysicsProfile::Textbook, false, arena, robot)
+            .expect("a checked world");
         let key = RngKey::from_seed(3);
         let mut gridded = World::new(&config, &key);
         let everywhere = std::sync::Arc::new(EdgeGrid::everywhere(config.arena.edges()));

@@ -189,13 +189,14 @@ proptest! {
         let arena = Arena::preset(ArenaPreset::ArsimDefault);
         let mut robot = RobotConfig::default();
         robot.body.radius = radius;
-        let config = WorldConfig {
-            dt: 0.01,
-            physics: PhysicsProfile::Arsim119,
-            stop_on_collision: true,
-            arena: arena.clone(),
+        let config = WorldConfig::new(
+            0.01,
+            PhysicsProfile::Arsim119,
+            true,
+            arena.clone(),
             robot,
-        };
+        )
+        .expect("a checked world");
         let key = RngKey::from_seed(0);
         let mut world = World::new(&config, &key);
         world.reset(Pose { x, y, heading }, &key);

@@ -68,13 +68,14 @@ fn check(
         ..RobotConfig::default()
     };
     robot.body.radius = radius;
-    let config = WorldConfig {
-        dt: 0.01,
-        physics: PhysicsProfile::Textbook,
-        stop_on_collision: false,
-        arena: Arena::new(polygons, Vec::new()),
+    let config = WorldConfig::new(
+        0.01,
+        PhysicsProfile::Textbook,
+        false,
+        Arena::new(polygons, Vec::new()),
         robot,
-    };
+    )
+    .expect("a checked world");
     let reference: Vec<IrSensor> = config
         .robot
         .ir_sensors

@@ -11,13 +11,14 @@ use ares_sim::{Arena, ArenaPreset, PhysicsProfile, Pose, RngKey, RobotConfig, Sw
 
 #[test]
 fn a_robot_that_meets_one_sent_back_goes_back_too() {
-    let config = WorldConfig {
-        dt: 0.01,
-        physics: PhysicsProfile::Textbook,
-        stop_on_collision: false,
-        arena: Arena::preset(ArenaPreset::ArsimDefault),
-        robot: RobotConfig::default(),
-    };
+    let config = WorldConfig::new(
+        0.01,
+        PhysicsProfile::Textbook,
+        false,
+        Arena::preset(ArenaPreset::ArsimDefault),
+        RobotConfig::default(),
+    )
+    .expect("a checked world");
     let drive = ConstantBrain([1.0, 1.0]);
     let still = ConstantBrain([0.0, 0.0]);
     // How far a driving robot goes in its first step.

@@ -60,13 +60,9 @@ pub(crate) fn worlds_at(centres: &[(f64, f64)], radius: f64) -> Vec<World> {
         ..RobotConfig::default()
     };
     robot.body.radius = radius;
-    let config = WorldConfig {
-        dt: 0.01,
-        physics: PhysicsProfile::Textbook,
-        stop_on_collision: false,
-        arena: Arena::new(Vec::new(), Vec::new()),
-        robot,
-    };
+    let open = Arena::new(Vec::new(), Vec::new());
+    let config = WorldConfig::new(0.01, PhysicsProfile::Textbook, false, open, robot)
+        .expect("a checked world");
     centres
         .iter()
         .map(|&(x, y)| {

@@ -161,7 +161,7 @@ impl ScenarioConfig {
     }
 
     /// Checks the robot and returns its timed events (sensor reads).
-    fn check_robot(&self) -> Result<Vec<TimedEvent>, Problem> {
+    pub(crate) fn check_robot(&self) -> Result<Vec<TimedEvent>, Problem> {
         let r = &self.robot;
         let dt = self.dt;
         check_coordinate("robot.x", r.x)?;
@@ -214,7 +214,7 @@ impl ScenarioConfig {
         Ok(events)
     }
 
-    fn check_timing(&self, mut events: Vec<TimedEvent>) -> Check {
+    pub(crate) fn check_timing(&self, mut events: Vec<TimedEvent>) -> Check {
         let t = &self.timing;
         non_negative("timing.brain", t.brain)?;
         non_negative("timing.motor_transfer", t.motor_transfer)?;

@@ -5,8 +5,8 @@
 //! into a [`Scenario`], so that every later stage works with valid values only.
 
 mod arity;
-mod check;
-mod dynamics;
+pub(crate) mod check;
+pub(crate) mod dynamics;
 pub mod locate;
 pub mod polygon;
 pub mod quote;
