@@ -252,3 +252,70 @@ fn validate_re_measures_every_elite_beside_the_recorded_figures() {
         stdout(&out)
     );
 }
+
+#[test]
+fn compare_reports_how_the_groups_searched() {
+    let dir = TempDir::new("qd-compare");
+    let me = dir.write("me.toml", &qd_experiment(&dir.join("results"), MAP_ELITES));
+    let ga = dir.write(
+        "ga.toml",
+        &qd_experiment(
+            &dir.join("results"),
+            "kind = \"ga\"\npopulation = 8\ngenerations = 4",
+        ),
+    );
+    let (a, b) = (dir.join("me"), dir.join("ga"));
+    evolve_new(&me, &a, &["--replicates", "2"]);
+    evolve_new(&ga, &b, &["--replicates", "2"]);
+    let run = |solved_at: &str| {
+        let out = dir.join(&format!("compare-{solved_at}"));
+        let group_a = format!("map-elites={}", a.display());
+        let group_b = format!("ga={}", b.display());
+        let args = [
+            "compare",
+            "--group",
+            &group_a,
+            "--group",
+            &group_b,
+            "--trials",
+            "2",
+            "--solved-at",
+            solved_at,
+            "-o",
+            out.to_str().unwrap(),
+            "-q",
+        ];
+        let o = ares(args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        (
+            json(&out.join("compare.json"))["search"].clone(),
+            stdout(&o),
+        )
+    };
+    // Every run's best reaches 0 in its first generation: all solved, after that generation.
+    let (search, printed) = run("0");
+    assert_eq!(search["solved_at"], 0.0);
+    let groups = search["groups"].as_array().unwrap();
+    assert_eq!(groups[0]["solved"], 2);
+    assert_eq!(groups[1]["solved"], 2);
+    let first = json(&a.join("seed-3").join("fitness.json"))[0]["evaluations"].clone();
+    assert_eq!(groups[0]["runs"][0]["solved_after"], first);
+    assert_eq!(search["pairs"][0]["solved_p"], 1.0);
+    // MAP-Elites reports its archive's figures, the GA none.
+    assert!(groups[0]["qd_score"].is_object() && groups[0]["coverage"].is_object());
+    assert!(groups[1].get("qd_score").is_none());
+    assert!(
+        printed.contains("map-elites") && printed.contains("2/2"),
+        "{printed}"
+    );
+    // A threshold nobody reaches: none solved, every run counted at its budget.
+    let (search, _) = run("2");
+    assert_eq!(search["groups"][0]["solved"], 0);
+    let budget = search["groups"][0]["runs"][0]["evaluations"]
+        .as_f64()
+        .unwrap();
+    assert_eq!(
+        search["groups"][0]["evaluations_to_solve"]["median"].as_f64(),
+        Some(budget)
+    );
+}
