@@ -62,13 +62,12 @@ $ares compare --group range-and-bearing=results/dispersion/dispersion \
   --group ir-only=results/dispersion/dispersion-ir --out results/dispersion --quiet
 $ares replay results/dispersion/dispersion/seed-1 --html results/dispersion/replay.html
 
-# The deceptive maze (Lehman and Stanley 2011): 10 replicates per method at 100,000
-# evaluations each (generations set to reach that budget), compared by how they searched.
+# The deceptive maze (Lehman and Stanley 2011): 10 replicates per method at 250,000
+# evaluations each, compared by how they searched.
 for m in novelty-search map-elites ga cmaes; do
   rm -rf "results/deceptive-maze/$m"
-  g=400; [ "$m" = cmaes ] && g=4000
-  $ares evolve "experiments/deceptive-maze-$m.toml" --replicates 10 --seed 1 --generations $g \
-    --out "results/deceptive-maze/$m" --quiet --threads 1
+  $ares evolve "experiments/deceptive-maze-$m.toml" --replicates 10 --seed 1 \
+    --out "results/deceptive-maze/$m" --quiet
 done
 $ares compare --group novelty-search=results/deceptive-maze/novelty-search \
   --group map-elites=results/deceptive-maze/map-elites --group ga=results/deceptive-maze/ga \
