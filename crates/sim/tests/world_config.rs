@@ -5,7 +5,13 @@ use ares_sim::{Arena, ArenaPreset, PhysicsProfile, RobotConfig, ScenarioConfig, 
 #[test]
 fn a_world_built_by_hand_is_checked_as_a_scenarios_is() {
     let arena = || Arena::preset(ArenaPreset::ArsimDefault);
-    let ok = WorldConfig::new(0.01, PhysicsProfile::Textbook, true, arena(), RobotConfig::default());
+    let ok = WorldConfig::new(
+        0.01,
+        PhysicsProfile::Textbook,
+        true,
+        arena(),
+        RobotConfig::default(),
+    );
     // The same world as a checked scenario with that robot and arena gives.
     let scenario = ScenarioConfig::default().check_world().unwrap();
     assert_eq!(ok.as_ref().map(|w| &w.robot), Ok(&scenario.robot));
