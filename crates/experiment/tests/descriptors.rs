@@ -53,11 +53,18 @@ fn a_trajectory_samples_evenly_and_repeats_where_a_trial_stopped() {
     let (_, end) = experiment("descriptor = \"final-position\"")
         .run_described_trial(&mut ConstantBrain([0.6, 0.6]), &key);
     assert_eq!(t[6].to_bits(), end[0].to_bits());
-    // Full speed into the wall: the trial stops early, the later samples repeat its end.
-    let (o, t) = e.run_described_trial(&mut ConstantBrain([1.0, 1.0]), &key);
-    if o.collided && o.steps < 150 {
-        assert_eq!(t[6], t[4], "{t:?}");
-    }
+    // Full speed into the wall (1.6 m ahead, reached after about 2.3 s of the trial's 6 s): the
+    // trial stops early, the samples after the stop repeat its end.
+    let long = Experiment::from_toml(
+        "name = \"d\"\nseed = 5\n[simulation]\nsteps = 600\n[task]\ntrials = 2\n\
+         descriptor = \"trajectory\"\ndescriptor_samples = 4\n\
+         [task.start]\nx = [0.0, 0.0]\ny = [0.0, 0.0]\nheading = [0.0, 0.0]\n",
+        Path::new("d.toml"),
+    )
+    .unwrap();
+    let (o, t) = long.run_described_trial(&mut ConstantBrain([1.0, 1.0]), &key);
+    assert!(o.collided && o.steps < 450, "{o:?}");
+    assert_eq!(t[6], t[4], "{t:?}");
     assert!(t.iter().all(|v| (0.0..=1.0).contains(v)), "{t:?}");
 }
 

@@ -91,6 +91,18 @@ impl RngKey {
         }
     }
 
+    /// The key of individual `individual` of generation `generation` under master seed
+    /// `seed` (trial and robot 0): an optimiser's draws for that individual.
+    pub fn individual(seed: u64, generation: u64, individual: u64) -> Self {
+        Self {
+            seed,
+            generation,
+            individual,
+            trial: 0,
+            robot: 0,
+        }
+    }
+
     /// The same key for robot `robot` of a team.
     pub fn for_robot(&self, robot: u64) -> Self {
         Self { robot, ..*self }

@@ -194,13 +194,7 @@ impl CmaMe {
     }
 
     fn restart(&self, e: usize, s: &CmaesState, archive: &Archive, generation: u64) -> CmaesState {
-        let key = RngKey {
-            seed: self.seed,
-            generation,
-            individual: e as u64,
-            trial: 0,
-            robot: 0,
-        };
+        let key = RngKey::individual(self.seed, generation, e as u64);
         let mut rng = key.stream(Purpose::Restart);
         let emitter = &self.emitters[e];
         let genotype = if archive.elites.is_empty() {

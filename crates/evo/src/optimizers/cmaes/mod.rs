@@ -173,13 +173,7 @@ impl CmaEs {
     /// `generation`.
     fn draw(&self, state: &CmaesState, generation: u64, k: usize) -> (Vec<f64>, Vec<f64>) {
         let n = self.genome_len();
-        let key = RngKey {
-            seed: self.seed,
-            generation,
-            individual: k as u64,
-            trial: 0,
-            robot: 0,
-        };
+        let key = RngKey::individual(self.seed, generation, k as u64);
         let mut rng = key.stream(Purpose::Sampling);
         let z: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();
         let dz: Vec<f64> = z.iter().zip(&state.scales).map(|(z, d)| z * d).collect();

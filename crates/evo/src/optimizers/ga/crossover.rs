@@ -36,14 +36,7 @@ mod tests {
         let b = [2.0; 6];
         let mut cuts = [0u32; 6];
         for i in 0..600 {
-            let mut rng = RngKey {
-                seed: 1,
-                generation: 0,
-                individual: i,
-                trial: 0,
-                robot: 0,
-            }
-            .stream(Purpose::Breeding);
+            let mut rng = RngKey::individual(1, 0, i as u64).stream(Purpose::Breeding);
             let c = crossover(Crossover::SinglePoint, &a, &b, &mut rng);
             let cut = c.iter().position(|&x| x == 2.0).unwrap();
             assert!(c[..cut].iter().all(|&x| x == 1.0) && c[cut..].iter().all(|&x| x == 2.0));

@@ -106,13 +106,7 @@ impl GeneticAlgorithm {
     }
 
     fn key(&self, generation: u64, individual: usize) -> RngKey {
-        RngKey {
-            seed: self.seed,
-            generation,
-            individual: individual as u64,
-            trial: 0,
-            robot: 0,
-        }
+        RngKey::individual(self.seed, generation, individual as u64)
     }
 }
 

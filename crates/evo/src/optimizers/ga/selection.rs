@@ -150,14 +150,7 @@ mod tests {
     use ares_rng::{Purpose, RngKey};
 
     fn rng(i: u64) -> ChaCha8Rng {
-        RngKey {
-            seed: 5,
-            generation: 1,
-            individual: i,
-            trial: 0,
-            robot: 0,
-        }
-        .stream(Purpose::Breeding)
+        RngKey::individual(5, 1, i).stream(Purpose::Breeding)
     }
 
     fn params(selection: Selection, size: usize, probability: f64) -> GaParams {

@@ -165,13 +165,7 @@ impl MapElites {
     }
 
     fn key(&self, generation: u64, individual: usize) -> RngKey {
-        RngKey {
-            seed: self.seed,
-            generation,
-            individual: individual as u64,
-            trial: 0,
-            robot: 0,
-        }
+        RngKey::individual(self.seed, generation, individual as u64)
     }
 
     fn random_genome(&self, generation: u64, i: usize) -> Vec<f64> {

@@ -111,13 +111,7 @@ impl OpenAiEs {
 
     /// The perturbation of pair `pair` in generation `generation` (unscaled, unclamped).
     fn perturbation(&self, generation: u64, pair: usize) -> Vec<f64> {
-        let key = RngKey {
-            seed: self.seed,
-            generation,
-            individual: pair as u64,
-            trial: 0,
-            robot: 0,
-        };
+        let key = RngKey::individual(self.seed, generation, pair as u64);
         let mut rng = key.stream(Purpose::Sampling);
         (0..self.bounds.len())
             .map(|_| StandardNormal.sample(&mut rng))
