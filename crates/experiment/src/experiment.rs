@@ -249,15 +249,19 @@ impl Experiment {
 
     /// Combines trial fitnesses as the task says (mean or min).
     pub fn combine(&self, outcomes: &[TrialOutcome]) -> f64 {
-        let fits: Vec<f64> = outcomes.iter().map(|o| o.fitness).collect();
-        self.combine_fitness(&fits)
+        self.combine_values(outcomes.iter().map(|o| o.fitness), outcomes.len())
     }
 
     /// Combines trial fitnesses, in order, as the task says (mean or min).
     pub fn combine_fitness(&self, fitness: &[f64]) -> f64 {
+        self.combine_values(fitness.iter().copied(), fitness.len())
+    }
+
+    /// Combines the `n` values of `values`, in order: their mean, or their least.
+    fn combine_values(&self, values: impl Iterator<Item = f64>, n: usize) -> f64 {
         match self.config.task.combine {
-            Combine::Mean => fitness.iter().sum::<f64>() / fitness.len().max(1) as f64,
-            Combine::Min => fitness.iter().copied().fold(f64::INFINITY, f64::min),
+            Combine::Mean => values.sum::<f64>() / n.max(1) as f64,
+            Combine::Min => values.fold(f64::INFINITY, f64::min),
         }
     }
 
