@@ -1246,3 +1246,41 @@ fn evolve_replicates_are_the_runs_of_their_seeds_alone() {
         "{summary}"
     );
 }
+
+#[test]
+fn evolve_resume_grows_a_replicates_study_by_the_next_seeds() {
+    let dir = TempDir::new("evolve-replicates-grow");
+    let file = dir.write("tiny.toml", &experiment(&dir.join("results"), &[]));
+    let many = dir.join("many");
+    evolve_new(&file, &many, &["--replicates", "2", "--seed", "5"]);
+    let before = champion_bytes(&many.join("seed-5"));
+    let grown = evolve_resume(&many, &["--replicates", "3"]);
+    assert_eq!(grown.matches("run folder").count(), 3, "{grown}");
+    let summary = json(&many.join("replicates.json"));
+    assert_eq!(summary["seeds"], serde_json::json!([5, 6, 7]));
+    assert_eq!(summary["runs"][2]["generations"], GENERATIONS);
+    assert!(
+        champion_bytes(&many.join("seed-5")) == before,
+        "seed 5 untouched"
+    );
+    let alone = dir.join("alone");
+    evolve_new(&file, &alone, &["--seed", "7"]);
+    assert!(champion_bytes(&many.join("seed-7")) == champion_bytes(&alone));
+    assert_eq!(curve(&many.join("seed-7")), curve(&alone));
+    // Fewer than it holds, or a single run, is refused.
+    for (folder, message) in [
+        (&many, "holds 3 replicates; give a number from 3 to 10000"),
+        (&alone, "is a single run, not a replicates folder"),
+    ] {
+        let out = ares(&[
+            "evolve".as_ref(),
+            "--resume".as_ref(),
+            folder.as_os_str(),
+            "--replicates".as_ref(),
+            "2".as_ref(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        assert!(stderr(&out).contains(message), "{}", stderr(&out));
+    }
+    assert!(!many.join("seed-8").exists());
+}

@@ -39,8 +39,9 @@ pub struct EvolveArgs {
     seed: Option<u64>,
     /// Run N replicates, seeds S, S+1, ..., S+N-1 (S: --seed or the file's), each in its own
     /// folder `seed-<s>` under the run folder, with a summary in `replicates.json`. Each
-    /// replicate is bit for bit the run of its seed alone.
-    #[arg(long, value_name = "N", conflicts_with = "resume")]
+    /// replicate is bit for bit the run of its seed alone. With --resume of a replicates
+    /// folder: the new number of replicates, the next seeds added after the last.
+    #[arg(long, value_name = "N")]
     replicates: Option<u64>,
     /// Threads evaluating the population (default: all cores). Results do not depend on it.
     #[arg(short = 'j', long)]
@@ -69,6 +70,10 @@ pub fn run(args: &EvolveArgs, cluster: &Cluster) -> Result<(), Failure> {
     };
     match (&args.resume, args.replicates) {
         (Some(dir), _) if dir.join(REPLICATES_FILE).exists() => resume_replicates(dir, args, &node),
+        (Some(dir), Some(_)) if dir.is_dir() => Err(Failure::bad_input(format!(
+            "--replicates with --resume: {} is a single run, not a replicates folder (no {REPLICATES_FILE})",
+            dir.display()
+        ))),
         (Some(dir), _) => resume(dir, args, &node),
         (None, Some(n)) => start_replicates(n, args, &node),
         (None, None) => start(args, &node),
@@ -151,12 +156,15 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
     } else {
         None
     };
-    let summary = Replicates::read(dir).map_err(|e| {
+    let mut summary = Replicates::read(dir).map_err(|e| {
         Failure::bad_input(format!(
             "{}: not an ares replicates file: {e}",
             path.display()
         ))
     })?;
+    if let Some(n) = args.replicates {
+        summary.seeds = more_seeds(&summary.seeds, n, &path)?;
+    }
     for &seed in &summary.seeds {
         let one = dir.join(replicate_folder(seed));
         if one.join(RUN_FILE).exists() {
@@ -190,6 +198,30 @@ fn resume_replicates(dir: &Path, args: &EvolveArgs, node: &Node<'_>) -> Result<(
         }
     }
     Ok(())
+}
+
+/// The seeds of a replicates study grown to `n` replicates by the seeds that follow its last
+/// (`path`: its summary, for errors).
+fn more_seeds(seeds: &[u64], n: u64, path: &Path) -> Result<Vec<u64>, Failure> {
+    let have = seeds.len() as u64;
+    if !(have..=10_000).contains(&n) {
+        return Err(Failure::bad_input(format!(
+            "--replicates {n}: {} holds {have} replicates; give a number from {have} to 10000",
+            path.display()
+        )));
+    }
+    let last = seeds.last().copied().unwrap_or(0);
+    let mut grown = seeds.to_vec();
+    for i in 1..=n - have {
+        let seed = last.checked_add(i).ok_or_else(|| {
+            Failure::bad_input(format!(
+                "--replicates {n}: the seeds after {last} would pass {}",
+                u64::MAX
+            ))
+        })?;
+        grown.push(seed);
+    }
+    Ok(grown)
 }
 
 /// The experiment file of `args` with `--seed` and `--generations` applied: its text, its
