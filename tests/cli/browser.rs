@@ -419,3 +419,129 @@ fn team_replay_page_plays_every_robot_in_chromium() {
         assert!(n > 30, "{n} pixels of robot {robot}'s colour {colour:06x}");
     }
 }
+
+/// A small MAP-Elites run over the final position whose trials run to their end.
+fn archive_experiment(output: &Path) -> String {
+    format!(
+        "name = \"browser-archive\"\nseed = 3\noutput = '{}'\n\n[simulation]\nsteps = 3000\n\
+         stop_on_collision = false\n\n[brain]\nhidden = [2]\n\n[task]\ntrials = 1\n\
+         selection_trials = 0\nmeasure_trials = 0\ndescriptor = \"final-position\"\n\n\
+         [optimizer]\nkind = \"map-elites\"\ncells = 6\ninitial = 24\nbatch = 12\ngenerations = 6\n",
+        output.display()
+    )
+}
+
+#[test]
+fn archive_page_plays_the_clicked_elite_in_chromium() {
+    let Some(chromium) = chromium() else {
+        return;
+    };
+    let dir = TempDir::new("browser-archive");
+    let file = dir.write("experiment.toml", &archive_experiment(&dir.join("results")));
+    let run = dir.join("run");
+    ares_ok([
+        "evolve".as_ref(),
+        file.as_os_str(),
+        "--out".as_ref(),
+        run.as_os_str(),
+        "--quiet".as_ref(),
+    ]);
+    let page = dir.join("archive.html");
+    let printed = ares_ok([
+        "replay".as_ref(),
+        run.as_os_str(),
+        "--archive-html".as_ref(),
+        page.as_os_str(),
+    ]);
+    let archive: serde_json::Value =
+        serde_json::from_str(&read(&run.join("archive.json"))).expect("archive.json");
+    let elites = archive["elites"].as_array().expect("elites").len();
+    assert!(elites >= 4, "{elites} elites");
+    assert!(printed.contains(&format!("{elites} elites")), "{printed}");
+    let html = read(&page);
+    for external in ["http:", "https:", "src=", "href=", "@import", "url("] {
+        assert!(!html.contains(external), "the page refers out: {external}");
+    }
+
+    // Click an elite's cell (the last, or the one before if the last is the fittest, which the
+    // page shows first) where the page draws it; 2 s later (virtual time) the page plays that
+    // elite, and the robot is where its replayed trace has it at that step.
+    let best = archive["elites"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |(bi, bf), (i, e)| {
+            let f = e["fitness"].as_f64().unwrap();
+            if f > bf { (i, f) } else { (bi, bf) }
+        })
+        .0;
+    let chosen = if best == elites - 1 {
+        elites - 2
+    } else {
+        elites - 1
+    };
+    let (dom, took) = run_chromium(
+        chromium,
+        &dir.join("profile-click"),
+        &[
+            "--window-size=1400,1000",
+            "--virtual-time-budget=2000",
+            "--dump-dom",
+        ],
+        &file_url(&page, &format!("?click={chosen}")),
+    );
+    eprintln!("chromium --dump-dom (archive) took {took:?}");
+    let body = body_attributes(&dom);
+    assert_eq!(
+        attribute(&body, "data-errors"),
+        "0",
+        "the page met errors; the last: {:?}",
+        body.get("data-last-error")
+    );
+    assert_eq!(attribute(&body, "data-elites"), elites.to_string());
+    assert_eq!(
+        attribute(&body, "data-elite"),
+        chosen.to_string(),
+        "{body:?}"
+    );
+    assert_eq!(attribute(&body, "data-playing"), "true", "{body:?}");
+    let step: usize = attribute(&body, "data-trial-step").parse().expect("a step");
+    assert!(
+        (1..3000).contains(&step),
+        "after 2 s at 10x the page is at step {step}"
+    );
+    let csv_file = dir.join("elite.csv");
+    ares_ok([
+        "replay".as_ref(),
+        run.as_os_str(),
+        "--elite".as_ref(),
+        chosen.to_string().as_ref(),
+        "--csv".as_ref(),
+        csv_file.as_os_str(),
+    ]);
+    let csv = Csv::parse(&read(&csv_file));
+    let number = |name: &str| -> f64 { attribute(&body, name).parse().expect("a number") };
+    let (x, y) = (number("data-robot-x"), number("data-robot-y"));
+    let (want_x, want_y) = (csv.num(step, "x"), csv.num(step, "y"));
+    assert!(
+        (x - want_x).abs() <= 5e-5 && (y - want_y).abs() <= 5e-5,
+        "the robot is drawn at ({x}, {y}), the trace has ({want_x}, {want_y}) at step {step}"
+    );
+    assert!(
+        dom.contains(&format!("elite <b>{chosen}</b>")),
+        "the caption names elite {chosen}"
+    );
+
+    // Without a click the fittest elite is shown, standing at its start.
+    let (dom, _) = run_chromium(
+        chromium,
+        &dir.join("profile-still"),
+        &["--virtual-time-budget=1000", "--dump-dom"],
+        &file_url(&page, ""),
+    );
+    let body = body_attributes(&dom);
+    assert_eq!(attribute(&body, "data-elite"), best.to_string(), "{body:?}");
+    assert_eq!(attribute(&body, "data-playing"), "false");
+    assert_eq!(attribute(&body, "data-step"), "0");
+}

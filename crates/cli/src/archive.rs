@@ -173,7 +173,7 @@ pub fn read_archive(dir: &Path) -> Result<ArchiveFile, Failure> {
     let bad = |why: String| Failure::bad_input(format!("{}: {why}", path.display()));
     let text = std::fs::read_to_string(&path).map_err(|e| {
         bad(format!(
-            "cannot read the run's archive: {e}; --elite needs a run folder of a \
+            "cannot read the run's archive: {e}; --elite and --archive-html need a run folder of a \
              quality-diversity or novelty-search run"
         ))
     })?;
@@ -204,11 +204,21 @@ pub fn elite_as_champion(
             count.saturating_sub(1)
         )));
     };
+    put_elite(&mut loaded, elite, index)?;
+    Ok(loaded)
+}
+
+/// Puts elite `index` (`elite`) in the place of `loaded`'s champion.
+pub fn put_elite(
+    loaded: &mut ares_validate::LoadedChampion,
+    elite: ArchiveElite,
+    index: usize,
+) -> Result<(), Failure> {
     let network = loaded
         .experiment
         .checked_spec()
         .decode(&elite.genome)
-        .map_err(|e| Failure::bad_input(format!("--elite {index}: {e}")))?;
+        .map_err(|e| Failure::bad_input(format!("elite {index}: {e}")))?;
     let c = &mut loaded.champion;
     c.generation = elite.generation;
     c.individual = elite.individual;
@@ -218,7 +228,7 @@ pub fn elite_as_champion(
     c.network = network;
     c.selection_fitness = None;
     c.measured_fitness = None;
-    Ok(loaded)
+    Ok(())
 }
 
 /// The file `ares validate` writes beside `archive.json`.

@@ -67,7 +67,7 @@ impl Frame<'_> {
     }
 
     /// The mark of one elite: its grid cell's square (or strip), or a dot at its descriptor.
-    fn mark(&self, s: &mut String, grid: &[usize], e: &crate::archive::ArchiveElite) {
+    fn mark(&self, s: &mut String, grid: &[usize], index: usize, e: &crate::archive::ArchiveElite) {
         let x = MARGIN + self.at(0, e.descriptor.first().copied().unwrap_or(0.0));
         let y = if self.two_d {
             MARGIN + SIZE - self.at(1, e.descriptor[1])
@@ -75,7 +75,7 @@ impl Frame<'_> {
             MARGIN + SIZE / 2.0
         };
         let data = format!(
-            "fill=\"{}\" data-cell=\"{}\" data-fitness=\"{}\"",
+            "fill=\"{}\" data-elite=\"{index}\" data-cell=\"{}\" data-fitness=\"{}\"",
             self.shade(e.fitness),
             e.cell,
             e.fitness
@@ -123,8 +123,8 @@ pub fn draw(archive: &ArchiveFile) -> String {
          <rect width=\"{w}\" height=\"{h}\" fill=\"#ffffff\"/>\n\
          <rect x=\"{MARGIN}\" y=\"{MARGIN}\" width=\"{SIZE}\" height=\"{SIZE}\" fill=\"#eeeeee\" stroke=\"#000000\"/>\n"
     );
-    for e in &archive.elites {
-        frame.mark(&mut s, &archive.grid, e);
+    for (i, e) in archive.elites.iter().enumerate() {
+        frame.mark(&mut s, &archive.grid, i, e);
     }
     labels(&mut s, archive, &frame);
     s.push_str("</svg>\n");

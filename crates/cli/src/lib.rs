@@ -14,6 +14,7 @@
 //! ```
 
 mod archive;
+mod archive_page;
 mod archive_svg;
 mod bench;
 mod check;

@@ -41,6 +41,11 @@ pub struct ReplayArgs {
     /// Write a self-contained HTML page here that animates the trial (open it in a browser).
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
+    /// Write a self-contained HTML page here of the run's archive: its heat map beside the
+    /// arena, where clicking an elite plays its trial --trial (of its evaluation, or of
+    /// --trials-seed K's fresh set).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["elite", "html", "seed"])]
+    archive_html: Option<PathBuf>,
     /// Outputs.
     #[command(flatten)]
     outputs: TraceOutputs,
@@ -278,8 +283,50 @@ fn summary(loaded: &LoadedChampion, args: &ReplayArgs, r: &Played) -> String {
     )
 }
 
+/// Writes the archive page `--archive-html` asks for.
+fn archive_page(args: &ReplayArgs, page: &Path) -> Result<(), Failure> {
+    if args.outputs.any() {
+        return Err(Failure::bad_input(
+            "--archive-html writes the page alone: give the trace outputs to a replay of one elite (--elite N)",
+        ));
+    }
+    let mut loaded = load_champion(&args.target).map_err(Failure::bad_input)?;
+    let dir = loaded.path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let mut paths = IoPaths::new();
+    paths.input("the champion file", &loaded.path);
+    paths.input("the archive", &dir.join(crate::archive::ARCHIVE_FILE));
+    if page != Path::new("-") {
+        check_output_path(page)?;
+        paths.output("--archive-html", page);
+    }
+    paths.check()?;
+    let archive = crate::archive::read_archive(&dir)?;
+    let html = crate::archive_page::archive_html(&mut loaded, &archive, args.trial, args.set())?;
+    if page == Path::new("-") {
+        return write_stdout(&html);
+    }
+    let mut staging = Staging::new();
+    staging
+        .create(page)?
+        .write_all(html.as_bytes())
+        .with_context(|| format!("{}: cannot write the file", page.display()))?;
+    staging.commit()?;
+    write_stdout(&format!(
+        "archive page {}: {} elites, each playing {}\n",
+        page.display(),
+        archive.elites.len(),
+        match args.set() {
+            TrialSet::Validation(k) => format!("validation trial {} (trials seed {k})", args.trial),
+            _ => format!("trial {} of its evaluation", args.trial),
+        }
+    ))
+}
+
 /// Runs `ares replay`.
 pub fn run(args: &ReplayArgs) -> Result<(), Failure> {
+    if let Some(page) = &args.archive_html {
+        return archive_page(args, page);
+    }
     let loaded = load_target(args)?;
     let mut staging = Staging::new();
     let (r, sink, html) = play(&loaded, args, &mut staging)?;
