@@ -10,7 +10,7 @@ use super::validate::{
     FEEDFORWARD, NOISY, argv, assert_refused, assert_same_summary, experiment, f64_of, json,
     matched, validate,
 };
-use super::{TempDir, ares_ok, read};
+use super::{TempDir, ares, ares_ok, read, stderr};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -180,6 +180,17 @@ fn compare_two_groups_and_a_baseline_on_common_trials() {
         printed.contains(&format!("ga8 vs ga12: U = {u}")),
         "{printed}"
     );
+    // One pair: Holm leaves its p as it is; its A12 has a bootstrap interval around it.
+    assert_eq!(c["correction"], "holm");
+    assert_eq!(f64_of(&pair["p_corrected"], "p_corrected"), p);
+    let interval = pair["a12_interval"].as_array().expect("an interval");
+    let (low, high) = (f64_of(&interval[0], "low"), f64_of(&interval[1], "high"));
+    let a = u / 9.0;
+    assert!(
+        low <= a && a <= high && low < high,
+        "[{low}, {high}] around {a}"
+    );
+    assert!(printed.contains(&format!("Holm p = {p:.4}")), "{printed}");
     assert!(printed.contains("trials seed 42"), "{printed}");
     // The baseline is ga8's seed-6 champion: the same trials give it the same figures.
     let b = &c["baseline"];
@@ -331,4 +342,75 @@ fn compare_refuses_bad_input_without_writing() {
     to_file.extend(["--out".into(), file.display().to_string()]);
     refuse(&to_file, &["--out", "file.txt", "is a file"]);
     assert_eq!(read(&file), "not a folder\n", "the file is untouched");
+}
+
+/// Holm's adjusted p values of `p`, written out as its definition says: the i-th smallest times
+/// m - i, running maximum, capped at 1.
+fn holm_by_hand(p: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
+    let mut out = vec![0.0; p.len()];
+    let mut running: f64 = 0.0;
+    for (i, &k) in order.iter().enumerate() {
+        running = running.max(((p.len() - i) as f64 * p[k]).min(1.0));
+        out[k] = running;
+    }
+    out
+}
+
+#[test]
+fn compare_corrects_every_pair_by_holm_or_by_benjamini_hochberg() {
+    let dir = TempDir::new("compare-correction");
+    let groups = [
+        replicates(&dir, "ga8", 8),
+        replicates(&dir, "ga10", 10),
+        replicates(&dir, "ga12", 12),
+    ];
+    let run = |correction: &str| {
+        let out = dir.join(&format!("cmp-{correction}"));
+        let mut args: Vec<String> = vec!["compare".into()];
+        for (g, name) in groups.iter().zip(["ga8", "ga10", "ga12"]) {
+            args.extend(["--group".into(), format!("{name}={}", g.display())]);
+        }
+        args.extend(["--trials", "4", "--correction", correction, "--out"].map(String::from));
+        args.extend([out.display().to_string(), "--quiet".into()]);
+        ares_ok(args.iter().map(String::as_str));
+        json(&out.join("compare.json"))
+    };
+    let (holm, bh) = (run("holm"), run("bh"));
+    assert_eq!(
+        (&holm["correction"], &bh["correction"]),
+        (&"holm".into(), &"benjamini-hochberg".into())
+    );
+    let raw = |c: &Value, key: &str| -> Vec<f64> {
+        c["pairs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| f64_of(&p[key], key))
+            .collect()
+    };
+    let p = raw(&holm, "p");
+    assert_eq!(p.len(), 3, "three groups make three pairs");
+    assert_eq!(
+        raw(&bh, "p"),
+        p,
+        "the raw p values do not depend on the correction"
+    );
+    assert_eq!(raw(&holm, "p_corrected"), holm_by_hand(&p));
+    let q = raw(&bh, "p_corrected");
+    for (q, p) in q.iter().zip(&p) {
+        assert!(q >= p && *q <= 1.0, "BH {q} against raw {p}");
+    }
+    assert!(
+        q.iter().zip(holm_by_hand(&p)).all(|(b, h)| *b <= h),
+        "BH is never above Holm"
+    );
+    let out = ares(["compare", "--group", "a=x", "--correction", "bonferroni"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("holm") && stderr(&out).contains("bh"),
+        "{}",
+        stderr(&out)
+    );
 }

@@ -1272,7 +1272,7 @@ fn evolve_resume_grows_a_replicates_study_by_the_next_seeds() {
         (&many, "holds 3 replicates; give a number from 3 to 10000"),
         (&alone, "is a single run, not a replicates folder"),
     ] {
-        let out = ares(&[
+        let out = ares([
             "evolve".as_ref(),
             "--resume".as_ref(),
             folder.as_os_str(),

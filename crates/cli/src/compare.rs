@@ -13,6 +13,7 @@ use crate::staging::write_all;
 use crate::validate::progress;
 use anyhow::Context;
 use ares_evo::GenerationStats;
+use ares_validate::Correction;
 use ares_validate::comparison::{DEFAULT_TRIALS_SEED, GroupInput, RunInput};
 use ares_validate::quantiles::Spread;
 use ares_validate::{Comparison, LoadedChampion, compare, load_champion};
@@ -60,6 +61,10 @@ pub struct CompareArgs {
     /// and A12.
     #[arg(long, value_name = "FITNESS")]
     solved_at: Option<f64>,
+    /// How the p values are corrected for the number of comparisons: Holm's step-down
+    /// (family-wise error) or Benjamini-Hochberg (false discovery rate).
+    #[arg(long, value_name = "METHOD", default_value = "holm", value_parser = ["holm", "bh"])]
+    correction: String,
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
@@ -294,10 +299,11 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
     if args.solved_at.is_some() || qd {
         c.search = Some(search);
     }
+    c.correct(Correction::parse(&args.correction).unwrap_or_default());
     write_outputs(&args.out, &paths, &c, &named_curves)?;
     let mut table = table(&c, threads, seconds);
     if let Some(search) = &c.search {
-        table.push_str(&crate::compare_search::table(search));
+        table.push_str(&crate::compare_search::table(search, c.correction));
     }
     let _ = writeln!(
         table,
@@ -307,6 +313,14 @@ pub fn run(args: &CompareArgs, cluster: &crate::Cluster) -> Result<(), Failure> 
         paths[2].display()
     );
     write_stdout(&table)
+}
+
+/// How printed tables name a corrected p value.
+pub(crate) fn correction_label(c: Correction) -> &'static str {
+    match c {
+        Correction::Holm => "Holm",
+        Correction::BenjaminiHochberg => "BH",
+    }
 }
 
 fn spread(s: &Spread, percent: bool) -> String {
@@ -339,11 +353,21 @@ fn table(c: &Comparison, threads: usize, seconds: f64) -> String {
             spread(&g.complete, true)
         );
     }
+    let corrected = correction_label(c.correction);
     for p in &c.pairs {
         let _ = writeln!(
             t,
-            "{} vs {}: U = {}, p = {:.4} ({}), A12 = {:.3} ({})",
-            p.a, p.b, p.u, p.p, p.method, p.a12, p.magnitude
+            "{} vs {}: U = {}, p = {:.4} ({}), {corrected} p = {:.4}, A12 = {:.3} [{:.3}, {:.3}] ({})",
+            p.a,
+            p.b,
+            p.u,
+            p.p,
+            p.method,
+            p.p_corrected,
+            p.a12,
+            p.a12_interval[0],
+            p.a12_interval[1],
+            p.magnitude
         );
     }
     if let Some(b) = &c.baseline {

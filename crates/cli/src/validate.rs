@@ -55,6 +55,10 @@ pub struct ValidateArgs {
     /// own, so that champions of different runs meet the very same trials.
     #[arg(long, value_name = "K")]
     trials_seed: Option<u64>,
+    /// With --matrix: how the cells' p values are corrected for their number, Holm's
+    /// step-down (family-wise error) or Benjamini-Hochberg (false discovery rate).
+    #[arg(long, value_name = "METHOD", default_value = "holm", value_parser = ["holm", "bh"])]
+    correction: String,
     /// Threads (default: all cores). Results do not depend on it.
     #[arg(short = 'j', long)]
     threads: Option<usize>,
@@ -252,11 +256,13 @@ fn group_matrix_table(
     plot: &Path,
 ) -> String {
     let mut table = format!(
-        "median fresh-trial fitness of each group's champions over {} trials (seed {trials_seed}) [95% interval of the median] A12 against the column's diagonal; rows: evolved at, columns: tested at\n{:<14}",
-        trials, ""
+        "median fresh-trial fitness of each group's champions over {} trials (seed {trials_seed}) [95% interval of the median], A12 against the column's diagonal and its {} p; rows: evolved at, columns: tested at\n{:<14}",
+        trials,
+        crate::compare::correction_label(m.correction),
+        ""
     );
     for g in &m.groups {
-        let _ = write!(table, " {:>30}", g.label);
+        let _ = write!(table, " {:>38}", g.label);
     }
     table.push('\n');
     for (g, row) in m.groups.iter().zip(&m.cells) {
@@ -264,8 +270,12 @@ fn group_matrix_table(
         for c in row {
             let _ = write!(
                 table,
-                " {:>7.4} [{:.3}, {:.3}] {:>5.2}",
-                c.spread.median, c.median_interval.low, c.median_interval.high, c.a12_vs_diagonal
+                " {:>7.4} [{:.3}, {:.3}] {:>5.2} p {:.3}",
+                c.spread.median,
+                c.median_interval.low,
+                c.median_interval.high,
+                c.a12_vs_diagonal,
+                c.p_corrected
             );
         }
         table.push('\n');
@@ -490,9 +500,10 @@ fn group_matrix(
     let trials_seed = args
         .trials_seed
         .unwrap_or(ares_validate::comparison::DEFAULT_TRIALS_SEED);
-    let m =
+    let mut m =
         ares_validate::group_matrix(&groups, args.trials, trials_seed, evaluator, &|| bar.inc(1))
             .map_err(Failure::bad_input)?;
+    m.correct(ares_validate::Correction::parse(&args.correction).unwrap_or_default());
     bar.finish_and_clear();
     if !cluster.is_coordinator() {
         return Ok(());

@@ -59,6 +59,8 @@ pub enum Purpose {
     Perturbation = 14,
     /// Range-and-bearing sensor noise.
     RangeAndBearingNoise = 15,
+    /// Resampling for bootstrap intervals of statistics (`ares compare`, `validate --matrix`).
+    Bootstrap = 16,
 }
 
 /// The coordinates of one unit of work: a master seed and where in a run the work sits.

@@ -6,7 +6,9 @@
 //! reference.
 
 use crate::a12::{Magnitude, a12};
+use crate::bootstrap::a12_interval;
 use crate::champion::LoadedChampion;
+use crate::correction::Correction;
 use crate::error::ValidateError;
 use crate::mann_whitney::{Method, mann_whitney_u};
 use crate::noise_grid::NoiseLevel;
@@ -14,6 +16,7 @@ use crate::quantiles::Spread;
 use crate::stats::Summary;
 use crate::validation::validate;
 use ares_evo::Evaluator;
+use ares_rng::RngKey;
 use serde::{Deserialize, Serialize};
 
 /// The format tag of comparison files.
@@ -113,8 +116,14 @@ pub struct PairReport {
     pub p: f64,
     /// How `p` was computed.
     pub method: Method,
+    /// `p` corrected over every pair of the comparison ([`Comparison::correction`]).
+    #[serde(default)]
+    pub p_corrected: f64,
     /// P(a run of `a` is fitter than one of `b`), ties counting one half.
     pub a12: f64,
+    /// A 95% bootstrap interval of `a12` ([`crate::bootstrap`]).
+    #[serde(default)]
+    pub a12_interval: [f64; 2],
     /// The conventional size of `a12`.
     pub magnitude: Magnitude,
 }
@@ -158,6 +167,9 @@ pub struct Comparison {
     pub groups: Vec<GroupReport>,
     /// Every two groups, in the order given (first with second, first with third, ...).
     pub pairs: Vec<PairReport>,
+    /// How the pairs' p values (and the search report's) are corrected for their number.
+    #[serde(default)]
+    pub correction: Correction,
     /// The baseline, if one was given.
     pub baseline: Option<BaselineReport>,
     /// How the groups searched, from their fitness logs (solved counts with `--solved-at`,
@@ -222,8 +234,13 @@ pub fn group_report(
     })
 }
 
-/// Groups `a` and `b` compared by their runs' fresh mean fitness.
-pub fn pair_report(a: &GroupReport, b: &GroupReport) -> Result<PairReport, ValidateError> {
+/// Groups `a` and `b` compared by their runs' fresh mean fitness; `key` seeds the A12
+/// interval's resampling. `p_corrected` is `p` until [`Comparison::correct`] sets it.
+pub fn pair_report(
+    a: &GroupReport,
+    b: &GroupReport,
+    key: RngKey,
+) -> Result<PairReport, ValidateError> {
     let (x, y) = (a.fitnesses(), b.fitnesses());
     let missing = || {
         ValidateError::BadRequest(format!(
@@ -238,8 +255,10 @@ pub fn pair_report(a: &GroupReport, b: &GroupReport) -> Result<PairReport, Valid
         b: b.name.clone(),
         u: test.u,
         p: test.p,
+        p_corrected: test.p,
         method: test.method,
         a12: effect,
+        a12_interval: a12_interval(&x, &y, key).ok_or_else(missing)?,
         magnitude: Magnitude::of(effect),
     })
 }
@@ -298,7 +317,9 @@ pub fn compare(
     let mut pairs = Vec::new();
     for (i, a) in reports.iter().enumerate() {
         for b in &reports[i + 1..] {
-            pairs.push(pair_report(a, b)?);
+            // The interval of pair k resamples from (trials seed, generation k).
+            let key = RngKey::individual(trials_seed, pairs.len() as u64, 0);
+            pairs.push(pair_report(a, b, key)?);
         }
     }
     let baseline = match baseline {
@@ -315,16 +336,34 @@ pub fn compare(
         }
         None => None,
     };
-    Ok(Comparison {
+    let mut comparison = Comparison {
         format: COMPARE_FORMAT.into(),
         ares_version: env!("CARGO_PKG_VERSION").into(),
         trials,
         trials_seed,
         groups: reports,
         pairs,
+        correction: Correction::Holm,
         baseline,
         search: None,
-    })
+    };
+    comparison.correct(Correction::Holm);
+    Ok(comparison)
+}
+
+impl Comparison {
+    /// Corrects the pairs' p values (and the search report's, each test over the pairs) by
+    /// `correction`.
+    pub fn correct(&mut self, correction: Correction) {
+        self.correction = correction;
+        let raw: Vec<f64> = self.pairs.iter().map(|p| p.p).collect();
+        for (pair, q) in self.pairs.iter_mut().zip(correction.adjust(&raw)) {
+            pair.p_corrected = q;
+        }
+        if let Some(search) = &mut self.search {
+            search.correct(correction);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -372,7 +411,7 @@ mod tests {
     #[test]
     fn pairs_and_baselines_by_hand() {
         let (a, b) = (group("a", &[1.0, 2.0, 3.0]), group("b", &[4.0, 5.0]));
-        let p = pair_report(&a, &b).unwrap();
+        let p = pair_report(&a, &b, RngKey::from_seed(1)).unwrap();
         assert_eq!((p.u, p.a12, p.magnitude), (0.0, 0.0, Magnitude::Large));
         assert!((p.p - 0.2).abs() < 1e-15);
         let vs = baseline_group(&a, 1.5).unwrap();

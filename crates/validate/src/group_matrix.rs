@@ -8,7 +8,9 @@
 //! beats one evolved for the column's, in the column's world.
 
 use crate::a12::{Magnitude, a12};
+use crate::bootstrap::a12_interval;
 use crate::champion::LoadedChampion;
+use crate::correction::Correction;
 use crate::error::ValidateError;
 use crate::level::evaluate_level;
 use crate::mann_whitney::mann_whitney_u;
@@ -51,6 +53,13 @@ pub struct GroupCell {
     pub magnitude: Magnitude,
     /// The two-sided Mann-Whitney p against the diagonal cell (1 on the diagonal).
     pub p_vs_diagonal: f64,
+    /// `p_vs_diagonal` corrected over the off-diagonal cells ([`GroupMatrix::correction`];
+    /// 1 on the diagonal).
+    #[serde(default)]
+    pub p_corrected: f64,
+    /// A 95% bootstrap interval of `a12_vs_diagonal` ([`crate::bootstrap`]).
+    #[serde(default)]
+    pub a12_interval: [f64; 2],
 }
 
 /// A row's or column's group.
@@ -79,6 +88,29 @@ pub struct GroupMatrix {
     pub groups: Vec<GroupLevel>,
     /// The cells, row = evolved level, column = tested level.
     pub cells: Vec<Vec<GroupCell>>,
+    /// How the cells' p values are corrected for their number.
+    #[serde(default)]
+    pub correction: Correction,
+}
+
+impl GroupMatrix {
+    /// Corrects the off-diagonal cells' p values by `correction`.
+    pub fn correct(&mut self, correction: Correction) {
+        self.correction = correction;
+        let off = |(i, j): &(usize, usize)| i != j;
+        let n = self.cells.len();
+        let places: Vec<(usize, usize)> = (0..n)
+            .flat_map(|i| (0..self.cells[i].len()).map(move |j| (i, j)))
+            .filter(off)
+            .collect();
+        let raw: Vec<f64> = places
+            .iter()
+            .map(|&(i, j)| self.cells[i][j].p_vs_diagonal)
+            .collect();
+        for (&(i, j), q) in places.iter().zip(correction.adjust(&raw)) {
+            self.cells[i][j].p_corrected = q;
+        }
+    }
 }
 
 fn stat(what: &str) -> ValidateError {
@@ -130,10 +162,17 @@ fn measure(
 }
 
 /// One cell: the champions' fitnesses `f` at a level against the `diagonal` (the fitnesses
-/// of the champions evolved at that level), with their `summaries`.
-fn cell(f: Vec<f64>, diagonal: &[f64], summaries: &[Summary]) -> Result<GroupCell, ValidateError> {
+/// of the champions evolved at that level), with their `summaries`; `key` seeds the A12
+/// interval.
+fn cell(
+    f: Vec<f64>,
+    diagonal: &[f64],
+    summaries: &[Summary],
+    key: ares_rng::RngKey,
+) -> Result<GroupCell, ValidateError> {
     let collisions: Vec<f64> = summaries.iter().map(|s| s.collision_rate).collect();
     let a = a12(&f, diagonal).ok_or_else(|| stat("fitness"))?;
+    let a12_interval = a12_interval(&f, diagonal, key).ok_or_else(|| stat("fitness"))?;
     let p = mann_whitney_u(&f, diagonal)
         .ok_or_else(|| stat("fitness"))?
         .p;
@@ -146,6 +185,8 @@ fn cell(f: Vec<f64>, diagonal: &[f64], summaries: &[Summary]) -> Result<GroupCel
         a12_vs_diagonal: a,
         magnitude: Magnitude::of(a),
         p_vs_diagonal: p,
+        p_corrected: p,
+        a12_interval,
         fitness: f,
         collision_rate: collisions,
     })
@@ -172,11 +213,13 @@ pub fn group_matrix(
     for (i, raw_row) in raw.iter().enumerate() {
         let mut row = Vec::with_capacity(groups.len());
         for (j, summaries) in raw_row.iter().enumerate() {
-            row.push(cell(fitness(i, j), &fitness(j, j), summaries)?);
+            // Cell (i, j)'s interval resamples from (trials seed, generation i, individual j).
+            let key = ares_rng::RngKey::individual(trials_seed, i as u64, j as u64);
+            row.push(cell(fitness(i, j), &fitness(j, j), summaries, key)?);
         }
         cells.push(row);
     }
-    Ok(GroupMatrix {
+    let mut matrix = GroupMatrix {
         format: GROUP_MATRIX_FORMAT.into(),
         ares_version: env!("CARGO_PKG_VERSION").into(),
         trials,
@@ -195,7 +238,10 @@ pub fn group_matrix(
             })
             .collect(),
         cells,
-    })
+        correction: Correction::Holm,
+    };
+    matrix.correct(Correction::Holm);
+    Ok(matrix)
 }
 
 /// [`evaluate_level`] of one loaded champion at `(noise, trials, trials_seed)`.

@@ -32,8 +32,10 @@
 //! ```
 
 pub mod a12;
+pub mod bootstrap;
 pub mod champion;
 pub mod comparison;
+pub mod correction;
 pub mod error;
 pub mod fisher;
 pub mod group_matrix;
@@ -51,6 +53,7 @@ pub mod validation;
 
 pub use champion::{LoadedChampion, load_champion};
 pub use comparison::{Comparison, compare};
+pub use correction::Correction;
 pub use error::ValidateError;
 pub use group_matrix::{GroupMatrix, MatrixGroup, group_matrix};
 pub use matrix::{RealityGapMatrix, reality_gap_matrix};

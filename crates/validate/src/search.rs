@@ -4,10 +4,13 @@
 //! quality-diversity runs the final QD-score and coverage, compared the same way.
 
 use crate::a12::{Magnitude, a12};
+use crate::bootstrap::a12_interval;
+use crate::correction::Correction;
 use crate::fisher::fisher_exact;
 use crate::mann_whitney::{Method, mann_whitney_u};
 use crate::quantiles::Spread;
 use ares_evo::GenerationStats;
+use ares_rng::RngKey;
 use serde::{Deserialize, Serialize};
 
 /// One run's search, from its fitness log.
@@ -80,23 +83,31 @@ pub struct GroupSearch {
 pub struct Test {
     /// The two-sided p value.
     pub p: f64,
+    /// `p` corrected over the pairs' tests of the same figure.
+    #[serde(default)]
+    pub p_corrected: f64,
     /// How `p` was computed.
     pub method: Method,
     /// P(a value of the first group beats one of the second), ties one half; for
     /// evaluations to solve, fewer beats more.
     pub a12: f64,
+    /// A 95% bootstrap interval of `a12` ([`crate::bootstrap`]).
+    #[serde(default)]
+    pub a12_interval: [f64; 2],
     /// The conventional size of `a12`.
     pub magnitude: Magnitude,
 }
 
 impl Test {
-    fn of(x: &[f64], y: &[f64]) -> Option<Self> {
+    fn of(x: &[f64], y: &[f64], key: RngKey) -> Option<Self> {
         let t = mann_whitney_u(x, y)?;
         let e = a12(x, y)?;
         Some(Test {
             p: t.p,
+            p_corrected: t.p,
             method: t.method,
             a12: e,
+            a12_interval: a12_interval(x, y, key)?,
             magnitude: Magnitude::of(e),
         })
     }
@@ -114,6 +125,9 @@ pub struct PairSearch {
     /// Fisher's exact test of their solved counts (two-sided p).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub solved_p: Option<f64>,
+    /// `solved_p` corrected over the pairs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solved_p_corrected: Option<f64>,
     /// Their evaluations to solve (A12: P(a run of `a` needs fewer)).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub evaluations_to_solve: Option<Test>,
@@ -156,23 +170,59 @@ fn group(name: &str, runs: Vec<RunSearch>, solved_at: Option<f64>) -> GroupSearc
     }
 }
 
-fn pair(a: &GroupSearch, b: &GroupSearch, solved_at: Option<f64>) -> PairSearch {
-    let of = |f: &dyn Fn(&RunSearch) -> Option<f64>| Test::of(&all(&a.runs, f)?, &all(&b.runs, f)?);
+/// Groups `a` and `b` compared: pair `index` of the report, whose A12 intervals resample from
+/// the keys (seed 0, generation `index`, individual: the figure's place in [`PairSearch`]).
+fn pair(a: &GroupSearch, b: &GroupSearch, solved_at: Option<f64>, index: u64) -> PairSearch {
+    let of = |figure: u64, f: &dyn Fn(&RunSearch) -> Option<f64>| {
+        let key = RngKey::individual(0, index, figure);
+        Test::of(&all(&a.runs, f)?, &all(&b.runs, f)?, key)
+    };
+    let solved_p = solved_at.and_then(|_| {
+        let (sa, sb) = (a.solved? as u64, b.solved? as u64);
+        fisher_exact(sa, a.runs.len() as u64, sb, b.runs.len() as u64)
+    });
     PairSearch {
         a: a.name.clone(),
         b: b.name.clone(),
-        best_fitness: of(&|r| Some(r.best_fitness)),
-        solved_p: solved_at.and_then(|_| {
-            let (sa, sb) = (a.solved? as u64, b.solved? as u64);
-            fisher_exact(sa, a.runs.len() as u64, sb, b.runs.len() as u64)
-        }),
-        evaluations_to_solve: solved_at.and_then(|_| of(&|r| Some(-r.evaluations_to_solve()))),
+        best_fitness: of(0, &|r| Some(r.best_fitness)),
+        solved_p,
+        solved_p_corrected: solved_p,
+        evaluations_to_solve: solved_at.and_then(|_| of(1, &|r| Some(-r.evaluations_to_solve()))),
         // A novelty archive's QD-score sums every entry, a grid's or CVT's one elite per cell:
         // the two are not compared.
         qd_score: (a.coverage.is_some() == b.coverage.is_some())
-            .then(|| of(&|r| r.qd_score))
+            .then(|| of(2, &|r| r.qd_score))
             .flatten(),
-        coverage: of(&|r| r.coverage),
+        coverage: of(3, &|r| r.coverage),
+    }
+}
+
+impl SearchReport {
+    /// Corrects each figure's p values over the pairs that test it.
+    pub fn correct(&mut self, correction: Correction) {
+        let tests: [fn(&mut PairSearch) -> Option<&mut Test>; 4] = [
+            |p| p.best_fitness.as_mut(),
+            |p| p.evaluations_to_solve.as_mut(),
+            |p| p.qd_score.as_mut(),
+            |p| p.coverage.as_mut(),
+        ];
+        for test in tests {
+            let raw: Vec<f64> = self
+                .pairs
+                .iter_mut()
+                .filter_map(test)
+                .map(|t| t.p)
+                .collect();
+            let mut adjusted = correction.adjust(&raw).into_iter();
+            for t in self.pairs.iter_mut().filter_map(test) {
+                t.p_corrected = adjusted.next().unwrap_or(t.p);
+            }
+        }
+        let raw: Vec<f64> = self.pairs.iter().filter_map(|p| p.solved_p).collect();
+        let mut adjusted = correction.adjust(&raw).into_iter();
+        for p in self.pairs.iter_mut().filter(|p| p.solved_p.is_some()) {
+            p.solved_p_corrected = adjusted.next();
+        }
     }
 }
 
@@ -191,14 +241,16 @@ pub fn search_report(
     let mut pairs = Vec::new();
     for (i, a) in groups.iter().enumerate() {
         for b in &groups[i + 1..] {
-            pairs.push(pair(a, b, solved_at));
+            pairs.push(pair(a, b, solved_at, pairs.len() as u64));
         }
     }
-    SearchReport {
+    let mut report = SearchReport {
         solved_at,
         groups,
         pairs,
-    }
+    };
+    report.correct(Correction::Holm);
+    report
 }
 
 #[cfg(test)]
