@@ -374,10 +374,34 @@ fn compare_corrects_every_pair_by_holm_or_by_benjamini_hochberg() {
         }
         args.extend(["--trials", "4", "--correction", correction, "--out"].map(String::from));
         args.extend([out.display().to_string(), "--quiet".into()]);
-        ares_ok(args.iter().map(String::as_str));
-        json(&out.join("compare.json"))
+        let printed = ares_ok(args.iter().map(String::as_str));
+        (json(&out.join("compare.json")), printed)
     };
-    let (holm, bh) = (run("holm"), run("bh"));
+    let ((holm, printed), (bh, _)) = (run("holm"), run("bh"));
+    // Populations of 8, 10 and 12 for the same generations: unequal compute, and said so.
+    let mut medians = Vec::new();
+    for g in holm["groups"].as_array().unwrap() {
+        for r in runs(g) {
+            let record = json(&Path::new(r["folder"].as_str().unwrap()).join("run.json"));
+            assert_eq!(r["robot_steps"], record["robot_steps"], "{r}");
+        }
+        medians.push(f64_of(&g["robot_steps"]["median"], "robot-steps median"));
+    }
+    let (low, high) = (medians[0].min(medians[2]), medians[0].max(medians[2]));
+    assert!(low < medians[1] && medians[1] < high, "{medians:?}");
+    let difference = f64_of(&holm["compute_difference"], "compute_difference");
+    assert!(
+        (difference - (high / low - 1.0)).abs() < 1e-12,
+        "{difference}"
+    );
+    assert!(difference > 0.05, "{difference}");
+    assert!(
+        printed.contains(&format!(
+            "warning: the groups' median robot-steps differ by {:.1}%",
+            100.0 * difference
+        )),
+        "{printed}"
+    );
     assert_eq!(
         (&holm["correction"], &bh["correction"]),
         (&"holm".into(), &"benjamini-hochberg".into())

@@ -14,7 +14,7 @@ use crate::validate::progress;
 use anyhow::Context;
 use ares_evo::GenerationStats;
 use ares_validate::Correction;
-use ares_validate::comparison::{DEFAULT_TRIALS_SEED, GroupInput, RunInput};
+use ares_validate::comparison::{COMPUTE_TOLERANCE, DEFAULT_TRIALS_SEED, GroupInput, RunInput};
 use ares_validate::quantiles::Spread;
 use ares_validate::{Comparison, LoadedChampion, compare, load_champion};
 use clap::Args;
@@ -154,6 +154,7 @@ fn load_run(name: &str, folder: &Path) -> Result<(RunInput, Vec<GenerationStats>
         champion,
         generations: record.generations,
         evaluations: record.evaluations,
+        robot_steps: record.robot_steps,
     };
     Ok((run, curve))
 }
@@ -331,7 +332,7 @@ fn spread(s: &Spread, percent: bool) -> String {
 /// The printed summary: groups, pairwise tests, the baseline.
 fn table(c: &Comparison, threads: usize, seconds: f64) -> String {
     let mut t = format!(
-        "{} fresh trials per champion at its evolved noise, trials seed {}, {threads} threads, {seconds:.2} s\n{:<16} {:>3}  {:<28} {:<28} {:<28} {}\n",
+        "{} fresh trials per champion at its evolved noise, trials seed {}, {threads} threads, {seconds:.2} s\n{:<16} {:>3}  {:<28} {:<28} {:<28} {:<28} {}\n",
         c.trials,
         c.trials_seed,
         "group",
@@ -339,18 +340,27 @@ fn table(c: &Comparison, threads: usize, seconds: f64) -> String {
         "fitness median [IQR]",
         "collided % median [IQR]",
         "success median [IQR]",
-        "complete % median [IQR]"
+        "complete % median [IQR]",
+        "robot-steps median"
     );
     for g in &c.groups {
         let _ = writeln!(
             t,
-            "{:<16} {:>3}  {:<28} {:<28} {:<28} {}",
+            "{:<16} {:>3}  {:<28} {:<28} {:<28} {:<28} {:.4e}",
             g.name,
             g.n,
             spread(&g.fitness, false),
             spread(&g.collision_rate, true),
             spread(&g.success, false),
-            spread(&g.complete, true)
+            spread(&g.complete, true),
+            g.robot_steps.median
+        );
+    }
+    if c.compute_difference > COMPUTE_TOLERANCE {
+        let _ = writeln!(
+            t,
+            "warning: the groups' median robot-steps differ by {:.1}%: equal evaluations were not equal compute",
+            100.0 * c.compute_difference
         );
     }
     let corrected = correction_label(c.correction);

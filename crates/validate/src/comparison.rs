@@ -22,6 +22,9 @@ use serde::{Deserialize, Serialize};
 /// The format tag of comparison files.
 pub const COMPARE_FORMAT: &str = "ares-compare-1";
 
+/// The relative difference of the groups' median robot-steps above which `ares compare` warns.
+pub const COMPUTE_TOLERANCE: f64 = 0.05;
+
 /// The seed of the fresh trials when none is given: every champion of every group meets the
 /// trials drawn from it.
 pub const DEFAULT_TRIALS_SEED: u64 = 1000;
@@ -37,6 +40,8 @@ pub struct RunInput {
     pub generations: u64,
     /// Genome evaluations the run spent.
     pub evaluations: u64,
+    /// Robot-steps the run simulated (selection re-tests and end-of-run measurements included).
+    pub robot_steps: u64,
 }
 
 /// A named group of runs.
@@ -63,6 +68,9 @@ pub struct RunReport {
     pub generations: u64,
     /// Genome evaluations spent.
     pub evaluations: u64,
+    /// Robot-steps simulated (0 in files written before ares counted them here).
+    #[serde(default)]
+    pub robot_steps: u64,
     /// The champion's fitness in the evaluation that found it.
     pub champion_fitness: f64,
     /// Its fitness on the selection set, if the experiment has one.
@@ -92,6 +100,9 @@ pub struct GroupReport {
     /// ([`crate::Summary::complete`]).
     #[serde(default)]
     pub complete: Spread,
+    /// Median and quartiles of the runs' robot-steps: the compute the group spent.
+    #[serde(default)]
+    pub robot_steps: Spread,
     /// The runs, in order.
     pub runs: Vec<RunReport>,
 }
@@ -172,6 +183,11 @@ pub struct Comparison {
     pub correction: Correction,
     /// The baseline, if one was given.
     pub baseline: Option<BaselineReport>,
+    /// How far the groups' median robot-steps lie apart: the largest over the smallest, less
+    /// 1 (0 when they are equal). Above [`COMPUTE_TOLERANCE`] the groups did not get equal
+    /// compute, whatever their evaluations.
+    #[serde(default)]
+    pub compute_difference: f64,
     /// How the groups searched, from their fitness logs (solved counts with `--solved-at`,
     /// QD-score and coverage of quality-diversity runs); written when there is something to
     /// say beyond best fitness.
@@ -230,6 +246,14 @@ pub fn group_report(
         collision_rate: spread(&of(|s| s.collision_rate), "collision rate", name)?,
         success: spread(&of(|s| s.success), "success", name)?,
         complete: spread(&of(|s| s.complete), "complete", name)?,
+        robot_steps: spread(
+            &runs
+                .iter()
+                .map(|r| r.robot_steps as f64)
+                .collect::<Vec<_>>(),
+            "robot-steps",
+            name,
+        )?,
         runs,
     })
 }
@@ -304,6 +328,7 @@ pub fn compare(
                         seed: c.seed,
                         generations: r.generations,
                         evaluations: r.evaluations,
+                        robot_steps: r.robot_steps,
                         champion_fitness: c.fitness,
                         selection_fitness: c.selection_fitness,
                         measured_fitness: c.measured_fitness,
@@ -336,6 +361,7 @@ pub fn compare(
         }
         None => None,
     };
+    let compute_difference = compute_difference(&reports);
     let mut comparison = Comparison {
         format: COMPARE_FORMAT.into(),
         ares_version: env!("CARGO_PKG_VERSION").into(),
@@ -344,11 +370,24 @@ pub fn compare(
         groups: reports,
         pairs,
         correction: Correction::Holm,
+        compute_difference,
         baseline,
         search: None,
     };
     comparison.correct(Correction::Holm);
     Ok(comparison)
+}
+
+/// The largest of the groups' median robot-steps over the smallest, less 1 (0 if the smallest
+/// is 0: files that do not count them).
+fn compute_difference(groups: &[GroupReport]) -> f64 {
+    let medians = groups.iter().map(|g| g.robot_steps.median);
+    let (low, high) = medians.fold((f64::INFINITY, 0.0_f64), |(l, h), m| (l.min(m), h.max(m)));
+    if low > 0.0 && low.is_finite() {
+        high / low - 1.0
+    } else {
+        0.0
+    }
 }
 
 impl Comparison {
@@ -377,6 +416,7 @@ mod tests {
             seed: 1,
             generations: 1,
             evaluations: 8,
+            robot_steps: 80,
             champion_fitness: mean,
             selection_fitness: None,
             measured_fitness: None,
