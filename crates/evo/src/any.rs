@@ -68,14 +68,9 @@ impl OptimizerConfig {
         match self {
             Self::Ga(p) => p.population,
             // IPOP's last restart has the largest population.
-            Self::Cmaes(p) | Self::SepCmaes(p) => p.restart_population(
-                genome_len,
-                if p.restarts == crate::optimizers::cmaes::Restarts::Ipop {
-                    p.max_restarts
-                } else {
-                    0
-                },
-            ),
+            Self::Cmaes(p) | Self::SepCmaes(p) => {
+                p.restart_population(genome_len, p.restart_limit(genome_len))
+            }
             Self::OpenaiEs(p) => p.population,
             Self::MapElites(p) => p.batch.max(p.initial),
             Self::CvtMapElites(p) => p.batch.max(p.initial),
@@ -501,6 +496,29 @@ impl Optimizer for AnyOptimizer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_kind_takes_its_defaults_at_100_and_1000_genes() {
+        let space = DescriptorSpace::new(vec!["x".into(), "y".into()], vec![(0.0, 1.0); 2]);
+        for kind in [
+            "ga",
+            "cmaes",
+            "sep-cmaes",
+            "openai-es",
+            "map-elites",
+            "cvt-map-elites",
+            "cma-me",
+            "novelty-search",
+        ] {
+            let config: OptimizerConfig =
+                serde_json::from_str(&format!(r#"{{"kind": "{kind}"}}"#)).unwrap();
+            for genes in [100, 1000] {
+                config
+                    .check_described(genes, &space)
+                    .unwrap_or_else(|e| panic!("{kind} at {genes} genes: {e}"));
+            }
+        }
+    }
 
     #[test]
     fn a_table_names_its_kind_and_refuses_keys_of_another() {

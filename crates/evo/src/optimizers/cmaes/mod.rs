@@ -306,10 +306,7 @@ impl Optimizer for CmaEs {
     fn check_state(&self, state: &CmaesState) -> Result<(), String> {
         let n = self.genome_len();
         state.check(n, self.separable)?;
-        let max_restarts = match self.params.restarts {
-            Restarts::Ipop => self.params.max_restarts,
-            Restarts::None => 0,
-        };
+        let max_restarts = self.params.restart_limit(n);
         if state.restart > max_restarts {
             return Err(format!(
                 "restart = {} but at most {max_restarts} restarts are allowed",
@@ -521,7 +518,7 @@ impl CmaEs {
             s.last_termination = met;
         }
         let may_restart =
-            self.params.restarts == Restarts::Ipop && s.restart < self.params.max_restarts;
+            self.params.restarts == Restarts::Ipop && s.restart < self.params.restart_limit(n);
         if met.is_some() && may_restart {
             let restart = s.restart + 1;
             let key = RngKey {

@@ -57,7 +57,8 @@ pub enum Restarts {
     /// [`CmaEs`](super::CmaEs) for what that means).
     None,
     /// IPOP-CMA-ES (Auger and Hansen 2005): start again from a new random mean with the
-    /// population multiplied by `population_factor`, at most `max_restarts` times.
+    /// population multiplied by `population_factor`, at most `max_restarts` times (fewer if
+    /// the population would pass [`MAX_POPULATION`]: see [`CmaesParams::restart_limit`]).
     #[default]
     Ipop,
 }
@@ -134,21 +135,38 @@ impl CmaesParams {
         }
         non_negative("optimizer.tol_fun", self.tol_fun)?;
         non_negative("optimizer.tol_x", self.tol_x)?;
-        if self.restarts == Restarts::Ipop {
-            let last = self.restart_population_f64(genome_len, self.max_restarts);
-            if last > MAX_POPULATION as f64 {
-                return Err(invalid(
-                    "optimizer.max_restarts",
-                    self.max_restarts,
-                    format!(
-                        "the last restart's population ({last:.0}) would exceed \
-                         {MAX_POPULATION}; lower optimizer.max_restarts or \
-                         optimizer.population_factor"
-                    ),
-                ));
-            }
+        if self.population_for(genome_len) > MAX_POPULATION {
+            return Err(invalid(
+                "optimizer.population",
+                self.population_for(genome_len),
+                format!("must be from 2 to {MAX_POPULATION}"),
+            ));
         }
         Ok(())
+    }
+
+    /// The restarts a run may make for genomes of `genome_len` genes: none without IPOP,
+    /// otherwise `max_restarts` capped where the next restart's population would pass
+    /// [`MAX_POPULATION`] (so that the defaults hold at any genome size).
+    pub fn restart_limit(&self, genome_len: usize) -> u32 {
+        if self.restarts == Restarts::None {
+            return 0;
+        }
+        let fits = |r: u32| self.restart_population_f64(genome_len, r) <= MAX_POPULATION as f64;
+        if fits(self.max_restarts) {
+            return self.max_restarts;
+        }
+        // The population grows with the restarts (population_factor >= 1): the last that fits.
+        let (mut fit, mut over) = (0, self.max_restarts);
+        while over - fit > 1 {
+            let mid = fit + (over - fit) / 2;
+            if fits(mid) {
+                fit = mid;
+            } else {
+                over = mid;
+            }
+        }
+        fit
     }
 
     /// The population lambda of the first run for genomes of `genome_len` genes: the
@@ -256,22 +274,39 @@ mod tests {
             );
             refused(CmaesParams { tol_x: bad, ..d() }, "optimizer.tol_x");
         }
-        let m = refused(
-            CmaesParams {
-                max_restarts: 30,
-                ..d()
-            },
-            "optimizer.max_restarts",
-        );
-        assert!(m.contains("10737418240"), "{m}");
-        // Without restarts the same numbers are harmless.
-        CmaesParams {
+    }
+
+    #[test]
+    fn restarts_stop_where_the_population_would_pass_its_limit() {
+        // 10 genes: lambda 10, doubled per restart; 10 * 2^16 = 655,360 fits, 2^17 does not.
+        let many = CmaesParams {
             max_restarts: 30,
+            ..CmaesParams::default()
+        };
+        many.check(10).unwrap();
+        assert_eq!(many.restart_limit(10), 16);
+        assert!(many.restart_population(10, 16) <= MAX_POPULATION);
+        assert!(many.restart_population(10, 17) > MAX_POPULATION);
+        // Below the limit max_restarts holds; without IPOP there are none.
+        assert_eq!(CmaesParams::default().restart_limit(10), 9);
+        let none = CmaesParams {
             restarts: Restarts::None,
-            ..d()
+            ..many
+        };
+        assert_eq!(none.restart_limit(10), 0);
+        // Every genome size: 100 genes (lambda 17), 1000 (24), a million (45).
+        for (n, limit) in [(100, 15), (1000, 15), (1_000_000, 14)] {
+            many.check(n).unwrap();
+            assert_eq!(many.restart_limit(n), limit, "{n} genes");
         }
-        .check(10)
-        .unwrap();
+        let slow = CmaesParams {
+            max_restarts: u32::MAX,
+            population_factor: 1.000_001,
+            ..CmaesParams::default()
+        };
+        let r = slow.restart_limit(10);
+        assert!(slow.restart_population(10, r) <= MAX_POPULATION);
+        assert!(slow.restart_population(10, r + 1) > MAX_POPULATION);
     }
 
     #[test]
