@@ -18,6 +18,9 @@ mod compare;
 mod evolve;
 #[path = "cli/inputs.rs"]
 mod inputs;
+#[cfg(unix)]
+#[path = "cli/links.rs"]
+mod links;
 #[path = "cli/plot.rs"]
 mod plot;
 #[path = "cli/qd.rs"]

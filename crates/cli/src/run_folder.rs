@@ -337,7 +337,41 @@ pub(crate) fn claim_run_folder(
 pub(crate) fn lock_for_resume(dir: &Path) -> Result<RunLock, Failure> {
     let lock = RunLock::acquire(dir)?;
     sweep_temp_files(dir)?;
+    check_entry_kinds(dir)?;
     Ok(lock)
+}
+
+/// Refuses (exit code 2) a run folder where a file ares reads or writes (`*.json`, `*.jsonl`,
+/// `*.svg`) is a symbolic link, a folder, a FIFO or a device: a resume would follow the link
+/// out of the folder, block, or fail only after all its work. Entries are looked at without
+/// following links.
+pub(crate) fn check_entry_kinds(dir: &Path) -> Result<(), Failure> {
+    let entries = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot list the run folder", dir.display()))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = [".json", ".jsonl", ".svg"]
+            .iter()
+            .any(|e| name.ends_with(e));
+        let Ok(kind) = entry.file_type() else {
+            continue;
+        };
+        if ours && !kind.is_file() {
+            let what = if kind.is_symlink() {
+                "a symbolic link"
+            } else if kind.is_dir() {
+                "a folder"
+            } else {
+                "a FIFO, socket or device"
+            };
+            return Err(Failure::bad_input(format!(
+                "{}: {what}, where the run keeps a regular file; the run folder was edited: \
+                 move it away, then resume",
+                entry.path().display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! sweep of the temporary files a killed writer leaves.
 
 use crate::Failure;
-use std::fs::{File, OpenOptions, TryLockError};
+use std::fs::{File, TryLockError};
 use std::path::{Path, PathBuf};
 
 /// The lock file of a run folder. It is never removed: removing it would let a second command
@@ -33,18 +33,21 @@ impl RunLock {
     /// if it is missing.
     fn try_acquire(dir: &Path, create: bool) -> Result<Option<Self>, Failure> {
         let path = dir.join(LOCK_FILE);
-        let file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(create)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| {
-                Failure::Other(anyhow::anyhow!(
-                    "{}: cannot open the run folder's lock: {e}",
+        let file = ares_rng::in_place::open_read_write(&path, create).map_err(|e| {
+            // Something planted at the lock's name (a link, a folder) is the folder's fault,
+            // not the machine's.
+            if path.symlink_metadata().is_ok_and(|m| !m.is_file()) {
+                return Failure::bad_input(format!(
+                    "{}: the run folder's lock is {e}; remove it (ares makes a regular file \
+                     there)",
                     path.display()
-                ))
-            })?;
+                ));
+            }
+            Failure::Other(anyhow::anyhow!(
+                "{}: cannot open the run folder's lock: {e}",
+                path.display()
+            ))
+        })?;
         match file.try_lock() {
             Ok(()) => Ok(Some(Self { _file: file })),
             Err(TryLockError::WouldBlock) => Ok(None),

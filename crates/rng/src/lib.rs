@@ -15,10 +15,12 @@
 //! assert_eq!(a, b);
 //! ```
 //!
-//! It also holds the one atomic file writer of ares ([`atomic`]), here because it is the crate
-//! below both the simulator and the optimisers.
+//! It also holds the one atomic file writer of ares ([`atomic`]) and the opening of the files
+//! written in place ([`in_place`]), here because it is the crate below both the simulator and
+//! the optimisers.
 
 pub mod atomic;
+pub mod in_place;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

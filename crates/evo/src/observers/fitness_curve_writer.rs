@@ -1,8 +1,8 @@
 //! [`FitnessCurveWriter`]: the fitness curve as an append-only log, and as a JSON file at the
 //! end of each session.
 
-use std::fs::{File, OpenOptions};
-use std::io::{Seek, SeekFrom, Write};
+use std::fs::File;
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use crate::atomic::write_json_atomic;
@@ -38,20 +38,15 @@ impl FitnessCurveWriter {
 
 /// Opens the log at `path` for appending after its first `keep` lines, cutting off what
 /// follows them (a generation the last session logged but did not checkpoint, or a partial
-/// line).
+/// line). A link at its name is refused, never followed (the log is written in place).
 fn open_log(path: &Path, keep: usize) -> Result<File, EvoError> {
     let io = |e: std::io::Error| EvoError::Io(format!("{}: {e}", path.display()));
-    let mut file = OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(path)
-        .map_err(io)?;
+    let mut file = ares_rng::in_place::open_read_write(path, true).map_err(io)?;
     let bytes = if keep == 0 {
         0
     } else {
-        let text = std::fs::read(path).map_err(io)?;
+        let mut text = Vec::new();
+        file.read_to_end(&mut text).map_err(io)?;
         let ends = complete_lines(&text);
         let Some(&end) = ends.get(keep - 1) else {
             return Err(EvoError::Io(format!(
