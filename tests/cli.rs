@@ -16,6 +16,8 @@ mod clobber;
 mod compare;
 #[path = "cli/evolve.rs"]
 mod evolve;
+#[path = "cli/hostile.rs"]
+mod hostile;
 #[path = "cli/inputs.rs"]
 mod inputs;
 #[cfg(unix)]

@@ -821,7 +821,7 @@ fn evolve_never_overwrites_a_folder() {
 /// `extra` arguments and `--out` in that folder, and checks it is refused as bad input with one
 /// `error:` line holding every string of `expected`, without making any run folder. Returns
 /// the file's text, its path as shown, and the error line.
-fn assert_bad_experiment(
+pub(super) fn assert_bad_experiment(
     edits: &[(&str, &str, &str)],
     extra: &[&str],
     expected: &[&str],

@@ -127,4 +127,4 @@ pub use error::BrainError;
 pub use kind::NetworkKind;
 pub use layout::{GenomeSegment, SegmentShape};
 pub use network::Network;
-pub use spec::{CheckedSpec, MAX_GENES, NetworkSpec};
+pub use spec::{CheckedSpec, MAX_GENES, MAX_LAYERS, NetworkSpec};

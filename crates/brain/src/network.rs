@@ -365,6 +365,26 @@ mod tests {
         RngKey::default()
     }
 
+    /// Building is linear in layers: 50,000 layers of one neuron (beyond
+    /// [`MAX_LAYERS`](crate::MAX_LAYERS), so built here without the check) build and step in
+    /// well under a second; a search of the layout per layer would take minutes.
+    #[test]
+    fn building_a_deep_network_is_linear_in_its_layers() {
+        let spec = NetworkSpec {
+            inputs: 2,
+            hidden: vec![1; 50_000],
+            ..NetworkSpec::default()
+        };
+        let started = std::time::Instant::now();
+        let len = spec.genome_len();
+        assert_eq!(len, 2 + 50_000 * 2 - 1 + 2 + 2 + 2 - 2);
+        let mut net = Network::from_checked(spec, vec![0.5; len]);
+        let out = net.step(&[1.0, 1.0], 0.01);
+        let seconds = started.elapsed().as_secs_f64();
+        assert!(out.iter().all(|o| o.is_finite()));
+        assert!(seconds < 2.0, "{seconds} s to build 50,000 layers");
+    }
+
     #[test]
     fn feedforward_without_hidden_layer_by_hand() {
         let spec = NetworkSpec {

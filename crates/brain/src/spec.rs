@@ -11,6 +11,12 @@ use serde::{Deserialize, Serialize};
 /// refuses larger ones.
 pub const MAX_GENES: usize = 1 << 24;
 
+/// The most hidden layers a feedforward or recurrent network may have. Building and decoding
+/// are linear in layers and neurons; the limit keeps a mistyped `hidden` (a million layers of
+/// one neuron) a located error instead of minutes of building, far above any depth that
+/// evolves.
+pub const MAX_LAYERS: usize = 1000;
+
 /// A network's architecture and the bounds of its parameters.
 ///
 /// In a file every key is optional and unknown keys are refused:
@@ -99,12 +105,21 @@ impl NetworkSpec {
 
     /// Every hidden layer has a neuron; a CTRNN has one entry, an Elman network one at least.
     fn check_hidden(&self) -> Result<(), BrainError> {
+        let found = ares_rng::shown::cut_brackets(&self.hidden);
+        if self.hidden.len() > MAX_LAYERS {
+            return Err(BrainError::invalid(
+                "brain.hidden",
+                format!(
+                    "{} hidden layers; at most {MAX_LAYERS} are allowed (found {found})",
+                    self.hidden.len()
+                ),
+            ));
+        }
         if let Some(l) = self.hidden.iter().position(|&n| n == 0) {
             return Err(BrainError::invalid(
                 "brain.hidden",
                 format!(
-                    "entry {l} is 0; every hidden layer needs at least 1 neuron (found {:?})",
-                    self.hidden
+                    "entry {l} is 0; every hidden layer needs at least 1 neuron (found {found})"
                 ),
             ));
         }
@@ -114,8 +129,7 @@ impl NetworkSpec {
                     "brain.hidden",
                     format!(
                         "a ctrnn takes exactly one entry, its number of neurons, e.g. \
-                         hidden = [4] (found {:?})",
-                        self.hidden
+                         hidden = [4] (found {found})"
                     ),
                 ));
             }
@@ -178,10 +192,10 @@ impl NetworkSpec {
             return Err(BrainError::invalid(
                 "brain.hidden",
                 format!(
-                    "inputs = {} and hidden = {:?} make a genome of {} genes; at most {MAX_GENES} \
+                    "inputs = {} and hidden = {} make a genome of {} genes; at most {MAX_GENES} \
                      are allowed",
                     self.inputs,
-                    self.hidden,
+                    ares_rng::shown::cut_brackets(&self.hidden),
                     if len == usize::MAX {
                         "more than 2^64".to_string()
                     } else {
@@ -464,6 +478,28 @@ mod tests {
         // 4096 * 4096 + 4096 + 2 * 4096 + 2 genes.
         assert_eq!(just_too_big.genome_len(), 16_789_506);
         assert!(just_too_big.check().is_err());
+    }
+
+    #[test]
+    fn more_layers_than_the_limit_are_refused_at_once_with_a_short_message() {
+        let at_limit = NetworkSpec {
+            hidden: vec![1; MAX_LAYERS],
+            ..NetworkSpec::default()
+        };
+        let started = std::time::Instant::now();
+        let checked = at_limit.checked().unwrap();
+        assert!(checked.decode(&vec![0.1; checked.genome_len()]).is_ok());
+        let deep = NetworkSpec {
+            hidden: vec![1; 1_000_000],
+            ..NetworkSpec::default()
+        };
+        let (key, message) = refused(&deep);
+        assert!(started.elapsed().as_secs_f64() < 2.0);
+        assert_eq!(key, "brain.hidden");
+        assert!(message.contains("1000000 hidden layers"), "{message}");
+        assert!(message.contains("at most 1000"), "{message}");
+        assert!(message.contains("and 999992 more"), "{message}");
+        assert!(message.len() < 200, "{message}");
     }
 
     #[test]

@@ -30,12 +30,15 @@ impl Failure {
     }
 }
 
+/// The message with its control characters escaped: it echoes values from the user's files,
+/// which must not drive the terminal it is printed to.
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Failure::BadInput(BadInput(m)) => f.write_str(m),
-            Failure::Other(e) => write!(f, "{e:#}"),
-        }
+        let message = match self {
+            Failure::BadInput(BadInput(m)) => ares_rng::shown::escaped(m),
+            Failure::Other(e) => ares_rng::shown::escaped(&format!("{e:#}")),
+        };
+        f.write_str(&message)
     }
 }
 

@@ -31,7 +31,7 @@ impl ChampionFile {
                 "the network has {} inputs, but the robot's sensors give {} ({})",
                 spec.inputs,
                 wanted.inputs,
-                experiment.world_config().robot.input_names().join(", ")
+                ares_rng::shown::cut_list(&experiment.world_config().robot.input_names())
             ));
         }
         if spec != wanted {

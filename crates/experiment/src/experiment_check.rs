@@ -165,7 +165,7 @@ fn check_brain(c: &ExperimentConfig, world: &WorldConfig) -> Result<CheckedSpec,
                 "{} inputs do not match the robot, whose sensors give {} ({}); omit brain.inputs or make them agree",
                 spec.inputs,
                 inputs.len(),
-                inputs.join(", ")
+                ares_rng::shown::cut_list(&inputs)
             ),
         ));
     }

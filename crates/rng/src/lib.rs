@@ -16,11 +16,13 @@
 //! ```
 //!
 //! It also holds the one atomic file writer of ares ([`atomic`]) and the opening of the files
-//! written in place ([`in_place`]), here because it is the crate below both the simulator and
+//! written in place ([`in_place`]), and the escaping and cutting of values in error messages
+//! ([`shown`]), here because it is the crate below both the simulator and
 //! the optimisers.
 
 pub mod atomic;
 pub mod in_place;
+pub mod shown;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -247,7 +247,7 @@ impl ScenarioConfig {
                      lengthen dt, or set timing.accept_unrealistic = true",
                         busiest.step,
                         busiest.total,
-                        list.join(", "),
+                        ares_rng::shown::cut_list(&list),
                         self.dt
                     ),
                 )
@@ -267,9 +267,10 @@ impl ScenarioConfig {
                     return Err(problem(
                         "brain.weights",
                         format!(
-                            "rows of lengths {shape:?} do not match the sensors: give 2 rows (left, right motor) \
-                             of {inputs} weights each, one per brain input ({})",
-                            self.robot.input_names().join(", ")
+                            "rows of lengths {shape} do not match the sensors: give 2 rows (left, right motor) \
+                             of {inputs} weights each, one per brain input ({names})",
+                            shape = ares_rng::shown::cut_brackets(&shape),
+                            names = ares_rng::shown::cut_list(&self.robot.input_names()),
                         ),
                     ));
                 }
