@@ -2,7 +2,10 @@
 //! short, located line on stderr that cannot drive the terminal, before any folder is made or
 //! any work is done.
 
+use super::TempDir;
 use super::evolve::assert_bad_experiment;
+use std::ffi::OsStr;
+use std::path::Path;
 
 #[test]
 fn control_characters_in_a_refused_value_are_escaped() {
@@ -29,4 +32,98 @@ fn a_long_list_in_an_error_is_cut_with_a_count_of_the_rest() {
         &["brain.inputs", "and 12 more"],
     );
     assert!(line.len() < 400, "{} characters: {line}", line.len());
+}
+
+/// Runs `ares ARGS`, killing it if it has not ended within 20 s (a hang is a failure).
+fn ares_within(args: &[&OsStr]) -> (Option<i32>, String) {
+    use std::time::{Duration, Instant};
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ares"))
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run ares");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while child.try_wait().expect("wait for ares").is_none() {
+        if Instant::now() > deadline {
+            child.kill().expect("kill a hung ares");
+            let _ = child.wait();
+            panic!("ares {args:?} hung for 20 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().expect("collect ares's stderr");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[cfg(unix)]
+#[test]
+fn fifos_devices_and_folders_as_inputs_are_refused_at_once() {
+    let tmp = TempDir::new("hostile-kinds");
+    let fifo = tmp.join("champion.json");
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let folder = tmp.join("folder.toml");
+    std::fs::create_dir(&folder).unwrap();
+    let zero = std::path::Path::new("/dev/zero");
+    let cases: Vec<(Vec<&OsStr>, &Path, &str)> = vec![
+        (vec!["replay".as_ref(), fifo.as_os_str()], &fifo, "a FIFO"),
+        (vec!["validate".as_ref(), fifo.as_os_str()], &fifo, "a FIFO"),
+        (vec!["replay".as_ref(), zero.as_os_str()], zero, "a device"),
+        (
+            vec!["evolve".as_ref(), zero.as_os_str(), "-q".as_ref()],
+            zero,
+            "a device",
+        ),
+        (
+            vec!["simulate".as_ref(), zero.as_os_str()],
+            zero,
+            "a device",
+        ),
+        (
+            vec!["simulate".as_ref(), folder.as_os_str()],
+            &folder,
+            "a folder",
+        ),
+        (vec!["check".as_ref(), fifo.as_os_str()], &fifo, "a FIFO"),
+    ];
+    for (args, path, what) in cases {
+        let (code, err) = ares_within(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(&path.display().to_string()), "{args:?}: {err}");
+        assert!(err.contains(what), "{args:?}: {err}");
+        assert!(err.contains("not a regular file"), "{args:?}: {err}");
+    }
+    let mut entries: Vec<String> = tmp.entries().into_iter().collect();
+    entries.sort();
+    assert_eq!(entries, ["champion.json", "folder.toml"], "nothing written");
+}
+
+#[test]
+fn an_input_over_its_cap_is_refused_naming_the_cap() {
+    let tmp = TempDir::new("hostile-cap");
+    let big = tmp.join("big.toml");
+    let file = std::fs::File::create(&big).unwrap();
+    // A sparse file one byte over the 16 MiB cap: nothing is read.
+    file.set_len(ares_rng_cap() + 1).unwrap();
+    let (code, err) = ares_within(&["simulate".as_ref(), big.as_os_str()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("big.toml") && err.contains("larger than 16 MiB"),
+        "{err}"
+    );
+}
+
+/// The cap of experiment and scenario files, as docs/limits-and-file-formats.md gives it.
+fn ares_rng_cap() -> u64 {
+    16 << 20
 }

@@ -60,12 +60,13 @@ pub fn read_curve(run: &Path) -> Result<Vec<GenerationStats>, Failure> {
         let curve = ares_evo::read_fitness_log(&log).map_err(Failure::bad_input)?;
         (log, curve)
     } else {
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            Failure::bad_input(format!(
-                "{}: no fitness curve ({e}); plot a run folder written by ares evolve",
-                path.display()
-            ))
-        })?;
+        let text = ares_rng::input::read_capped_text(&path, ares_rng::input::MAX_LOG_BYTES)
+            .map_err(|e| {
+                Failure::bad_input(format!(
+                    "{}: no fitness curve ({e}); plot a run folder written by ares evolve",
+                    path.display()
+                ))
+            })?;
         let curve: Vec<GenerationStats> = serde_json::from_str(&text).map_err(|e| {
             Failure::bad_input(format!("{}: not a fitness curve: {e}", path.display()))
         })?;
@@ -473,7 +474,9 @@ pub fn run_pictures(run: &Path, prefix: &str) -> Result<Vec<(String, String)>, F
         pictures.push((trajectory, svg));
     }
     let validation = run.join(crate::run_folder::VALIDATION_FILE);
-    if let Ok(text) = std::fs::read_to_string(&validation) {
+    if let Ok(text) =
+        ares_rng::input::read_capped_text(&validation, ares_rng::input::MAX_RECORD_BYTES)
+    {
         let v: Validation = serde_json::from_str(&text).map_err(|e| {
             Failure::bad_input(format!(
                 "{}: not a validation file: {e}",

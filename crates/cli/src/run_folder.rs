@@ -130,7 +130,8 @@ impl std::fmt::Display for ReadError {
 
 /// Reads the JSON file `path` as a `T`.
 fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T, ReadError> {
-    let text = std::fs::read_to_string(path).map_err(ReadError::Io)?;
+    let text = ares_rng::input::read_capped_text(path, ares_rng::input::MAX_RECORD_BYTES)
+        .map_err(ReadError::Io)?;
     serde_json::from_str(&text).map_err(ReadError::Json)
 }
 

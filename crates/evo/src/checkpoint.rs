@@ -124,12 +124,13 @@ impl<S: Serialize + DeserializeOwned> Checkpoint<S> {
             path: path.to_path_buf(),
             reason,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            EvoError::Io(format!(
-                "{}: cannot read the checkpoint: {e}",
-                path.display()
-            ))
-        })?;
+        let text = ares_rng::input::read_capped_text(path, ares_rng::input::MAX_STATE_BYTES)
+            .map_err(|e| {
+                EvoError::Io(format!(
+                    "{}: cannot read the checkpoint: {e}",
+                    path.display()
+                ))
+            })?;
         let header: Header = serde_json::from_str(&text)
             .map_err(|e| corrupt(format!("not an ares checkpoint ({e})")))?;
         if header.format == "ares-checkpoint-2" {

@@ -22,7 +22,7 @@ pub fn read_fitness_log(path: &Path) -> Result<Vec<GenerationStats>, EvoError> {
         path: path.to_path_buf(),
         reason,
     };
-    let text = std::fs::read(path).map_err(|e| {
+    let text = ares_rng::input::read_capped(path, ares_rng::input::MAX_LOG_BYTES).map_err(|e| {
         EvoError::Io(format!(
             "{}: cannot read the fitness log: {e}",
             path.display()

@@ -60,10 +60,11 @@ impl ChampionFile {
             file: path.to_path_buf(),
             message,
         };
-        let text = std::fs::read_to_string(path).map_err(|source| ExperimentError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text = ares_rng::input::read_capped_text(path, ares_rng::input::MAX_STATE_BYTES)
+            .map_err(|source| ExperimentError::Read {
+                file: path.to_path_buf(),
+                source,
+            })?;
         let mut champion: ChampionFile = serde_json::from_str(&text)
             .map_err(|e| bad(format!("not an ares champion file: {e}")))?;
         // Champion files written while `[task]` was one flat table hold every task's keys.

@@ -16,12 +16,13 @@
 //! ```
 //!
 //! It also holds the one atomic file writer of ares ([`atomic`]) and the opening of the files
-//! written in place ([`in_place`]), and the escaping and cutting of values in error messages
+//! written in place ([`in_place`]), the one reader of input files ([`input`]), and the escaping and cutting of values in error messages
 //! ([`shown`]), here because it is the crate below both the simulator and
 //! the optimisers.
 
 pub mod atomic;
 pub mod in_place;
+pub mod input;
 pub mod shown;
 
 use rand::SeedableRng;

@@ -5,13 +5,17 @@ use super::locate::line_column;
 use crate::error::ScenarioError;
 use std::path::Path;
 
-/// The text of `path`; an unreadable file is [`ScenarioError::Read`], a file that is not UTF-8
+/// The text of `path` (a regular file of at most
+/// [`MAX_TOML_BYTES`](ares_rng::input::MAX_TOML_BYTES)); an unreadable file is [`ScenarioError::Read`], a file that is not UTF-8
 /// is [`ScenarioError::Invalid`] at its first bad byte.
 pub fn read_text(path: &Path) -> Result<String, ScenarioError> {
-    let bytes = std::fs::read(path).map_err(|source| ScenarioError::Read {
-        file: path.to_path_buf(),
-        source,
-    })?;
+    let bytes =
+        ares_rng::input::read_capped(path, ares_rng::input::MAX_TOML_BYTES).map_err(|source| {
+            ScenarioError::Read {
+                file: path.to_path_buf(),
+                source,
+            }
+        })?;
     String::from_utf8(bytes).map_err(|e| {
         let bytes = e.as_bytes();
         let good = e.utf8_error().valid_up_to();
