@@ -2,8 +2,8 @@
 //! short, located line on stderr that cannot drive the terminal, before any folder is made or
 //! any work is done.
 
-use super::TempDir;
-use super::evolve::assert_bad_experiment;
+use super::evolve::{assert_bad_experiment, evolve_new, evolve_resume, experiment, json, snapshot};
+use super::{TempDir, assert_bad_input_run};
 use std::ffi::OsStr;
 use std::path::Path;
 
@@ -126,4 +126,87 @@ fn an_input_over_its_cap_is_refused_naming_the_cap() {
 /// The cap of experiment and scenario files, as docs/limits-and-file-formats.md gives it.
 fn ares_rng_cap() -> u64 {
     16 << 20
+}
+
+/// Replaces the first `"key": old` of the JSON file `path` by `"key": new`.
+fn edit_json(path: &Path, key: &str, old: &str, new: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let (from, to) = (
+        format!("\n  \"{key}\": {old},"),
+        format!("\n  \"{key}\": {new},"),
+    );
+    assert!(text.contains(&from), "{} has no {from:?}", path.display());
+    std::fs::write(path, text.replacen(&from, &to, 1)).unwrap();
+}
+
+#[test]
+fn a_run_record_that_disagrees_with_the_checkpoint_or_champion_is_refused() {
+    let tmp = TempDir::new("hostile-record");
+    let file = tmp.write("tiny.toml", &experiment(&tmp.join("runs"), &[]));
+    let run = tmp.join("run");
+    evolve_new(&file, &run, &["--generations", "2"]);
+    let champion = run.join("champion.json");
+    let generation = json(&champion)["generation"].to_string();
+    let cases = [
+        ("run.json", "seed", "7", "8", "checkpoint.json"),
+        (
+            "champion.json",
+            "generation",
+            generation.as_str(),
+            "3",
+            "run.json",
+        ),
+    ];
+    for (name, key, old, new, other) in cases {
+        let path = run.join(name);
+        let kept = std::fs::read(&path).unwrap();
+        edit_json(&path, key, old, new);
+        let before = snapshot(&run);
+        let args: [&OsStr; 6] = [
+            "evolve".as_ref(),
+            "--resume".as_ref(),
+            run.as_os_str(),
+            "-q".as_ref(),
+            "--generations".as_ref(),
+            "4".as_ref(),
+        ];
+        let line = assert_bad_input_run(&args, &[name, other]);
+        assert!(line.contains(&path.display().to_string()), "{line}");
+        assert!(snapshot(&run) == before, "{name}: nothing written");
+        std::fs::write(&path, kept).unwrap();
+    }
+    evolve_resume(&run, &["--generations", "4"]);
+}
+
+#[test]
+fn a_long_name_or_an_impossible_output_is_refused_before_any_folder_is_made() {
+    let long = format!("\"{}\"", "n".repeat(300));
+    let (_, _, line) = assert_bad_experiment(
+        &[("", "name", &long)],
+        &[],
+        &["`name`", "300 characters", "at most 128"],
+    );
+    assert!(line.len() < 400, "{line}");
+    // Without --out: the default run folder `<output>/<name>` under a fresh `results`.
+    let tmp = TempDir::new("hostile-output");
+    let results = tmp.join("results");
+    let blocker = tmp.write("file", "a file where a folder goes");
+    for (output, name) in [
+        (&results, "n".repeat(129)),
+        (&blocker.join("sub"), "tiny".into()),
+    ] {
+        let edits = [("", "name", format!("\"{name}\""))];
+        let edits: Vec<(&str, &str, &str)> =
+            edits.iter().map(|(s, k, v)| (*s, *k, v.as_str())).collect();
+        let file = tmp.write("bad.toml", &experiment(output, &edits));
+        let (code, err) = ares_within(&["evolve".as_ref(), file.as_os_str(), "-q".as_ref()]);
+        assert_eq!(code, Some(2), "{err}");
+        assert!(
+            err.contains("bad.toml") || err.contains(&output.display().to_string()),
+            "{err}"
+        );
+        let mut entries: Vec<String> = tmp.entries().into_iter().collect();
+        entries.sort();
+        assert_eq!(entries, ["bad.toml", "file"], "no folder made: {err}");
+    }
 }

@@ -19,6 +19,7 @@ pub(crate) fn resume_state(
     optimizer: &AnyOptimizer,
 ) -> Result<RunState<AnyState>, Failure> {
     let checkpoint_path = dir.join(CHECKPOINT_FILE);
+    check_record_seed(dir, record, experiment)?;
     let mut state = if checkpoint_path.exists() {
         Checkpoint::load(
             &checkpoint_path,
@@ -91,7 +92,7 @@ fn check_champion_file(path: &Path, record: &RunRecord) -> Result<(), Failure> {
     if !path.exists() && path.symlink_metadata().is_err() {
         return Ok(());
     }
-    let (_, experiment) = ChampionFile::load(path).map_err(|e| {
+    let (champion, experiment) = ChampionFile::load(path).map_err(|e| {
         Failure::bad_input(format!(
             "{e}; the run's champion is never replaced unread: repair or move the file, then \
              resume"
@@ -103,6 +104,47 @@ fn check_champion_file(path: &Path, record: &RunRecord) -> Result<(), Failure> {
             path.display(),
             experiment.fingerprint(),
             record.fingerprint
+        )));
+    }
+    let run = path.with_file_name(RUN_FILE);
+    if champion.seed != record.seed {
+        return Err(Failure::bad_input(format!(
+            "{}: seed {} disagrees with {}, which records seed {}: one of them was edited",
+            path.display(),
+            champion.seed,
+            run.display(),
+            record.seed
+        )));
+    }
+    // The champion of generation g may be written just before run.json records g + 1.
+    if champion.generation > record.generations {
+        return Err(Failure::bad_input(format!(
+            "{}: a champion of generation {}, but {} records {} generations: one of them was \
+             edited",
+            path.display(),
+            champion.generation,
+            run.display(),
+            record.generations
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a run record whose seed is not its experiment's: the seed of `run.json` is what
+/// `compare` and the summaries report, so a changed one would be kept as a false record.
+fn check_record_seed(
+    dir: &Path,
+    record: &RunRecord,
+    experiment: &Experiment,
+) -> Result<(), Failure> {
+    let seed = experiment.config().seed;
+    if record.seed != seed {
+        return Err(Failure::bad_input(format!(
+            "{}: records seed {}, but its experiment (the one its fingerprint and {} were made \
+             from) has seed {seed}: the run record was edited",
+            dir.join(RUN_FILE).display(),
+            record.seed,
+            dir.join(CHECKPOINT_FILE).display()
         )));
     }
     Ok(())

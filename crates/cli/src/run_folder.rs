@@ -291,14 +291,39 @@ pub(crate) fn claim(dir: &Path) -> Result<RunLock, Failure> {
             not_empty(dir)
         });
     }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+    make_folder(dir)?;
     let lock = RunLock::acquire(dir)?;
     if holds_files(dir) {
         return Err(not_empty(dir));
     }
     sweep_temp_files(dir)?;
     Ok(lock)
+}
+
+/// Makes the folder `dir` and its missing parents; if that fails, removes the parents it made
+/// (a refused run leaves no empty `results/`). A path the user cannot have (a name too long, a
+/// file where a folder goes, no permission) is bad input (exit code 2).
+fn make_folder(dir: &Path) -> Result<(), Failure> {
+    let missing: Vec<&Path> = dir
+        .ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .take_while(|a| a.symlink_metadata().is_err())
+        .collect();
+    let Err(e) = std::fs::create_dir_all(dir) else {
+        return Ok(());
+    };
+    for made in &missing {
+        // Only empty folders go: the ones this call made, never a file or another's folder.
+        let _ = std::fs::remove_dir(made);
+    }
+    use std::io::ErrorKind as K;
+    let message = format!("{}: cannot create the run folder: {e}", dir.display());
+    Err(match e.kind() {
+        K::InvalidFilename | K::NotADirectory | K::AlreadyExists | K::PermissionDenied => {
+            Failure::bad_input(message)
+        }
+        _ => Failure::Other(anyhow::anyhow!(message)),
+    })
 }
 
 /// The run folder, claimed ([`claim`]): `--out` if given (refused if it holds anything), else

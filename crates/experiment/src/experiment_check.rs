@@ -100,8 +100,23 @@ fn check_name(name: &str) -> Result<(), Problem> {
             ),
         ));
     }
+    let count = name.chars().count();
+    if count > MAX_NAME_CHARS {
+        return Err(problem(
+            "name",
+            format!(
+                "{:?} has {count} characters; at most {MAX_NAME_CHARS} are allowed (the run \
+                 folder is named after it, and a file name holds at most 255 bytes)",
+                text(name)
+            ),
+        ));
+    }
     Ok(())
 }
+
+/// The longest experiment name: its run folder `<name>-<n>` and the temporary files beside it
+/// stay far within the 255 bytes a file name may have.
+pub const MAX_NAME_CHARS: usize = 128;
 
 fn check_noise(noise: &NoiseConfig) -> Result<(), Problem> {
     for name in NoiseConfig::SOURCES {

@@ -52,6 +52,7 @@ pub use config::{ExperimentConfig, NoiseConfig, SimulationConfig};
 pub use descriptor::{Describer, DescriptorKind};
 pub use error::ExperimentError;
 pub use experiment::Experiment;
+pub use experiment_check::MAX_NAME_CHARS;
 pub use task::{
     CollisionCost, Combine, StartRegion, Task, TaskConfig, TaskContext, TaskEntry, TaskKindConfig,
     TaskRegistry,
