@@ -210,3 +210,37 @@ fn a_long_name_or_an_impossible_output_is_refused_before_any_folder_is_made() {
         assert_eq!(entries, ["bad.toml", "file"], "no folder made: {err}");
     }
 }
+
+#[test]
+fn skip_measure_leaves_the_champions_measurement_out_and_says_so() {
+    let tmp = TempDir::new("hostile-measure");
+    let file = tmp.write(
+        "tiny.toml",
+        &experiment(&tmp.join("runs"), &[("optimizer", "generations", "1")]),
+    );
+    let (measured, skipped) = (tmp.join("measured"), tmp.join("skipped"));
+    let clock = std::time::Instant::now();
+    evolve_new(&file, &measured, &["--threads", "1"]);
+    let with = clock.elapsed().as_secs_f64();
+    let clock = std::time::Instant::now();
+    evolve_new(&file, &skipped, &["--threads", "1", "--skip-measure"]);
+    let without = clock.elapsed().as_secs_f64();
+    let (a, b) = (
+        json(&measured.join("champion.json")),
+        json(&skipped.join("champion.json")),
+    );
+    assert_eq!(a["measured_trials"], 100);
+    assert!(a["measured_fitness"].is_f64() && a.get("measurement_skipped").is_none());
+    assert_eq!(b["measurement_skipped"], true);
+    assert!(b["measured_fitness"].is_null() && b["measured_trials"] == 0);
+    assert_eq!(a["genome"], b["genome"], "the same champion");
+    // One generation of 8 individuals on 2 trials against 100 trials of measurement.
+    assert!(without < with, "{without} s skipped, {with} s measured");
+    // The skipped champion replays and validates as any other.
+    super::ares_ok([
+        "validate".as_ref(),
+        skipped.as_os_str(),
+        "--trials".as_ref(),
+        "2".as_ref(),
+    ]);
+}

@@ -51,6 +51,10 @@ pub struct EvolveArgs {
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
+    /// Skip the champion's measurement on `task.measure_trials` fresh trials at the end of the
+    /// session (for quick tests; champion.json then records `"measurement_skipped": true`).
+    #[arg(long)]
+    skip_measure: bool,
 }
 
 /// Runs `ares evolve` (on every rank of an MPI job: rank 0 alone writes and prints).
@@ -66,6 +70,7 @@ pub fn run(args: &EvolveArgs, cluster: &Cluster) -> Result<(), Failure> {
         cluster,
         evaluator: &evaluator,
         threads,
+        skip_measure: args.skip_measure,
     };
     match (&args.resume, args.replicates) {
         (Some(dir), _) if dir.join(REPLICATES_FILE).exists() => resume_replicates(dir, args, &node),
@@ -80,6 +85,8 @@ struct Node<'a> {
     cluster: &'a Cluster,
     evaluator: &'a Engine,
     threads: usize,
+    /// `--skip-measure`: every rank leaves the champion's end-of-session measurement out.
+    skip_measure: bool,
 }
 
 impl Node<'_> {
@@ -399,7 +406,7 @@ fn run_worker(
     // as it evaluates.
     let executor = Executor::new(optimizer, experiment, evaluator, seed)
         .champion_policy(experiment.champion_policy())
-        .measure_champion(experiment.measure_champion());
+        .measure_champion(experiment.measure_champion() && !node.skip_measure);
     let clock = Instant::now();
     executor
         .run(state, budget, &mut [])
@@ -497,9 +504,12 @@ fn evolve(
         return run_worker(experiment, optimizer, state, budget, node);
     }
     record.write(dir)?;
-    let mut progress = ProgressBar::new(budget.generations, done_before, quiet);
+    let measure = experiment.measure_champion() && !node.skip_measure;
+    let mut progress = ProgressBar::new(budget.generations, done_before, quiet)
+        .with_measure_trials(experiment.config().task.measure_trials);
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE), dir.join(FITNESS_LOG_FILE));
-    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment);
+    let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment)
+        .measurement_skipped(experiment.measure_champion() && node.skip_measure);
     let clock = Instant::now();
     let mut run_record = RunRecordWriter {
         path: dir.join(RUN_FILE),
@@ -511,7 +521,7 @@ fn evolve(
     };
     let executor = Executor::new(optimizer, experiment, evaluator, seed)
         .champion_policy(experiment.champion_policy())
-        .measure_champion(experiment.measure_champion())
+        .measure_champion(measure)
         .checkpoint_to(
             dir.join(CHECKPOINT_FILE),
             run_record.record.fingerprint.clone(),

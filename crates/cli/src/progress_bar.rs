@@ -9,6 +9,8 @@ use ares_evo::{EvoError, GenerationReport, Observer, Progress};
 /// Shows "generation / total, best, mean, evaluations per second, ETA" on stderr.
 pub struct ProgressBar {
     bar: indicatif::ProgressBar,
+    /// Trials of the champion's end-of-session measurement (0: none shown).
+    measure_trials: u64,
 }
 
 impl ProgressBar {
@@ -27,7 +29,17 @@ impl ProgressBar {
                 .unwrap_or_else(|_| ProgressStyle::default_bar());
         bar.set_style(style);
         bar.set_position(start_generation.min(total_generations));
-        Self { bar }
+        Self {
+            bar,
+            measure_trials: 0,
+        }
+    }
+
+    /// Shows the champion's measurement on `trials` fresh trials when the session ends: on a
+    /// short run it takes most of the time, which would otherwise look like a hang.
+    pub fn with_measure_trials(mut self, trials: u64) -> Self {
+        self.measure_trials = trials;
+        self
     }
 }
 
@@ -61,6 +73,16 @@ impl Observer for ProgressBar {
         Ok(())
     }
 
+    fn measuring(&mut self, _progress: &Progress) -> Result<(), EvoError> {
+        self.bar.set_message(format!(
+            "measuring the champion on {} fresh trials (--skip-measure skips it)",
+            self.measure_trials
+        ));
+        self.bar
+            .enable_steady_tick(std::time::Duration::from_millis(200));
+        Ok(())
+    }
+
     fn finish(&mut self, _progress: &Progress) -> Result<(), EvoError> {
         self.bar.finish();
         if !self.bar.is_hidden() {
@@ -68,5 +90,22 @@ impl Observer for ProgressBar {
             eprintln!();
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_champions_measurement_is_shown_with_its_trials() {
+        let mut bar = ProgressBar::new(1, 0, true).with_measure_trials(100);
+        Observer::measuring(&mut bar, &Progress::default()).unwrap();
+        let shown = bar.bar.message();
+        assert!(
+            shown.contains("measuring the champion on 100 fresh trials"),
+            "{shown}"
+        );
+        bar.finish(&Progress::default()).unwrap();
     }
 }

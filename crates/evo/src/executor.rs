@@ -204,6 +204,11 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             }
         }
         self.write_checkpoint(&state)?;
+        if self.measure && state.progress.champion.is_some() {
+            for observer in observers.iter_mut() {
+                observer.measuring(&state.progress)?;
+            }
+        }
         self.measure(&mut state.progress);
         for observer in observers.iter_mut() {
             observer.finish(&state.progress)?;

@@ -32,6 +32,13 @@ pub trait Observer {
         report: &GenerationReport<'_>,
     ) -> Result<(), EvoError>;
 
+    /// Called when the executor starts measuring the champion at the session's end
+    /// ([`Executor::measure_champion`](crate::Executor::measure_champion)), which on a short run
+    /// can take longer than its generations. Default: nothing.
+    fn measuring(&mut self, _progress: &Progress) -> Result<(), EvoError> {
+        Ok(())
+    }
+
     /// Called once when the run ends without error. Default: nothing.
     fn finish(&mut self, _progress: &Progress) -> Result<(), EvoError> {
         Ok(())

@@ -46,6 +46,10 @@ pub struct ChampionFile {
     /// How many trials `measured_fitness` rests on.
     #[serde(default)]
     pub measured_trials: u64,
+    /// Whether the session skipped the measurement (`ares evolve --skip-measure`); written only
+    /// when true, so a measured champion's file is as before.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub measurement_skipped: bool,
     /// The genome (layout: see ares-brain).
     pub genome: Vec<f64>,
     /// The decoded network.

@@ -17,12 +17,25 @@ use std::path::PathBuf;
 pub struct ChampionWriter<'a> {
     path: PathBuf,
     experiment: &'a Experiment,
+    skipped: bool,
 }
 
 impl<'a> ChampionWriter<'a> {
     /// A writer of `experiment`'s champion to `path`.
     pub fn new(path: PathBuf, experiment: &'a Experiment) -> Self {
-        Self { path, experiment }
+        Self {
+            path,
+            experiment,
+            skipped: false,
+        }
+    }
+
+    /// Records in the file that the end-of-session measurement was skipped (`--skip-measure`),
+    /// so that a champion without a measured fitness is not taken for one whose experiment
+    /// asked for none.
+    pub fn measurement_skipped(mut self, skipped: bool) -> Self {
+        self.skipped = skipped;
+        self
     }
 
     fn write(&self, champion: &Champion) -> Result<(), EvoError> {
@@ -33,6 +46,7 @@ impl<'a> ChampionWriter<'a> {
             file.measured_fitness = champion.measured_fitness;
             file.measured_trials = self.experiment.config().task.measure_trials;
         }
+        file.measurement_skipped = self.skipped;
         let text = serde_json::to_string_pretty(&file)
             .map_err(|e| EvoError::Io(format!("encoding the champion: {e}")))?;
         let path = &self.path;
@@ -92,6 +106,7 @@ impl ChampionFile {
             },
             measured_fitness: None,
             measured_trials: 0,
+            measurement_skipped: false,
             genome: champion.genome.clone(),
             network,
         })
