@@ -1,5 +1,6 @@
 //! How a command fails: bad input (exit code 2) or anything else (exit code 1).
 
+use ares_rng::shown::{cut_words, escaped};
 use std::fmt;
 
 /// A failure of a command, reported once on stderr.
@@ -30,13 +31,13 @@ impl Failure {
     }
 }
 
-/// The message with its control characters escaped: it echoes values from the user's files,
-/// which must not drive the terminal it is printed to.
+/// The message with its control characters escaped and its long words cut: it echoes values
+/// from the user's files, which must neither drive the terminal it is printed to nor fill it.
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let message = match self {
-            Failure::BadInput(BadInput(m)) => ares_rng::shown::escaped(m),
-            Failure::Other(e) => ares_rng::shown::escaped(&format!("{e:#}")),
+            Failure::BadInput(BadInput(m)) => escaped(&cut_words(m)),
+            Failure::Other(e) => escaped(&cut_words(&format!("{e:#}"))),
         };
         f.write_str(&message)
     }

@@ -122,7 +122,7 @@ impl<S: Serialize + DeserializeOwned> Checkpoint<S> {
     ) -> Result<Self, EvoError> {
         let corrupt = |reason: String| EvoError::CorruptCheckpoint {
             path: path.to_path_buf(),
-            reason,
+            reason: ares_rng::shown::cut_words(&reason),
         };
         let text = ares_rng::input::read_capped_text(path, ares_rng::input::MAX_STATE_BYTES)
             .map_err(|e| {
@@ -178,6 +178,9 @@ impl<S: Serialize + DeserializeOwned> Checkpoint<S> {
     }
 }
 
+/// The most evaluations (so generations) a checkpoint may record: 2^53.
+const MAX_COUNT: u64 = 1 << 53;
+
 /// Why the executor's progress is inconsistent, if it is (`genes`: the genome length the
 /// champions must have, when known). The history is the fitness log's to check.
 fn check_progress(p: &Progress, genes: Option<usize>) -> Result<(), String> {
@@ -192,6 +195,13 @@ fn check_progress(p: &Progress, genes: Option<usize>) -> Result<(), String> {
         return Err(format!(
             "{} non-finite fitnesses among {} evaluations",
             p.non_finite, p.evaluations
+        ));
+    }
+    // Far beyond any run, and far from overflowing as the run goes on.
+    if p.evaluations > MAX_COUNT {
+        return Err(format!(
+            "{} evaluations: more than 2^53, beyond any run",
+            p.evaluations
         ));
     }
     for (name, c) in [("best", &p.best), ("champion", &p.champion)] {

@@ -20,7 +20,7 @@ pub(crate) fn complete_lines(text: &[u8]) -> Vec<usize> {
 pub fn read_fitness_log(path: &Path) -> Result<Vec<GenerationStats>, EvoError> {
     let bad = |reason: String| EvoError::CorruptCheckpoint {
         path: path.to_path_buf(),
-        reason,
+        reason: ares_rng::shown::cut_words(&reason),
     };
     let text = ares_rng::input::read_capped(path, ares_rng::input::MAX_LOG_BYTES).map_err(|e| {
         EvoError::Io(format!(

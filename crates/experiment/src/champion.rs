@@ -62,7 +62,7 @@ impl ChampionFile {
     pub fn load(path: &Path) -> Result<(Self, Experiment), ExperimentError> {
         let bad = |message: String| ExperimentError::Champion {
             file: path.to_path_buf(),
-            message,
+            message: ares_rng::shown::cut_words(&message),
         };
         let text = ares_rng::input::read_capped_text(path, ares_rng::input::MAX_STATE_BYTES)
             .map_err(|source| ExperimentError::Read {

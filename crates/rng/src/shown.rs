@@ -22,6 +22,39 @@ pub fn escaped(text: &str) -> String {
     out
 }
 
+/// The most characters of one word (a run of non-blank characters) an error message shows.
+pub const WORD_SHOWN: usize = 100;
+
+/// `message` with every word longer than [`WORD_SHOWN`] characters cut to its start, "..." and
+/// its length: a value quoted from a file (a 10 kB string, a 300-digit number) stays short.
+pub fn cut_words(message: &str) -> String {
+    if message.len() <= WORD_SHOWN {
+        return message.to_string();
+    }
+    let mut out = String::with_capacity(message.len().min(4 * WORD_SHOWN));
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        let count = word.chars().count();
+        if count <= WORD_SHOWN {
+            out.push_str(word);
+        } else {
+            out.extend(word.chars().take(WORD_SHOWN));
+            out.push_str(&format!("... ({count} characters)"));
+        }
+        word.clear();
+    };
+    for c in message.chars() {
+        if c.is_whitespace() {
+            flush(&mut word, &mut out);
+            out.push(c);
+        } else {
+            word.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
+}
+
 /// The first [`LIST_SHOWN`] of `items` joined by ", ", and "and N more" if there are more.
 pub fn cut_list<T: Display>(items: &[T]) -> String {
     let mut out: Vec<String> = items.iter().take(LIST_SHOWN).map(T::to_string).collect();
@@ -51,6 +84,17 @@ mod tests {
                 .chars()
                 .any(|c| c == '\u{1b}')
         );
+    }
+
+    #[test]
+    fn long_words_are_cut() {
+        let m = cut_words(&format!("value \"{}\" refused", "x".repeat(10_000)));
+        assert!(m.len() < 200, "{m}");
+        assert!(
+            m.contains("(10002 characters)") && m.ends_with(" refused"),
+            "{m}"
+        );
+        assert_eq!(cut_words("short"), "short");
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! file holds (a 1 MB string or a 300-digit number is shown by its start, not whole).
 
 /// The most characters of a value an error quotes.
-pub const MAX_QUOTE: usize = 100;
+pub const MAX_QUOTE: usize = ares_rng::shown::WORD_SHOWN;
 
 /// A number as an error shows it: plain when of ordinary size, in scientific notation when
 /// huge or tiny (`1e308`, not 309 digits).
@@ -28,22 +28,7 @@ pub fn text(text: &str) -> String {
 /// `message` with every run of more than [`MAX_QUOTE`] non-blank characters cut (see
 /// [`text`]): the last guard before a message is shown, whatever produced it.
 pub fn message(message: &str) -> String {
-    if message.len() <= MAX_QUOTE {
-        return message.to_string();
-    }
-    let mut out = String::with_capacity(message.len().min(4 * MAX_QUOTE));
-    let mut word = String::new();
-    for c in message.chars() {
-        if c.is_whitespace() {
-            out.push_str(&text(&word));
-            word.clear();
-            out.push(c);
-        } else {
-            word.push(c);
-        }
-    }
-    out.push_str(&text(&word));
-    out
+    ares_rng::shown::cut_words(message)
 }
 
 #[cfg(test)]
