@@ -216,7 +216,13 @@ fn skip_measure_leaves_the_champions_measurement_out_and_says_so() {
     let tmp = TempDir::new("hostile-measure");
     let file = tmp.write(
         "tiny.toml",
-        &experiment(&tmp.join("runs"), &[("optimizer", "generations", "1")]),
+        &experiment(
+            &tmp.join("runs"),
+            &[
+                ("optimizer", "generations", "1"),
+                ("task", "measure_trials", "2000"),
+            ],
+        ),
     );
     let (measured, skipped) = (tmp.join("measured"), tmp.join("skipped"));
     let clock = std::time::Instant::now();
@@ -229,13 +235,17 @@ fn skip_measure_leaves_the_champions_measurement_out_and_says_so() {
         json(&measured.join("champion.json")),
         json(&skipped.join("champion.json")),
     );
-    assert_eq!(a["measured_trials"], 100);
+    assert_eq!(a["measured_trials"], 2000);
     assert!(a["measured_fitness"].is_f64() && a.get("measurement_skipped").is_none());
     assert_eq!(b["measurement_skipped"], true);
     assert!(b["measured_fitness"].is_null() && b["measured_trials"] == 0);
     assert_eq!(a["genome"], b["genome"], "the same champion");
-    // One generation of 8 individuals on 2 trials against 100 trials of measurement.
-    assert!(without < with, "{without} s skipped, {with} s measured");
+    // One generation of 8 individuals on 2 trials (and 20 selection trials) against 2,000
+    // trials of measurement: most of a short run's time, which the flag saves.
+    assert!(
+        2.0 * without < with,
+        "{without} s skipped, {with} s measured"
+    );
     // The skipped champion replays and validates as any other.
     super::ares_ok([
         "validate".as_ref(),
