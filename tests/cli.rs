@@ -16,8 +16,13 @@ mod clobber;
 mod compare;
 #[path = "cli/evolve.rs"]
 mod evolve;
+#[path = "cli/hostile.rs"]
+mod hostile;
 #[path = "cli/inputs.rs"]
 mod inputs;
+#[cfg(unix)]
+#[path = "cli/links.rs"]
+mod links;
 #[path = "cli/plot.rs"]
 mod plot;
 #[path = "cli/qd.rs"]

@@ -130,7 +130,8 @@ impl std::fmt::Display for ReadError {
 
 /// Reads the JSON file `path` as a `T`.
 fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T, ReadError> {
-    let text = std::fs::read_to_string(path).map_err(ReadError::Io)?;
+    let text = ares_rng::input::read_capped_text(path, ares_rng::input::MAX_RECORD_BYTES)
+        .map_err(ReadError::Io)?;
     serde_json::from_str(&text).map_err(ReadError::Json)
 }
 
@@ -290,14 +291,39 @@ pub(crate) fn claim(dir: &Path) -> Result<RunLock, Failure> {
             not_empty(dir)
         });
     }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("{}: cannot create the run folder", dir.display()))?;
+    make_folder(dir)?;
     let lock = RunLock::acquire(dir)?;
     if holds_files(dir) {
         return Err(not_empty(dir));
     }
     sweep_temp_files(dir)?;
     Ok(lock)
+}
+
+/// Makes the folder `dir` and its missing parents; if that fails, removes the parents it made
+/// (a refused run leaves no empty `results/`). A path the user cannot have (a name too long, a
+/// file where a folder goes, no permission) is bad input (exit code 2).
+fn make_folder(dir: &Path) -> Result<(), Failure> {
+    let missing: Vec<&Path> = dir
+        .ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .take_while(|a| a.symlink_metadata().is_err())
+        .collect();
+    let Err(e) = std::fs::create_dir_all(dir) else {
+        return Ok(());
+    };
+    for made in &missing {
+        // Only empty folders go: the ones this call made, never a file or another's folder.
+        let _ = std::fs::remove_dir(made);
+    }
+    use std::io::ErrorKind as K;
+    let message = format!("{}: cannot create the run folder: {e}", dir.display());
+    Err(match e.kind() {
+        K::InvalidFilename | K::NotADirectory | K::AlreadyExists | K::PermissionDenied => {
+            Failure::bad_input(message)
+        }
+        _ => Failure::Other(anyhow::anyhow!(message)),
+    })
 }
 
 /// The run folder, claimed ([`claim`]): `--out` if given (refused if it holds anything), else
@@ -337,7 +363,41 @@ pub(crate) fn claim_run_folder(
 pub(crate) fn lock_for_resume(dir: &Path) -> Result<RunLock, Failure> {
     let lock = RunLock::acquire(dir)?;
     sweep_temp_files(dir)?;
+    check_entry_kinds(dir)?;
     Ok(lock)
+}
+
+/// Refuses (exit code 2) a run folder where a file ares reads or writes (`*.json`, `*.jsonl`,
+/// `*.svg`) is a symbolic link, a folder, a FIFO or a device: a resume would follow the link
+/// out of the folder, block, or fail only after all its work. Entries are looked at without
+/// following links.
+pub(crate) fn check_entry_kinds(dir: &Path) -> Result<(), Failure> {
+    let entries = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot list the run folder", dir.display()))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let ours = [".json", ".jsonl", ".svg"]
+            .iter()
+            .any(|e| name.ends_with(e));
+        let Ok(kind) = entry.file_type() else {
+            continue;
+        };
+        if ours && !kind.is_file() {
+            let what = if kind.is_symlink() {
+                "a symbolic link"
+            } else if kind.is_dir() {
+                "a folder"
+            } else {
+                "a FIFO, socket or device"
+            };
+            return Err(Failure::bad_input(format!(
+                "{}: {what}, where the run keeps a regular file; the run folder was edited: \
+                 move it away, then resume",
+                entry.path().display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

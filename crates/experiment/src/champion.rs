@@ -46,6 +46,10 @@ pub struct ChampionFile {
     /// How many trials `measured_fitness` rests on.
     #[serde(default)]
     pub measured_trials: u64,
+    /// Whether the session skipped the measurement (`ares evolve --skip-measure`); written only
+    /// when true, so a measured champion's file is as before.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub measurement_skipped: bool,
     /// The genome (layout: see ares-brain).
     pub genome: Vec<f64>,
     /// The decoded network.
@@ -58,12 +62,13 @@ impl ChampionFile {
     pub fn load(path: &Path) -> Result<(Self, Experiment), ExperimentError> {
         let bad = |message: String| ExperimentError::Champion {
             file: path.to_path_buf(),
-            message,
+            message: ares_rng::shown::cut_words(&message),
         };
-        let text = std::fs::read_to_string(path).map_err(|source| ExperimentError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text = ares_rng::input::read_capped_text(path, ares_rng::input::MAX_STATE_BYTES)
+            .map_err(|source| ExperimentError::Read {
+                file: path.to_path_buf(),
+                source,
+            })?;
         let mut champion: ChampionFile = serde_json::from_str(&text)
             .map_err(|e| bad(format!("not an ares champion file: {e}")))?;
         // Champion files written while `[task]` was one flat table hold every task's keys.
