@@ -153,7 +153,7 @@ pub fn stored_optimizer(experiment: &Experiment, dir: &Path) -> Result<AnyOptimi
     }
     let path = dir.join(CENTROIDS_FILE);
     let bad = |why: String| Failure::bad_input(format!("{}: {why}", path.display()));
-    let text = std::fs::read_to_string(&path)
+    let text = ares_rng::input::read_capped_text(&path, ares_rng::input::MAX_STATE_BYTES)
         .map_err(|e| bad(format!("cannot read the run's centroids: {e}")))?;
     let file: CentroidsFile =
         serde_json::from_str(&text).map_err(|e| bad(format!("not an ares centroids file: {e}")))?;
@@ -171,7 +171,7 @@ pub fn stored_optimizer(experiment: &Experiment, dir: &Path) -> Result<AnyOptimi
 pub fn read_archive(dir: &Path) -> Result<ArchiveFile, Failure> {
     let path = dir.join(ARCHIVE_FILE);
     let bad = |why: String| Failure::bad_input(format!("{}: {why}", path.display()));
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = ares_rng::input::read_capped_text(&path, ares_rng::input::MAX_STATE_BYTES).map_err(|e| {
         bad(format!(
             "cannot read the run's archive: {e}; --elite and --archive-html need a run folder of a \
              quality-diversity or novelty-search run"
