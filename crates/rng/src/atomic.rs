@@ -30,12 +30,18 @@ fn folder(dest: &Path) -> &Path {
 
 /// A new temporary file in `dir` for a file named `name`: `.<name>.<random>.<label>tmp`
 /// (`label` empty or ending in '.'), created exclusively, removed when dropped unless
-/// persisted.
+/// persisted. Its mode is what the user's umask gives a new file (0644 under umask 022), not
+/// tempfile's private 0600: it becomes an output the user shares like any other.
 pub fn temporary_in(dir: &Path, name: &str, label: &str) -> std::io::Result<NamedTempFile> {
-    tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(&format!(".{label}tmp"))
-        .tempfile_in(dir)
+    let (prefix, suffix) = (format!(".{name}."), format!(".{label}tmp"));
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(&suffix);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    builder.tempfile_in(dir)
 }
 
 /// A new temporary file beside `dest` (in its folder, so that renaming it to `dest` stays on
@@ -167,5 +173,21 @@ mod tests {
         assert!(write_atomic(&dir.join("missing/out.json"), b"new").is_err());
         assert_eq!(names(&dir), ["taken"]);
         std::fs::remove_dir_all(dir).unwrap();
+    }
+}
+
+#[cfg(all(test, unix))]
+mod mode_tests {
+    use super::*;
+    use std::os::unix::fs::PermissionsExt;
+
+    #[test]
+    fn a_written_file_gets_the_mode_of_any_new_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let (made, written) = (dir.path().join("made"), dir.path().join("written"));
+        std::fs::write(&made, b"x").unwrap();
+        write_atomic(&written, b"x").unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&written), mode(&made));
     }
 }
