@@ -17,6 +17,8 @@ use crate::sensors::{IrBank, Odometer, Sensor, SensorTiming, Surroundings, Updat
 use crate::sight::{BodyEdge, Sights};
 use std::sync::Arc;
 
+mod external;
+
 /// Everything a world is built from (already checked, see [`crate::scenario`]). Built outside
 /// this crate only by [`crate::ScenarioConfig::check_world`] or [`WorldConfig::new`], which
 /// check it.
