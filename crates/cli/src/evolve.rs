@@ -518,8 +518,14 @@ fn evolve(
             1,
         );
     let result = {
-        let mut observers: [&mut dyn Observer; 4] =
-            [&mut progress, &mut curve, &mut champion, &mut run_record];
+        let mut stop = crate::stop::StopObserver;
+        let mut observers: [&mut dyn Observer; 5] = [
+            &mut stop,
+            &mut progress,
+            &mut curve,
+            &mut champion,
+            &mut run_record,
+        ];
         executor.run(state, budget, &mut observers)
     };
     let state = result.map_err(|e| Failure::Other(anyhow::anyhow!("{e}")))?;

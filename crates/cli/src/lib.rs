@@ -40,6 +40,7 @@ mod schema;
 mod simulate;
 mod simulate_team;
 mod staging;
+mod stop;
 mod team_rows;
 mod trace;
 mod validate;
@@ -47,6 +48,7 @@ mod viewer;
 
 pub use cluster::{Cluster, Engine};
 pub use failure::{BadInput, Failure};
+pub use stop::{STOPPED, clear_stop, request_stop};
 
 /// The thread count of `--threads` (default: one per core), refusing 0.
 pub(crate) fn threads(requested: Option<usize>) -> Result<usize, Failure> {
@@ -112,28 +114,44 @@ pub fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
+    match dispatch(cli, &cluster) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => cluster.fail(&failure),
+    }
+}
+
+/// Runs the `ares` command with the arguments `args` (the first is the program's name, as in
+/// `std::env::args`) in this process, on one node, printing what the command prints: for
+/// callers such as the Python package. A bad argument is a bad-input failure.
+pub fn run_args<I, T>(args: I) -> Result<(), Failure>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(|e| Failure::bad_input(e.render()))?;
+    dispatch(cli, &Cluster::join())
+}
+
+/// Runs a parsed command on `cluster`.
+fn dispatch(cli: Cli, cluster: &Cluster) -> Result<(), Failure> {
     let distributed = matches!(
         cli.command,
         Command::Evolve(_) | Command::Validate(_) | Command::Compare(_)
     );
     if !distributed && !cluster.is_coordinator() {
-        return ExitCode::SUCCESS;
+        return Ok(());
     }
-    let result = match cli.command {
+    match cli.command {
         Command::Simulate(args) => simulate::run(&args),
-        Command::Evolve(args) => evolve::run(&args, &cluster),
+        Command::Evolve(args) => evolve::run(&args, cluster),
         Command::Plot(args) => plot::run(&args),
         Command::Replay(args) => replay::run(&args),
-        Command::Validate(args) => validate::run(&args, &cluster),
-        Command::Compare(args) => compare::run(&args, &cluster),
+        Command::Validate(args) => validate::run(&args, cluster),
+        Command::Compare(args) => compare::run(&args, cluster),
         Command::Bench(args) => bench::run(&args),
         Command::Check(args) => check::run(&args),
         Command::Schema(args) => schema::run(&args),
         Command::Completions(args) => completions::completions(&args, Cli::command()),
         Command::Man(args) => completions::man(&args, Cli::command()),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(failure) => cluster.fail(&failure),
     }
 }
