@@ -10,6 +10,9 @@ Everything runs in Rust (the `ares._ares` extension module); `ares.gym` is a Gym
 environment over `Experiment.trial` (it needs gymnasium).
 """
 
+import json as _json
+import pathlib as _pathlib
+
 from ._ares import (
     Evaluation,
     Experiment,
@@ -18,16 +21,41 @@ from ._ares import (
     Trial,
     World,
     __version__,
+    evolve,
+    resume,
 )
+from ._ares import Run as _Run
+
+
+class Run(_Run):
+    """A run folder: its champion (`genome`, `fitness`, `replay()`), its fitness log."""
+
+    def fitness_log(self):
+        """The run's per-generation statistics (`fitness.jsonl`): a pandas DataFrame when
+        pandas is installed, else a list of dicts (generation, best, mean, median, min, std,
+        evaluations, seconds, ...)."""
+        folder = _pathlib.Path(self.path)
+        if folder.is_file():
+            folder = folder.parent
+        rows = [_json.loads(line) for line in (folder / "fitness.jsonl").read_text().splitlines() if line.strip()]
+        try:
+            import pandas
+        except ImportError:
+            return rows
+        return pandas.DataFrame(rows)
+
 
 __all__ = [
     "Evaluation",
     "Experiment",
     "ExperimentError",
     "Network",
+    "Run",
     "Trial",
     "World",
     "__version__",
+    "evolve",
+    "resume",
 ]
 
 

@@ -83,6 +83,7 @@ class Experiment:
     trials: int
     steps: int
     task: str
+    robot_steps: int
     descriptor_names: list[str]
     descriptor_bounds: Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]
     def evaluate(
@@ -94,3 +95,29 @@ class Experiment:
     ) -> Evaluation: ...
     def trial(self, trial: int = 0, trials_seed: Optional[int] = None) -> Trial: ...
     def network(self, genome: npt.ArrayLike) -> Network: ...
+
+class Run:
+    """A run folder (or champion file): its champion, replayed from Python."""
+
+    def __init__(self, path: _Path) -> None: ...
+    path: str
+    genome: npt.NDArray[np.float64]
+    fitness: float
+    measured_fitness: Optional[float]
+    seed: int
+    generation: int
+    experiment: Experiment
+    def replay(self, trial: int = 0, trials_seed: Optional[int] = None) -> dict: ...
+
+def evolve(
+    experiment: _Path,
+    out: _Path,
+    seed: Optional[int] = None,
+    replicates: Optional[int] = None,
+    generations: Optional[int] = None,
+    threads: Optional[int] = None,
+    quiet: bool = True,
+) -> None: ...
+def resume(
+    run: _Path, generations: Optional[int] = None, threads: Optional[int] = None, quiet: bool = True
+) -> None: ...

@@ -64,7 +64,7 @@ class AresEnv(gymnasium.Env):
         t = self._trial
         terminated = done and t.steps < t.max_steps
         truncated = done and not terminated
-        info: dict[str, Any] = {"pose": t.pose, "collided": t.collided, "time": t.time}
+        info: dict[str, Any] = {"pose": t.pose, "collided": t.collided, "time": t.time, "steps": t.steps}
         if done:
             info["fitness"] = t.fitness
             info["success"] = t.success

@@ -26,6 +26,15 @@ pub struct PyExperiment {
 }
 
 impl PyExperiment {
+    /// The Python object of a checked experiment read from `path`.
+    pub fn new(experiment: Experiment, path: PathBuf) -> Self {
+        Self {
+            experiment: Arc::new(experiment),
+            path,
+            pool: Mutex::new(None),
+        }
+    }
+
     /// The checked experiment.
     pub fn inner(&self) -> &Arc<Experiment> {
         &self.experiment
@@ -54,11 +63,7 @@ impl PyExperiment {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let experiment = Experiment::load(&path).map_err(|e| experiment_error(py, &e))?;
-        Ok(Self {
-            experiment: Arc::new(experiment),
-            path,
-            pool: Mutex::new(None),
-        })
+        Ok(Self::new(experiment, path))
     }
 
     /// The experiment file.
@@ -108,6 +113,13 @@ impl PyExperiment {
     #[getter]
     fn steps(&self) -> u64 {
         self.experiment.config().simulation.steps
+    }
+
+    /// Robot-steps simulated by this experiment's `evaluate` calls so far (over all
+    /// threads), to measure throughput.
+    #[getter]
+    fn robot_steps(&self) -> u64 {
+        self.experiment.robot_steps()
     }
 
     /// The task's kind (`task.kind`).

@@ -11,9 +11,11 @@
 mod commands;
 mod error;
 mod evaluation;
+mod evolve;
 mod experiment;
 mod genomes;
 mod network;
+mod run;
 mod trial;
 mod world;
 
@@ -29,6 +31,9 @@ fn _ares(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<network::PyNetwork>()?;
     m.add_class::<trial::PyTrial>()?;
     m.add_class::<world::PyWorld>()?;
+    m.add_class::<run::PyRun>()?;
+    m.add_function(wrap_pyfunction!(evolve::evolve, m)?)?;
+    m.add_function(wrap_pyfunction!(evolve::resume, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
