@@ -4,9 +4,10 @@
 
 Each generation's population meets the same fresh trials (trials_seed = 1_000_000 * seed +
 generation: common random numbers within a generation, new trials every generation, as
-`ares evolve` does); pycma minimises, so it is told minus the fitness. At the end the best
-genome is measured on 100 trials of a seed no generation used, as `ares validate --trials-seed`
-would measure it.
+`ares evolve` does); pycma minimises, so it is told minus the fitness. The champion is the
+better of the best genome evaluated and pycma's final mean on 20 re-test trials (as ares
+re-tests candidates on a selection set), measured on 100 fresh trials of seed 1000, the
+trials `ares compare` measured the shipped CMA-ES replicates on (results/optimizers).
 """
 
 import argparse
@@ -27,7 +28,8 @@ def main(argv=None):
     p.add_argument("--evaluations", type=int, default=6000, help="budget (the main job's)")
     p.add_argument("--trials", type=int, default=None, help="per evaluation (default: the file's)")
     p.add_argument("--fresh-trials", type=int, default=100)
-    p.add_argument("--fresh-seed", type=int, default=424242)
+    p.add_argument("--fresh-seed", type=int, default=1000)
+    p.add_argument("--selection-trials", type=int, default=20)
     p.add_argument("--threads", type=int, default=None)
     a = p.parse_args(argv)
 
@@ -35,8 +37,8 @@ def main(argv=None):
     low, high = exp.bounds
     es = cma.CMAEvolutionStrategy(
         np.zeros(exp.genome_length),
-        0.25 * float(np.mean(high - low)) / 2,
-        {"popsize": 20, "bounds": [low, high], "seed": a.seed + 1, "verbose": -9},
+        0.25 * float(np.mean(high - low)),  # ares's sigma: 0.25 of the genes' range
+        {"popsize": 20, "bounds": [list(low), list(high)], "seed": a.seed + 1, "verbose": -9},
     )
     best, best_fitness, generation = None, -np.inf, 0
     while es.countevals < a.evaluations:
@@ -47,7 +49,10 @@ def main(argv=None):
         if fitness.max() > best_fitness:
             best, best_fitness = genomes[fitness.argmax()], float(fitness.max())
         generation += 1
-    fresh = exp.evaluate(best.reshape(1, -1), trials=a.fresh_trials, trials_seed=a.fresh_seed)
+    candidates = np.array([best, es.result.xfavorite])
+    retest = exp.evaluate(candidates, trials=a.selection_trials, trials_seed=2_000_000 + a.seed)
+    champion = candidates[retest.fitness.argmax()]
+    fresh = exp.evaluate(champion.reshape(1, -1), trials=a.fresh_trials, trials_seed=a.fresh_seed)
     print(f"generations {generation} evaluations {es.countevals} best {best_fitness:.6f} "
           f"fresh {fresh.fitness[0]:.6f}")
     return fresh.fitness[0]

@@ -1,12 +1,19 @@
 //! # ares-python: the `ares._ares` extension module
 //!
 //! A thin PyO3 layer over ares's library crates, with no simulation or scoring logic of its
-//! own: [`experiment::PyExperiment`] loads an experiment file and evaluates a numpy array of
-//! genomes in parallel in Rust with the GIL released; the `ares` Python package (`ares/`)
-//! re-exports it. Fitness is bit-identical to `ares validate --trials-seed K`: the trials'
-//! keys are those of [`ares_validate::keys::validation_key`].
+//! own:
+//! - `experiment::PyExperiment` (`ares.Experiment`) loads an experiment file and evaluates a
+//!   numpy array of genomes in parallel in Rust with the GIL released
+//!   (`evaluation::evaluate`); fitness is bit-identical to `ares validate --trials-seed K`,
+//!   the trials' keys being [`ares_validate::keys::validation_key`]'s;
+//! - `world::PyWorld` (`ares.World`) steps a scenario's world with motor commands from
+//!   Python, `trial::PyTrial` (`ares.Trial`) an experiment's trial with the task's score as
+//!   reward (the Gymnasium environment's core), `network::PyNetwork` a decoded genome;
+//! - `evolve::evolve` runs `ares evolve` in-process, stopped cleanly by Ctrl-C, and
+//!   `run::PyRun` (`ares.Run`) reads a run folder's champion and replays it.
 //!
-//! Built by maturin (`pip install ./python`); the Python tests are in `python/tests/`.
+//! The `ares` Python package (`ares/`) re-exports it. Built by maturin (`pip install
+//! ./python`); the Python tests are in `python/tests/`, the examples in `python/examples/`.
 
 mod commands;
 mod error;
