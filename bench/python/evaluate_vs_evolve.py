@@ -1,9 +1,15 @@
 """Robot-steps per second of Experiment.evaluate (populations of 20 from a pycma loop, 4 trials
 each, 2 threads) against the same evaluations inside `ares evolve` (CMA-ES, population 20,
 -j 2, its per-generation evaluation time from fitness.jsonl), in interleaved rounds of 25
-generations; bench/python/oa-no-early-stop.toml makes every trial 1000 steps and counts
-evaluations only. Per robot-step, since the two optimisers evaluate different genomes. Run
-from the repository's root after `cargo build --release`: python3 bench/python/evaluate_vs_evolve.py 5"""
+generations, per robot-step. The experiment (default bench/python/oa-still.toml, where every
+genome stands still for every trial's 1000 steps, so that both do the same work) counts
+evaluations only. Run from the repository's root after `cargo build --release`:
+
+    python3 bench/python/evaluate_vs_evolve.py 5 [EXPERIMENT]
+"""
+import os
+# numpy's OpenBLAS threads spin after pycma's linear algebra, taking cores from ares's threads.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import json, statistics, subprocess, sys, time, warnings
 import numpy as np
 warnings.filterwarnings("ignore")
@@ -12,17 +18,18 @@ import ares
 
 ARES = "target/release/ares"
 GENS, ROUNDS = 25, int(sys.argv[1]) if len(sys.argv) > 1 else 5
+EXP = sys.argv[2] if len(sys.argv) > 2 else "bench/python/oa-still.toml"
 
 def evolve_rate(r):
     out = f"target/bench-python/evolve-{r}-{time.time_ns()}"
-    subprocess.run([ARES, "evolve", "bench/python/oa-no-early-stop.toml", "-o", out, "--generations", str(GENS),
+    subprocess.run([ARES, "evolve", EXP, "-o", out, "--generations", str(GENS),
                     "-j", "2", "--quiet", "--seed", str(100 + r)], check=True, capture_output=True)
     run = json.load(open(f"{out}/run.json"))
     secs = sum(json.loads(l)["seconds"] for l in open(f"{out}/fitness.jsonl"))
     return run["robot_steps"] / secs
 
 def python_rate(r):
-    exp = ares.Experiment.load("bench/python/oa-no-early-stop.toml")
+    exp = ares.Experiment.load(EXP)
     low, high = exp.bounds  # ares's sigma 0.25 is of the genes' range
     es = cma.CMAEvolutionStrategy(np.zeros(exp.genome_length), 0.25 * float(np.mean(high - low)),
                                   {"popsize": 20, "bounds": [list(low), list(high)],
