@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 import ares
-from conftest import run_ares
 
 
 def champion(folder):
@@ -36,9 +35,9 @@ def test_replicates_and_seed(tiny, tmp_path):
 
 
 def test_ctrl_c_stops_cleanly_and_resume_gives_the_uninterrupted_bits(tiny, tmp_path):
-    whole = tmp_path / "whole"
-    run_ares("evolve", tiny, "-o", whole, "--generations", "40", "--quiet")
-    cut = tmp_path / "cut"
+    # 150 generations: long enough (a second or more) for the interrupt to land mid-run.
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    ares.evolve(tiny, out=whole, generations=150)
 
     def logged():
         log = cut / "fitness.jsonl"
@@ -47,19 +46,19 @@ def test_ctrl_c_stops_cleanly_and_resume_gives_the_uninterrupted_bits(tiny, tmp_
     def interrupt_after_two_generations():
         deadline = time.time() + 60
         while logged() < 2 and time.time() < deadline:
-            time.sleep(0.002)
+            time.sleep(0.001)
         _thread.interrupt_main()
 
     threading.Thread(target=interrupt_after_two_generations, daemon=True).start()
     with pytest.raises(KeyboardInterrupt):
-        ares.evolve(tiny, out=cut, generations=40)
+        ares.evolve(tiny, out=cut, generations=150)
     stopped = len(ares.Run(cut).fitness_log())
-    assert 2 <= stopped < 40  # it stopped early, after a checkpoint
+    assert 2 <= stopped < 150  # it stopped early, after a checkpoint
     ares.resume(cut)
     assert champion(cut)["genome"] == champion(whole)["genome"]
-    a = [json.loads(l)["best"] for l in (cut / "fitness.jsonl").read_text().splitlines()]
-    b = [json.loads(l)["best"] for l in (whole / "fitness.jsonl").read_text().splitlines()]
-    assert a == b and len(a) == 40
+    a = [json.loads(line)["best"] for line in (cut / "fitness.jsonl").read_text().splitlines()]
+    b = [json.loads(line)["best"] for line in (whole / "fitness.jsonl").read_text().splitlines()]
+    assert a == b and len(a) == 150
 
 
 def test_replay_gives_the_trace_and_the_evaluations_fitness(tiny, tiny_run, tiny_champion):
