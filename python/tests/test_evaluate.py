@@ -149,12 +149,16 @@ def test_the_gil_is_released_during_evaluation(tiny):
             ticks.append(time.perf_counter())
             time.sleep(0.001)
 
+    # Enough trials for a call of about half a second on this machine.
+    start = time.perf_counter()
+    exp.evaluate(genomes, trials=20, threads=1)
+    trials = max(20, int(20 * 0.5 / (time.perf_counter() - start)))
     thread = threading.Thread(target=ticker)
     thread.start()
     try:
         time.sleep(0.05)
         start = time.perf_counter()
-        exp.evaluate(genomes, trials=150, threads=1)
+        exp.evaluate(genomes, trials=trials, threads=1)
         end = time.perf_counter()
     finally:
         stop.set()
