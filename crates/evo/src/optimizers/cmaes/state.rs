@@ -89,6 +89,16 @@ impl CmaesState {
                 self.population
             ));
         }
+        // The counters only grow one generation at a time from 0, far below overflowing.
+        let counts_fit = self.generations_since_restart <= self.generations
+            && self.generations <= self.evaluations
+            && self.evaluations <= 1 << 53;
+        if !counts_fit {
+            return Err(format!(
+                "generations_since_restart = {}, generations = {} and evaluations = {} must                  grow in that order and stay at most 2^53",
+                self.generations_since_restart, self.generations, self.evaluations
+            ));
+        }
         if self.decomposed_at > self.generations_since_restart {
             return Err(format!(
                 "decomposed_at = {} is after generations_since_restart = {}",
