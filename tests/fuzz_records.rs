@@ -16,7 +16,7 @@ use ares_evo::{AnyOptimizer, Budget, Checkpoint, Executor, Optimizer, SerialEval
 use ares_experiment::{ChampionFile, Experiment};
 use json_mutate::Mutation;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence};
+use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -143,12 +143,22 @@ fn mutations() -> impl Strategy<Value = Vec<Mutation>> {
     prop::collection::vec(one, 1..4)
 }
 
+/// The cases' seed: fixed, so that CI runs the same cases every time; `PROPTEST_RNG_SEED=K`
+/// runs others.
+const SEED: u64 = 20_261_220;
+
 fn config(cases: u32) -> Config {
+    let defaults = Config::default();
+    let rng_seed = match std::env::var_os("PROPTEST_RNG_SEED") {
+        Some(_) => defaults.rng_seed,
+        None => RngSeed::Fixed(SEED),
+    };
     Config {
         cases,
         failure_persistence: Some(Box::new(FileFailurePersistence::Off)),
         max_shrink_iters: 100,
-        ..Config::default()
+        rng_seed,
+        ..defaults
     }
 }
 

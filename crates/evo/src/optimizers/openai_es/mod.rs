@@ -256,6 +256,13 @@ impl Optimizer for OpenAiEs {
                 ));
             }
         }
+        // One step a generation from 0: far below overflowing.
+        if state.steps > 1 << 53 {
+            return Err(format!(
+                "openai-es state: steps = {} is more than 2^53, beyond any run",
+                state.steps
+            ));
+        }
         if let Some(i) = state.mean_squared_gradient.iter().position(|&v| v < 0.0) {
             return Err(format!(
                 "openai-es state: mean_squared_gradient[{i}] = {} is negative",
