@@ -131,19 +131,11 @@ pub fn archive_html(
         fresh_seed: set.seed(),
         dt: world.dt(),
         radius: world.robot().body.radius,
-        polygons: world
-            .arena()
-            .polygons()
-            .iter()
-            .map(|p| p.iter().map(|v| [v.x, v.y]).collect())
-            .collect(),
+        polygons: crate::viewer::arena_polygons(&world),
         names: &archive.descriptor.names,
         elites,
     };
-    let json = serde_json::to_string(&data).context("encoding the archive page's data")?;
-    // Inside <script>, `</` could close the block and `<!--` change how it is parsed; both can
-    // only come from strings (the title), where the escapes read back the same.
-    let json = json.replace("</", "<\\/").replace("<!--", "<\\u0021--");
+    let json = crate::viewer::script_json(&data, "the archive page's data")?;
     // Inline SVG needs no namespace, and the page then names no outside address at all.
     let map =
         crate::archive_svg::draw(archive).replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1);

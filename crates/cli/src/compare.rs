@@ -63,7 +63,7 @@ pub struct CompareArgs {
     solved_at: Option<f64>,
     /// How the p values are corrected for the number of comparisons: Holm's step-down
     /// (family-wise error) or Benjamini-Hochberg (false discovery rate).
-    #[arg(long, value_name = "METHOD", default_value = "holm", value_parser = ["holm", "bh"])]
+    #[arg(long, value_name = "METHOD", default_value = "holm", value_parser = ares_validate::Correction::NAMES)]
     correction: String,
     /// No progress bar.
     #[arg(short, long)]

@@ -57,7 +57,7 @@ pub struct ValidateArgs {
     trials_seed: Option<u64>,
     /// With --matrix: how the cells' p values are corrected for their number, Holm's
     /// step-down (family-wise error) or Benjamini-Hochberg (false discovery rate).
-    #[arg(long, value_name = "METHOD", default_value = "holm", value_parser = ["holm", "bh"])]
+    #[arg(long, value_name = "METHOD", default_value = "holm", value_parser = ares_validate::Correction::NAMES)]
     correction: String,
     /// Threads (default: all cores). Results do not depend on it.
     #[arg(short = 'j', long)]

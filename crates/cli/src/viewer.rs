@@ -240,12 +240,7 @@ pub fn team_html(
         recorded: caption.recorded,
         dt: world.dt(),
         radius: robot.body.radius,
-        polygons: world
-            .arena()
-            .polygons()
-            .iter()
-            .map(|p| p.iter().map(|v| [v.x, v.y]).collect())
-            .collect(),
+        polygons: arena_polygons(world),
         lights: world.arena().lights().iter().map(|l| [l.x, l.y]).collect(),
         ir: ir_drawings(robot),
         // A halted robot's own clock stops; a team's page runs on the team's.
@@ -261,11 +256,27 @@ pub fn team_html(
         others,
         team_colours,
     };
-    let json = serde_json::to_string(&data).context("encoding the viewer's data")?;
+    let json = script_json(&data, "the viewer's data")?;
+    Ok(TEMPLATE.replacen(DATA_MARKER, &json, 1))
+}
+
+/// The walls of `world`'s arena as the pages draw them: each polygon's corners as `[x, y]`.
+pub(crate) fn arena_polygons(world: &World) -> Vec<Vec<[f64; 2]>> {
+    world
+        .arena()
+        .polygons()
+        .iter()
+        .map(|p| p.iter().map(|v| [v.x, v.y]).collect())
+        .collect()
+}
+
+/// `data` as JSON to embed in a page's `<script type="application/json">` block (`what` names
+/// it in errors).
+pub(crate) fn script_json(data: &impl Serialize, what: &str) -> Result<String, Failure> {
+    let json = serde_json::to_string(data).with_context(|| format!("encoding {what}"))?;
     // Inside <script>, `</` could close the block and `<!--` change how it is parsed; both
     // can only come from strings (the title), where the escapes read back the same.
-    let json = json.replace("</", "<\\/").replace("<!--", "<\\u0021--");
-    Ok(TEMPLATE.replacen(DATA_MARKER, &json, 1))
+    Ok(json.replace("</", "<\\/").replace("<!--", "<\\u0021--"))
 }
 
 #[cfg(test)]
