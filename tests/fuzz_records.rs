@@ -217,6 +217,7 @@ fn checkpoint_case(pick: usize, m: &[Mutation]) -> Result<(), String> {
     let budget = Budget {
         generations: state.progress.generation.saturating_add(1),
         evaluations: 0,
+        cost: 0,
     };
     Executor::new(&optimizer, &experiment, &SerialEvaluator, c.seed)
         .champion_policy(experiment.champion_policy())

@@ -219,6 +219,11 @@ fn distributed_evolution_and_validation_are_bit_identical_to_single_process_runs
         for name in ["run.json", "fitness.svg", "trajectory.svg"] {
             assert!(three.join(name).is_file(), "{kind}: {name} is written");
         }
+        // Every rank's robot-steps are counted (the checkpoints' `cost` agree above).
+        let steps = |d: &Path| json(&d.join("run.json"))["robot_steps"].as_u64().unwrap();
+        assert!(steps(&one) > 0);
+        assert_eq!(steps(&one), steps(&three), "{kind}: robot-steps of 3 ranks");
+        assert_eq!(steps(&one), steps(&two), "{kind}: robot-steps of 2 ranks");
 
         // Validation of the champion, alone and on 3 ranks: the same bytes.
         let v1 = dir.join(&format!("{kind}-v1.json"));

@@ -1284,3 +1284,44 @@ fn evolve_resume_grows_a_replicates_study_by_the_next_seeds() {
     }
     assert!(!many.join("seed-8").exists());
 }
+
+#[test]
+fn evolve_robot_step_budget_stops_the_run_and_run_json_counts_every_step() {
+    let dir = TempDir::new("evolve-robot-steps");
+    let budget = 12 * POPULATION * TRIALS * STEPS;
+    let edits = [
+        ("simulation", "stop_on_collision", "false"),
+        ("optimizer", "generations", "1000"),
+        ("optimizer", "robot_steps", &budget.to_string()),
+    ];
+    let file = dir.write("tiny.toml", &experiment(&dir.join("results"), &edits));
+    let run = dir.join("run");
+    evolve_new(&file, &run, &["--threads", "2"]);
+    let record = json(&run.join("run.json"));
+    let e = &record["experiment"];
+    assert_eq!(e["optimizer"]["robot_steps"], budget);
+    let progress = &json(&run.join("checkpoint.json"))["state"]["progress"];
+    let (evaluations, retests, cost) = (
+        u64_of(&progress["evaluations"], "evaluations"),
+        u64_of(&progress["retests"], "retests"),
+        u64_of(&progress["cost"], "cost"),
+    );
+    let selection_trials = e["task"]["selection_trials"].as_u64().unwrap();
+    let measure_trials = e["task"]["measure_trials"].as_u64().unwrap();
+    // Trials never end early here, so the count is exact.
+    let counted = STEPS * (evaluations * TRIALS + retests * selection_trials);
+    assert_eq!(cost, counted, "the checkpoint's cost");
+    assert!(cost >= budget, "{cost} >= {budget}");
+    let generations = u64_of(&record["generations"], "generations");
+    let candidates = e["task"]["selection_candidates"].as_u64().unwrap();
+    let per_generation = STEPS * (POPULATION * TRIALS + selection_trials * candidates);
+    assert!(
+        cost - budget < per_generation && generations <= 12,
+        "stopped at the generation that reached the budget: {generations} generations, {cost}"
+    );
+    assert_eq!(
+        u64_of(&record["robot_steps"], "robot_steps"),
+        counted + STEPS * measure_trials,
+        "run.json counts the champion's measurement too"
+    );
+}

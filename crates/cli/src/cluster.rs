@@ -52,6 +52,14 @@ impl Evaluator for Engine {
             Engine::Ranks(e) => e.workers(),
         }
     }
+
+    fn total(&self, local: u64) -> u64 {
+        match self {
+            Engine::Threads(e) => e.total(local),
+            #[cfg(feature = "mpi")]
+            Engine::Ranks(e) => e.total(local),
+        }
+    }
 }
 
 impl Cluster {

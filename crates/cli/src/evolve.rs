@@ -375,10 +375,11 @@ fn optimizer(experiment: &Experiment) -> Result<AnyOptimizer, Failure> {
 struct RunRecordWriter<'a> {
     path: PathBuf,
     record: &'a mut RunRecord,
-    experiment: &'a Experiment,
     clock: Instant,
     seconds_before: f64,
+    /// The record's robot-steps and the executor's cost when the session started.
     robot_steps_before: u64,
+    cost_before: u64,
 }
 
 impl RunRecordWriter<'_> {
@@ -395,7 +396,8 @@ impl RunRecordWriter<'_> {
             selection_fitness: c.selection_fitness,
         });
         r.seconds = self.seconds_before + self.clock.elapsed().as_secs_f64();
-        r.robot_steps = self.robot_steps_before + self.experiment.robot_steps();
+        // The executor's cost counts every process's robot-steps.
+        r.robot_steps = self.robot_steps_before + p.cost.saturating_sub(self.cost_before);
         r.evaluations_per_second = r.evaluations as f64 / r.seconds.max(1e-9);
         r.robot_steps_per_second = r.robot_steps as f64 / r.seconds.max(1e-9);
     }
@@ -454,6 +456,8 @@ struct Summary {
     done_before: u64,
     /// Evaluations done before the session.
     evaluations_before: u64,
+    /// The executor's cost (robot-steps of every process) before the session.
+    cost_before: u64,
     /// The session's wall time (s).
     seconds: f64,
     /// Threads per process.
@@ -466,7 +470,6 @@ impl Summary {
     fn text(
         &self,
         dir: &Path,
-        experiment: &Experiment,
         optimizer: &AnyOptimizer,
         state: &RunState<AnyState>,
         pictures: &[PathBuf],
@@ -474,6 +477,7 @@ impl Summary {
         let Self {
             done_before,
             evaluations_before,
+            cost_before,
             seconds,
             threads,
         } = *self;
@@ -488,7 +492,7 @@ impl Summary {
             new_evaluations,
             seconds,
             new_evaluations as f64 / seconds.max(1e-9),
-            experiment.robot_steps() as f64 / seconds.max(1e-9),
+            state.progress.cost.saturating_sub(cost_before) as f64 / seconds.max(1e-9),
             threads,
             optimizer.kind(),
             best.map_or(f64::NAN, |b| b.fitness),
@@ -525,6 +529,7 @@ fn evolve(
     let budget = experiment.config().optimizer.budget();
     let done_before = state.progress.generation;
     let evaluations_before = state.progress.evaluations;
+    let cost_before = state.progress.cost;
     record.finished = None;
     record.sessions.push(Session {
         started: session_start,
@@ -547,8 +552,8 @@ fn evolve(
         path: dir.join(RUN_FILE),
         seconds_before: record.seconds,
         robot_steps_before: record.robot_steps,
+        cost_before,
         record,
-        experiment,
         clock,
     };
     let executor = Executor::new(optimizer, experiment, evaluator, seed)
@@ -578,8 +583,9 @@ fn evolve(
     let summary = Summary {
         done_before,
         evaluations_before,
+        cost_before,
         seconds,
         threads,
     };
-    write_stdout(&summary.text(dir, experiment, optimizer, &state, &pictures))
+    write_stdout(&summary.text(dir, optimizer, &state, &pictures))
 }

@@ -78,7 +78,8 @@ pub struct RunRecord {
     pub seconds: f64,
     /// Evaluations per second over the sessions.
     pub evaluations_per_second: f64,
-    /// Robot-steps simulated (champion re-evaluations included).
+    /// Robot-steps the evolution simulated, on every process: evaluations, selection re-tests
+    /// and the champion's measurement (what `[optimizer] robot_steps` budgets).
     pub robot_steps: u64,
     /// Robot-steps per second over the sessions.
     pub robot_steps_per_second: f64,

@@ -786,6 +786,14 @@ fn budget() -> Vec<(&'static str, Value)> {
             "evaluations",
             integer_from("Evaluations of a full run (0: no limit).", 0, 0),
         ),
+        (
+            "robot_steps",
+            integer_from(
+                "Robot-steps of a full run, re-tests and the champion's measurement included: a budget of equal compute (0: no limit).",
+                0,
+                0,
+            ),
+        ),
     ]
 }
 

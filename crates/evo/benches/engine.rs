@@ -48,6 +48,7 @@ fn engine(c: &mut Criterion) {
         let budget = Budget {
             generations: GENERATIONS,
             evaluations: 0,
+            cost: 0,
         };
         group.bench_function(config.kind(), |b| {
             b.iter(|| run.run(run.initial_state(), budget, &mut []).unwrap())

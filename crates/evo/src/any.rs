@@ -81,18 +81,19 @@ impl OptimizerConfig {
 
     /// When a run of it stops.
     pub fn budget(&self) -> Budget {
-        let (generations, evaluations) = match self {
-            Self::Ga(p) => (p.generations, p.evaluations),
-            Self::Cmaes(p) | Self::SepCmaes(p) => (p.generations, p.evaluations),
-            Self::OpenaiEs(p) => (p.generations, p.evaluations),
-            Self::MapElites(p) => (p.generations, p.evaluations),
-            Self::CvtMapElites(p) => (p.generations, p.evaluations),
-            Self::CmaMe(p) => (p.generations, p.evaluations),
-            Self::NoveltySearch(p) => (p.generations, p.evaluations),
+        let (generations, evaluations, cost) = match self {
+            Self::Ga(p) => (p.generations, p.evaluations, p.robot_steps),
+            Self::Cmaes(p) | Self::SepCmaes(p) => (p.generations, p.evaluations, p.robot_steps),
+            Self::OpenaiEs(p) => (p.generations, p.evaluations, p.robot_steps),
+            Self::MapElites(p) => (p.generations, p.evaluations, p.robot_steps),
+            Self::CvtMapElites(p) => (p.generations, p.evaluations, p.robot_steps),
+            Self::CmaMe(p) => (p.generations, p.evaluations, p.robot_steps),
+            Self::NoveltySearch(p) => (p.generations, p.evaluations, p.robot_steps),
         };
         Budget {
             generations,
             evaluations,
+            cost,
         }
     }
 
@@ -491,6 +492,12 @@ impl Optimizer for AnyOptimizer {
             _ => None,
         }
     }
+}
+
+/// Whether a budget key is unset, so that a config without it serialises as before (its
+/// fingerprint unchanged).
+pub(crate) fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 #[cfg(test)]

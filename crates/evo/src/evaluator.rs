@@ -25,6 +25,12 @@ pub trait Evaluator: Sync {
     /// How many units of work can run at once (threads, or ranks times threads).
     fn workers(&self) -> usize;
 
+    /// The sum of `local` over every process of the run (a counter each process keeps of its
+    /// own work, such as [`FitnessFunction::cost`]): `local` itself for one process.
+    /// Collective in a distributed run: every process calls it at the same point. Required, so
+    /// that an evaluator wrapping another cannot forget to pass it on.
+    fn total(&self, local: u64) -> u64;
+
     /// The fitness of each genome with its context, in order. NaN and infinities are passed
     /// through; the executor decides what they count as.
     ///
@@ -154,6 +160,10 @@ impl Evaluator for ParallelEvaluator {
     fn workers(&self) -> usize {
         self.pool.current_num_threads()
     }
+
+    fn total(&self, local: u64) -> u64 {
+        local
+    }
 }
 
 /// Runs everything on the calling thread, one item after another.
@@ -171,6 +181,10 @@ impl Evaluator for SerialEvaluator {
 
     fn workers(&self) -> usize {
         1
+    }
+
+    fn total(&self, local: u64) -> u64 {
+        local
     }
 }
 

@@ -1,6 +1,7 @@
 //! [`Executor`]: runs an optimiser against a fitness function, generation by generation.
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -22,6 +23,11 @@ pub struct Progress {
     /// Re-tests of champion candidates on the selection trials so far.
     #[serde(default)]
     pub retests: u64,
+    /// The fitness function's [`cost`](FitnessFunction::cost) of the run so far, over every
+    /// process: evaluations, re-tests and the champion's measurements (robot-steps for a robot
+    /// task).
+    #[serde(default)]
+    pub cost: u64,
     /// Statistics of every completed generation, in order. Not part of a [`Checkpoint`]: it
     /// grows with the run, so it lives in the fitness log (see [`FitnessCurveWriter`]), which
     /// [`restore_history`] reads back on a resume.
@@ -57,14 +63,20 @@ impl<S> RunState<S> {
 }
 
 /// When a run stops: after `generations` generations, or after the generation in which the
-/// evaluations reach `evaluations` (0: no evaluation budget), whichever comes first.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// evaluations reach `evaluations`, or the one in which the cost reaches `cost` (0: no such
+/// budget), whichever comes first.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Budget {
     /// Generations in all.
     pub generations: u64,
     /// Evaluations in all (0: unlimited). A generation is never cut short, so a run may end
     /// a little past it.
     pub evaluations: u64,
+    /// [`FitnessFunction::cost`] in all, re-tests included (0: unlimited): a budget of equal
+    /// compute between optimisers that re-test differently. Checked after each generation,
+    /// like `evaluations`.
+    #[serde(default)]
+    pub cost: u64,
 }
 
 impl Budget {
@@ -72,6 +84,36 @@ impl Budget {
     pub fn is_spent(&self, progress: &Progress) -> bool {
         progress.generation >= self.generations
             || (self.evaluations > 0 && progress.evaluations >= self.evaluations)
+            || (self.cost > 0 && progress.cost >= self.cost)
+    }
+}
+
+/// Keeps [`Progress::cost`] current: the cost of the sessions before plus what every process
+/// has spent on evaluations since this session started.
+struct CostMeter {
+    before: u64,
+    spent_at_start: u64,
+}
+
+impl CostMeter {
+    fn start<O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator>(
+        executor: &Executor<'_, O, F, E>,
+        progress: &Progress,
+    ) -> Self {
+        Self {
+            before: progress.cost,
+            spent_at_start: executor.spent.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Collective: every process calls it at the same point.
+    fn update<O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator>(
+        &self,
+        executor: &Executor<'_, O, F, E>,
+        progress: &mut Progress,
+    ) {
+        let mine = executor.spent.load(Ordering::Relaxed) - self.spent_at_start;
+        progress.cost = self.before + executor.evaluator.total(mine);
     }
 }
 
@@ -105,6 +147,10 @@ pub struct Executor<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator>
     policy: ChampionPolicy,
     checkpoint: Option<CheckpointPlan>,
     measure: bool,
+    /// The fitness function's cost of this process's evaluations so far (observers that
+    /// simulate, such as a champion writer replaying a trial, are not counted: every process
+    /// must see the same budget).
+    spent: AtomicU64,
 }
 
 impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O, F, E> {
@@ -121,6 +167,7 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             policy: ChampionPolicy::BestEvaluation,
             checkpoint: None,
             measure: false,
+            spent: AtomicU64::new(0),
         }
     }
 
@@ -184,9 +231,11 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
         if state.progress.generation == 0 && state.progress.evaluations == 0 {
             self.write_checkpoint(&state)?;
         }
+        let cost = CostMeter::start(self, &state.progress);
         while !budget.is_spent(&state.progress) {
             let champion_changed;
             (state, champion_changed) = self.step(state);
+            cost.update(self, &mut state.progress);
             let stats = state.progress.history.last().cloned().unwrap_or_else(|| {
                 GenerationStats::from_fitness(state.progress.generation, &[], 0, 0, 0.0)
             });
@@ -210,10 +259,20 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             }
         }
         self.measure(&mut state.progress);
+        cost.update(self, &mut state.progress);
         for observer in observers.iter_mut() {
             observer.finish(&state.progress)?;
         }
         Ok(state)
+    }
+
+    /// Runs `evaluate` and adds the fitness function's cost of it to this process's account.
+    fn spending<R>(&self, evaluate: impl FnOnce() -> R) -> R {
+        let before = self.fitness.cost();
+        let result = evaluate();
+        let cost = self.fitness.cost().saturating_sub(before);
+        self.spent.fetch_add(cost, Ordering::Relaxed);
+        result
     }
 
     /// The champion's measurement (see [`Executor::measure_champion`]).
@@ -225,9 +284,10 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             purpose: EvalPurpose::Measurement,
             ..EvalContext::evaluation(self.seed, c.generation, c.individual)
         };
-        let fitness =
+        let fitness = self.spending(|| {
             self.evaluator
-                .evaluate(self.fitness, std::slice::from_ref(&c.genome), &[context]);
+                .evaluate(self.fitness, std::slice::from_ref(&c.genome), &[context])
+        });
         c.measured_fitness = fitness.first().copied();
     }
 
@@ -244,15 +304,17 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             .map(|i| EvalContext::evaluation(self.seed, generation, i))
             .collect();
         let described = self.optimizer.needs_descriptors();
-        let (raw, descriptors) = if described {
-            self.evaluator
-                .evaluate_described(self.fitness, &genomes, &contexts)
-        } else {
-            (
-                self.evaluator.evaluate(self.fitness, &genomes, &contexts),
-                Vec::new(),
-            )
-        };
+        let (raw, descriptors) = self.spending(|| {
+            if described {
+                self.evaluator
+                    .evaluate_described(self.fitness, &genomes, &contexts)
+            } else {
+                (
+                    self.evaluator.evaluate(self.fitness, &genomes, &contexts),
+                    Vec::new(),
+                )
+            }
+        });
         let fitness: Vec<f64> = raw
             .iter()
             .map(|&f| if f.is_finite() { f } else { f64::MIN })
@@ -335,7 +397,7 @@ impl<'a, O: Optimizer, F: FitnessFunction + ?Sized, E: Evaluator> Executor<'a, O
             })
             .collect();
         let chosen: Vec<Vec<f64>> = candidates.iter().map(|&i| genomes[i].clone()).collect();
-        let scores = self.evaluator.evaluate(self.fitness, &chosen, &contexts);
+        let scores = self.spending(|| self.evaluator.evaluate(self.fitness, &chosen, &contexts));
         p.retests += scores.len() as u64;
         let mut changed = false;
         for (k, &score) in scores.iter().enumerate() {

@@ -115,6 +115,16 @@ pub trait FitnessFunction: Sync {
     fn combine_descriptors(&self, _ctx: &EvalContext, parts: &[Vec<f64>]) -> Vec<f64> {
         mean_descriptor(parts)
     }
+
+    /// The work this process has spent in the function so far, in the function's own units
+    /// (robot-steps for a robot task), counting every call: what a [`Budget`]'s `cost` is
+    /// measured in. A monotone counter, so that the executor can take differences. Default 0:
+    /// the function reports no cost, and a cost budget never runs out.
+    ///
+    /// [`Budget`]: crate::Budget
+    fn cost(&self) -> u64 {
+        0
+    }
 }
 
 impl<F> FitnessFunction for F

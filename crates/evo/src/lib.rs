@@ -37,7 +37,7 @@
 //! let fitness = |g: &[f64], _: &EvalContext| -(g[0] - 1.0).powi(2) - (g[1] + 2.0).powi(2);
 //! let evaluator = ParallelEvaluator::new(2)?;
 //! let run = Executor::new(&ga, &fitness, &evaluator, 42);
-//! let done = run.run(run.initial_state(), Budget { generations: 60, evaluations: 0 }, &mut [])?;
+//! let done = run.run(run.initial_state(), Budget { generations: 60, evaluations: 0 , cost: 0}, &mut [])?;
 //!
 //! let champion = done.progress.champion.expect("a champion");
 //! assert!(champion.fitness > -0.01, "{}", champion.fitness);
@@ -64,7 +64,7 @@
 //!         .unwrap();
 //! let me = AnyOptimizer::new_described(&config, vec![(-5.0, 5.0); 2], &space, 42)?;
 //! let run = Executor::new(&me, &fitness, &SerialEvaluator, 42);
-//! let done = run.run(run.initial_state(), Budget { generations: 40, evaluations: 0 }, &mut [])?;
+//! let done = run.run(run.initial_state(), Budget { generations: 40, evaluations: 0 , cost: 0}, &mut [])?;
 //!
 //! let archive = me.archive(&done.optimizer).expect("an archive");
 //! assert!(archive.coverage().unwrap() > 0.9, "{:?}", archive.coverage());

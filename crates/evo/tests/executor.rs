@@ -19,6 +19,7 @@ fn budget(generations: u64) -> Budget {
     Budget {
         generations,
         evaluations: 0,
+        cost: 0,
     }
 }
 

@@ -86,4 +86,10 @@ impl FitnessFunction for Experiment {
             Err(_) => (f64::NAN, Vec::new()),
         }
     }
+
+    /// The robot-steps this process has simulated for the experiment (every robot of a team
+    /// counts): what `[optimizer] robot_steps` budgets.
+    fn cost(&self) -> u64 {
+        self.robot_steps()
+    }
 }

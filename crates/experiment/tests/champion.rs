@@ -365,6 +365,7 @@ fn the_executors_measurement_is_the_experiments_measured_fitness() {
     let budget = ares_evo::Budget {
         generations: 2,
         evaluations: 0,
+        cost: 0,
     };
     let done = run.run(run.initial_state(), budget, &mut []).unwrap();
     let champion = done.progress.champion.unwrap();

@@ -70,6 +70,7 @@ fn main() {
         let budget = Budget {
             generations: 12,
             evaluations: 0,
+            cost: 0,
         };
         let done = run
             .run(run.initial_state(), budget, &mut [])

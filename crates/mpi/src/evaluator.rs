@@ -4,6 +4,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use ares_evo::{Evaluator, ParallelEvaluator};
+use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::{Communicator, CommunicatorCollectives, Destination, Source};
 use serde::Serialize;
@@ -349,5 +350,11 @@ impl Evaluator for MpiEvaluator {
 
     fn workers(&self) -> usize {
         self.threads.iter().sum()
+    }
+
+    fn total(&self, local: u64) -> u64 {
+        let mut total = 0u64;
+        SimpleCommunicator::world().all_reduce_into(&local, &mut total, SystemOperation::sum());
+        total
     }
 }

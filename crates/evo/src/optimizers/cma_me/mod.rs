@@ -25,6 +25,10 @@ pub struct CmaMeParams {
     pub generations: u64,
     /// Evaluations of a full run (the executor's budget; 0: no limit). Default 0.
     pub evaluations: u64,
+    /// Robot-steps of a full run, re-tests and measurements included (the executor's
+    /// budget of equal compute; 0: no limit). Default 0.
+    #[serde(skip_serializing_if = "crate::any::is_zero")]
+    pub robot_steps: u64,
     /// Cells per descriptor dimension, as `map-elites`'s `cells`. Default 10.
     pub cells: Cells,
     /// Where the emitters' means start: `uniform` within the bounds (each its own draw, as
@@ -48,6 +52,7 @@ impl Default for CmaMeParams {
         Self {
             generations: 100,
             evaluations: 0,
+            robot_steps: 0,
             cells: Cells::default(),
             init: Init::Uniform,
             emitters: 5,
@@ -95,6 +100,7 @@ impl CmaMeParams {
         CmaesParams {
             generations: self.generations,
             evaluations: self.evaluations,
+            robot_steps: self.robot_steps,
             population: Some(self.batch),
             sigma: self.sigma,
             restarts: Restarts::None,

@@ -26,6 +26,10 @@ pub struct CmaesParams {
     /// Number of evaluations of a full run (the executor's budget; the optimiser ignores it).
     /// Default 0, meaning no evaluation budget.
     pub evaluations: u64,
+    /// Robot-steps of a full run, re-tests and measurements included (the executor's
+    /// budget of equal compute; 0: no limit). Default 0.
+    #[serde(skip_serializing_if = "crate::any::is_zero")]
+    pub robot_steps: u64,
     /// Population size lambda of the first run. Default `None`, meaning `4 + floor(3 ln n)` for
     /// `n` genes; otherwise at least 2.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -68,6 +72,7 @@ impl Default for CmaesParams {
         Self {
             generations: 100,
             evaluations: 0,
+            robot_steps: 0,
             population: None,
             sigma: 0.25,
             restarts: Restarts::Ipop,

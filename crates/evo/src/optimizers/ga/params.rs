@@ -19,6 +19,10 @@ pub struct GaParams {
     pub generations: u64,
     /// Evaluations of a full run (the executor's budget; 0: no limit). Default 0.
     pub evaluations: u64,
+    /// Robot-steps of a full run, re-tests and measurements included (the executor's
+    /// budget of equal compute; 0: no limit). Default 0.
+    #[serde(skip_serializing_if = "crate::any::is_zero")]
+    pub robot_steps: u64,
     /// How parents are selected. Default [`Selection::Tournament`].
     pub selection: Selection,
     /// Number of distinct individuals in a tournament. Default 3; from 1 to `population`.
@@ -90,6 +94,7 @@ impl Default for GaParams {
             population: 100,
             generations: 100,
             evaluations: 0,
+            robot_steps: 0,
             selection: Selection::Tournament,
             tournament_size: 3,
             tournament_probability: 1.0,

@@ -144,6 +144,7 @@ fn bad_bounds_and_states_that_do_not_fit_are_refused() {
             Budget {
                 generations: 2,
                 evaluations: 0,
+                cost: 0,
             },
             &mut [],
         )
@@ -162,6 +163,7 @@ fn a_run_stops_at_its_budget_and_elitism_never_loses_the_best() {
     let budget = Budget {
         generations: 5,
         evaluations: 0,
+        cost: 0,
     };
     let done = run.run(run.initial_state(), budget, &mut []).unwrap();
     let p = &done.progress;
@@ -178,6 +180,7 @@ fn a_run_stops_at_its_budget_and_elitism_never_loses_the_best() {
     let by_evaluations = Budget {
         generations: 100,
         evaluations: 25,
+        cost: 0,
     };
     let done = run
         .run(run.initial_state(), by_evaluations, &mut [])

@@ -120,6 +120,10 @@ pub struct MapElitesParams {
     pub generations: u64,
     /// Evaluations of a full run (the executor's budget; 0: no limit). Default 0.
     pub evaluations: u64,
+    /// Robot-steps of a full run, re-tests and measurements included (the executor's
+    /// budget of equal compute; 0: no limit). Default 0.
+    #[serde(skip_serializing_if = "crate::any::is_zero")]
+    pub robot_steps: u64,
     /// Cells per descriptor dimension: a number, or a list of one per dimension. Default 10;
     /// each at least 1, at most [`MAX_CELLS`] in all.
     pub cells: Cells,
@@ -151,6 +155,7 @@ impl Default for MapElitesParams {
         Self {
             generations: 100,
             evaluations: 0,
+            robot_steps: 0,
             cells: Cells::default(),
             init: Init::Uniform,
             batch: 100,
@@ -175,6 +180,10 @@ pub struct CvtMapElitesParams {
     pub generations: u64,
     /// Evaluations of a full run (the executor's budget; 0: no limit). Default 0.
     pub evaluations: u64,
+    /// Robot-steps of a full run, re-tests and measurements included (the executor's
+    /// budget of equal compute; 0: no limit). Default 0.
+    #[serde(skip_serializing_if = "crate::any::is_zero")]
+    pub robot_steps: u64,
     /// Number of centroids (cells). Default 100; from 1 to [`MAX_CELLS`].
     pub centroids: usize,
     /// Uniform samples of the descriptor's box that k-means clusters. Default `None`:
@@ -208,6 +217,7 @@ impl Default for CvtMapElitesParams {
         Self {
             generations: m.generations,
             evaluations: m.evaluations,
+            robot_steps: m.robot_steps,
             centroids: 100,
             samples: None,
             iterations: 20,

@@ -40,6 +40,10 @@ pub struct NoveltyParams {
     pub generations: u64,
     /// Evaluations of a full run (the executor's budget; 0: no limit). Default 0.
     pub evaluations: u64,
+    /// Robot-steps of a full run, re-tests and measurements included (the executor's
+    /// budget of equal compute; 0: no limit). Default 0.
+    #[serde(skip_serializing_if = "crate::any::is_zero")]
+    pub robot_steps: u64,
     /// Nearest behaviours novelty averages over. Default 15; from 1 to 1 000.
     pub k: usize,
     /// How behaviours enter the archive. Default `threshold`.
@@ -88,6 +92,7 @@ impl Default for NoveltyParams {
             population: ga.population,
             generations: ga.generations,
             evaluations: ga.evaluations,
+            robot_steps: ga.robot_steps,
             k: 15,
             archive: ArchivePolicy::Threshold,
             threshold: 0.03,
@@ -118,6 +123,7 @@ impl NoveltyParams {
             population: self.population,
             generations: self.generations,
             evaluations: self.evaluations,
+            robot_steps: self.robot_steps,
             selection: self.selection,
             tournament_size: self.tournament_size,
             tournament_probability: self.tournament_probability,

@@ -19,6 +19,10 @@ pub struct OpenAiEsParams {
     /// Number of evaluations of a full run, the executor's other budget (the run stops at
     /// whichever comes first). Default 0, meaning no evaluation budget.
     pub evaluations: u64,
+    /// Robot-steps of a full run, re-tests and measurements included (the executor's
+    /// budget of equal compute; 0: no limit). Default 0.
+    #[serde(skip_serializing_if = "crate::any::is_zero")]
+    pub robot_steps: u64,
     /// Evaluations per generation, twice the number of mirrored pairs. Default 40
     /// (evorobotpy2's `sampleSize = 20` pairs); even and at least 2.
     pub population: usize,
@@ -70,6 +74,7 @@ impl Default for OpenAiEsParams {
         Self {
             generations: 100,
             evaluations: 0,
+            robot_steps: 0,
             population: 40,
             sigma: 0.02,
             learning_rate: 0.01,
