@@ -30,22 +30,16 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 /// What a random stream is used for; each purpose has its own ChaCha stream number.
+///
+/// The noise of a robot's sensors and motors is not listed here: each noise source declares
+/// its own stream number beside the sensor it perturbs (ares-sim's `Noise::stream`), drawn
+/// with [`RngKey::numbered`]. The numbers those sources hold, and that no purpose here may
+/// take, are 1 (IR), 2 (odometer), 3 (compass), 4 (motor torque), 5 (light), 6 (laser) and
+/// 15 (range and bearing); ares-sim tests that no two streams share a number.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[repr(u64)]
 #[non_exhaustive]
 pub enum Purpose {
-    /// IR proximity sensor noise.
-    IrNoise = 1,
-    /// Odometer (wheel encoder) noise.
-    OdometerNoise = 2,
-    /// Compass noise.
-    CompassNoise = 3,
-    /// Motor torque noise.
-    MotorNoise = 4,
-    /// Light (homing) sensor noise.
-    LightNoise = 5,
-    /// Laser range finder noise.
-    LaserNoise = 6,
     /// A stochastic brain (the random walk).
     Brain = 7,
     /// Start poses and other per-trial set-up.
@@ -62,10 +56,28 @@ pub enum Purpose {
     Validation = 13,
     /// Per-trial perturbations of a robot's constants (a reality that differs from the model).
     Perturbation = 14,
-    /// Range-and-bearing sensor noise.
-    RangeAndBearingNoise = 15,
     /// Resampling for bootstrap intervals of statistics (`ares compare`, `validate --matrix`).
     Bootstrap = 16,
+}
+
+impl Purpose {
+    /// Every purpose, in number order.
+    pub const ALL: [Purpose; 9] = [
+        Purpose::Brain,
+        Purpose::StartPose,
+        Purpose::Breeding,
+        Purpose::Initialisation,
+        Purpose::Sampling,
+        Purpose::Restart,
+        Purpose::Validation,
+        Purpose::Perturbation,
+        Purpose::Bootstrap,
+    ];
+
+    /// Its ChaCha stream number (the low 32 bits of the stream).
+    pub const fn number(self) -> u32 {
+        self as u32
+    }
 }
 
 /// The coordinates of one unit of work: a master seed and where in a run the work sits.
@@ -115,10 +127,16 @@ impl RngKey {
         Self { robot, ..*self }
     }
 
-    /// The stream for `purpose`: the ChaCha key is the four coordinates (little endian), the
-    /// stream number the purpose in its low 32 bits and the robot in its high 32 (so robot 0
-    /// draws what a lone robot always drew). Portable and stable across platforms.
+    /// The stream for `purpose`: [`RngKey::numbered`] with the purpose's number.
     pub fn stream(&self, purpose: Purpose) -> ChaCha8Rng {
+        self.numbered(purpose.number())
+    }
+
+    /// The stream numbered `number`: the ChaCha key is the four coordinates (little endian),
+    /// the stream number `number` in its low 32 bits and the robot in its high 32 (so robot 0
+    /// draws what a lone robot always drew). Portable and stable across platforms. Each
+    /// [`Purpose`] and each noise source has its own number.
+    pub fn numbered(&self, number: u32) -> ChaCha8Rng {
         let mut key = [0u8; 32];
         for (chunk, word) in
             key.chunks_exact_mut(8)
@@ -127,7 +145,7 @@ impl RngKey {
             chunk.copy_from_slice(&word.to_le_bytes());
         }
         let mut rng = ChaCha8Rng::from_seed(key);
-        rng.set_stream(purpose as u64 | self.robot << 32);
+        rng.set_stream(u64::from(number) | self.robot << 32);
         rng
     }
 }
@@ -146,22 +164,22 @@ mod tests {
             trial: 2,
             robot: 0,
         };
-        let a: u64 = k.stream(Purpose::IrNoise).random();
-        let b: u64 = k.stream(Purpose::IrNoise).random();
-        let c: u64 = k.stream(Purpose::OdometerNoise).random();
-        let d: u64 = RngKey { trial: 3, ..k }.stream(Purpose::IrNoise).random();
+        let a: u64 = k.numbered(1).random();
+        let b: u64 = k.numbered(1).random();
+        let c: u64 = k.numbered(2).random();
+        let d: u64 = RngKey { trial: 3, ..k }.numbered(1).random();
         assert_eq!(a, b);
         assert_ne!(a, c);
         assert_ne!(a, d);
-        let e: u64 = k.for_robot(1).stream(Purpose::IrNoise).random();
+        let e: u64 = k.for_robot(1).numbered(1).random();
         assert_ne!(a, e);
-        assert_eq!(a, k.for_robot(0).stream(Purpose::IrNoise).random::<u64>());
+        assert_eq!(a, k.for_robot(0).numbered(1).random::<u64>());
     }
 
     #[test]
     fn stream_values_are_stable() {
         // A golden value: if this changes, every recorded run changes too.
-        let v: u64 = RngKey::from_seed(1).stream(Purpose::IrNoise).random();
+        let v: u64 = RngKey::from_seed(1).numbered(1).random();
         assert_eq!(v, GOLDEN);
     }
 

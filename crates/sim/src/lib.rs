@@ -64,7 +64,7 @@ pub use error::ScenarioError;
 pub use geometry::{Disc, Pose, Vec2};
 pub use model_error::ModelError;
 pub use motor::DcMotor;
-pub use noise_source::NoiseSource;
+pub use noise_source::{Noise, NoiseSource};
 pub use profile::PhysicsProfile;
 pub use record::MotionRecord;
 pub use robot::RobotConfig;

@@ -1,7 +1,20 @@
 //! DC motors with gears: the steady-state motor equations 1.9 and 1.10 of the chapter and the
 //! gear box of eq. 1.11, with ARSim's static friction, gear efficiency and torque clamp.
 
+use crate::noise_source::Noise;
 use serde::{Deserialize, Serialize};
+
+/// The motors' noise source, `[noise] motor`: additive torque noise (N m).
+pub const MOTOR_NOISE: Noise = Noise {
+    key: "motor",
+    about: "Motor torque noise (N m).",
+    stream: 4,
+    unit_level: 0.0,
+    quiet_at_zero: false,
+    fitted: |_| true,
+    set: |robot, level| robot.motors.torque_noise = level,
+    level: |robot| robot.motors.torque_noise,
+};
 
 /// Motor-shaft speeds below this (rad/s) count as "at rest" for static friction (ARSim's value).
 const REST_SPEED: f64 = 1e-6;

@@ -229,9 +229,9 @@ impl TryRng for Probe {
 pub(crate) struct NoiseStreams([Stream; NoiseSource::ALL.len()]);
 
 impl NoiseStreams {
-    /// Fresh streams for `key`, one per source (each from its own [`crate::Purpose`]).
+    /// Fresh streams for `key`, one per source (each from its own stream number).
     pub(crate) fn new(key: &RngKey) -> Self {
-        Self(NoiseSource::ALL.map(|s| Stream::new(key.stream(s.purpose()))))
+        Self(NoiseSource::ALL.map(|s| Stream::new(key.numbered(s.stream()))))
     }
 
     /// Makes the next `n` draws of `source` (at most [`NORMALS`]) now, if they are not made

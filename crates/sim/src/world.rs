@@ -219,13 +219,13 @@ fn fit_sensors(
 /// The noise draws of one step from each source that draws any.
 fn draws_per_step(ir_bank: Option<&IrBank>, robot: &RobotConfig) -> Vec<(NoiseSource, usize)> {
     [
-        (NoiseSource::Ir, ir_bank.map_or(0, IrBank::draws)),
+        (NoiseSource::IR, ir_bank.map_or(0, IrBank::draws)),
         (
-            NoiseSource::Motor,
+            NoiseSource::MOTOR,
             2 * usize::from(robot.motors.torque_noise > 0.0),
         ),
         (
-            NoiseSource::Odometer,
+            NoiseSource::ODOMETER,
             2 * usize::from(robot.odometer.noise > 0.0),
         ),
     ]
@@ -432,7 +432,7 @@ impl World {
             let (out, tail) = std::mem::take(&mut rest).split_at_mut(bank.len());
             rest = tail;
             sensors = &sensors[bank.len()..];
-            bank.read(&at, &mut self.streams.draws(Some(NoiseSource::Ir)), out);
+            bank.read(&at, &mut self.streams.draws(Some(NoiseSource::IR)), out);
         }
         for t in sensors {
             let (out, tail) = std::mem::take(&mut rest).split_at_mut(t.inputs);
@@ -444,8 +444,8 @@ impl World {
         }
 
         let noise = if self.odometer.config().noise > 0.0 {
-            let left = self.streams.normal(NoiseSource::Odometer);
-            [left, self.streams.normal(NoiseSource::Odometer)]
+            let left = self.streams.normal(NoiseSource::ODOMETER);
+            [left, self.streams.normal(NoiseSource::ODOMETER)]
         } else {
             [0.0; 2]
         };
@@ -472,7 +472,7 @@ impl World {
         {
             let mut t = m.wheel_torque(signal * m.max_voltage, omega);
             if m.torque_noise > 0.0 {
-                t += m.torque_noise * self.streams.normal(NoiseSource::Motor);
+                t += m.torque_noise * self.streams.normal(NoiseSource::MOTOR);
             }
             *tau = m.clamp(t);
         }

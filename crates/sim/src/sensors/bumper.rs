@@ -4,7 +4,7 @@ use super::kind::{SensorKind, Surroundings};
 use super::schedule::SensorTiming;
 use crate::angle::wrap;
 use crate::geometry::{Disc, Edge, Vec2};
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, finite, non_negative, within};
@@ -79,7 +79,7 @@ impl BumperConfig {
 }
 
 impl SensorKind for BumperConfig {
-    const NOISE: Option<NoiseSource> = None;
+    const NOISE: Option<&'static Noise> = None;
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         robot.bumpers.iter().copied()

@@ -3,7 +3,7 @@
 use super::kind::{SensorKind, Surroundings};
 use super::schedule::SensorTiming;
 use crate::angle::wrap_once;
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, non_negative};
@@ -27,8 +27,20 @@ impl CompassConfig {
     }
 }
 
+/// The compass's noise source, `[noise] compass` (rad).
+pub const COMPASS_NOISE: Noise = Noise {
+    key: "compass",
+    about: "Compass noise (rad).",
+    stream: 3,
+    unit_level: 0.0,
+    quiet_at_zero: false,
+    fitted: |robot| robot.compass.is_some(),
+    set: |robot, level| robot.compass.iter_mut().for_each(|c| c.noise = level),
+    level: |robot| robot.compass.map_or(0.0, |c| c.noise),
+};
+
 impl SensorKind for CompassConfig {
-    const NOISE: Option<NoiseSource> = Some(NoiseSource::Compass);
+    const NOISE: Option<&'static Noise> = Some(&COMPASS_NOISE);
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         robot.compass.into_iter()

@@ -7,7 +7,7 @@ use super::{
     SensorTiming,
 };
 use crate::arena::Arena;
-use crate::noise_source::NoiseSource;
+use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseStreams;
 use crate::robot::RobotConfig;
 
@@ -22,6 +22,11 @@ macro_rules! registered_sensors {
         pub enum Sensor {
             $($(#[$doc])* $variant($kind),)*
         }
+
+        /// The noise source each registered kind declares, in registration order (None for a
+        /// kind without noise): with the odometer's and the motors', the list that
+        /// [`NoiseSource::ALL`] is made from.
+        pub(crate) const SENSOR_NOISE: &[Option<&Noise>] = &[$(<$kind as SensorKind>::NOISE,)*];
 
         impl Sensor {
             /// Every sensor `robot` carries: the kinds in registration order, each kind's
@@ -56,7 +61,7 @@ macro_rules! registered_sensors {
             /// The noise source its noise is drawn from, if any.
             pub fn noise_source(&self) -> Option<NoiseSource> {
                 match self {
-                    $(Sensor::$variant(_) => <$kind as SensorKind>::NOISE,)*
+                    $(Sensor::$variant(_) => <$kind as SensorKind>::SOURCE,)*
                 }
             }
 
@@ -103,7 +108,7 @@ macro_rules! registered_sensors {
             ) {
                 match self {
                     $(Sensor::$variant(s) => {
-                        <$kind as SensorKind>::read(s, at, &mut streams.draws(<$kind as SensorKind>::NOISE), out)
+                        <$kind as SensorKind>::read(s, at, &mut streams.draws(<$kind as SensorKind>::SOURCE), out)
                     })*
                 }
             }
@@ -192,10 +197,11 @@ mod tests {
             .iter()
             .map(Sensor::noise_source)
             .collect();
-        use NoiseSource::{Compass, Ir, Laser, Light, RangeAndBearing};
-        let expected = [Ir, Ir, Light, Laser, Compass].map(Some);
+        let [ir, compass, light, laser, rab] =
+            ["ir", "compass", "light", "laser", "range_and_bearing"].map(NoiseSource::from_key);
+        let expected = [ir, ir, light, laser, compass];
         assert_eq!(sources[..5], expected);
-        assert_eq!(sources[5..], [None, None, Some(RangeAndBearing), None]);
+        assert_eq!(sources[5..], [None, None, rab, None]);
         for source in sources.into_iter().flatten() {
             assert!(source.fitted(&robot), "{source:?}");
         }

@@ -22,7 +22,7 @@
 use super::kind::{SensorKind, Surroundings};
 use super::schedule::SensorTiming;
 use crate::geometry::Vec2;
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 use crate::scenario::polygon::check_coordinate;
@@ -113,7 +113,7 @@ impl GoalRadarConfig {
 
 impl SensorKind for GoalRadarConfig {
     /// Noise-free, as the paper's.
-    const NOISE: Option<NoiseSource> = None;
+    const NOISE: Option<&'static Noise> = None;
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         robot.goal_radar.into_iter()

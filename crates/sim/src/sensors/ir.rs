@@ -4,7 +4,7 @@ use super::kind::{SensorKind, Surroundings};
 use super::ray::{fan, nearest_hit_with_robots, rotate};
 use super::schedule::SensorTiming;
 use crate::geometry::{Disc, Edge, Vec2};
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, count, finite, non_negative, positive, within};
@@ -376,8 +376,20 @@ impl IrSensor {
     }
 }
 
+/// The IR sensors' noise source, `[noise] ir` (relative for ARSim's multiplicative noise).
+pub const IR_NOISE: Noise = Noise {
+    key: "ir",
+    about: "IR noise, replacing every IR sensor's.",
+    stream: 1,
+    unit_level: 0.02,
+    quiet_at_zero: false,
+    fitted: |robot| !robot.ir_sensors.is_empty(),
+    set: |robot, level| robot.ir_sensors.iter_mut().for_each(|s| s.noise = level),
+    level: |robot| robot.ir_sensors.first().map_or(0.0, |s| s.noise),
+};
+
 impl SensorKind for IrSensor {
-    const NOISE: Option<NoiseSource> = Some(NoiseSource::Ir);
+    const NOISE: Option<&'static Noise> = Some(&IR_NOISE);
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         let radius = robot.body.radius;

@@ -4,7 +4,7 @@
 use super::schedule::SensorTiming;
 use crate::arena::Arena;
 use crate::geometry::{Disc, Edge, Vec2};
-use crate::noise_source::NoiseSource;
+use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 
@@ -45,8 +45,16 @@ pub struct Surroundings<'a> {
 /// The world reads every fitted sensor through [`super::Sensor`], in the order the kinds are
 /// registered there; each sensor's inputs take consecutive brain-input slots.
 pub trait SensorKind: Sized {
-    /// The noise source its noise is drawn from, if it has noise.
-    const NOISE: Option<NoiseSource>;
+    /// The noise source its noise is drawn from, if it has noise: declared beside the kind
+    /// (its key, stream and how a level is written), and so known to `[noise]` tables,
+    /// validation grids and the schema without a word elsewhere.
+    const NOISE: Option<&'static Noise>;
+
+    /// The [`NoiseSource`] of [`SensorKind::NOISE`] (not to be overridden).
+    const SOURCE: Option<NoiseSource> = match Self::NOISE {
+        Some(noise) => Some(NoiseSource::of(noise)),
+        None => None,
+    };
 
     /// Every sensor of this kind that `robot` carries, in declared order.
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self>;

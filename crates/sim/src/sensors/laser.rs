@@ -8,7 +8,7 @@ use super::kind::{SensorKind, Surroundings};
 use super::ray::{fan, nearest_hit_with_robots, rotate};
 use super::schedule::SensorTiming;
 use crate::geometry::{Disc, Edge, Vec2};
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, count, finite, non_negative, positive, problem, within};
@@ -163,8 +163,20 @@ impl Laser {
     }
 }
 
+/// The laser's noise source, `[noise] laser` (m per ray).
+pub const LASER_NOISE: Noise = Noise {
+    key: "laser",
+    about: "Laser noise (m).",
+    stream: 6,
+    unit_level: 0.0,
+    quiet_at_zero: false,
+    fitted: |robot| robot.laser.is_some(),
+    set: |robot, level| robot.laser.iter_mut().for_each(|l| l.noise = level),
+    level: |robot| robot.laser.map_or(0.0, |l| l.noise),
+};
+
 impl SensorKind for Laser {
-    const NOISE: Option<NoiseSource> = Some(NoiseSource::Laser);
+    const NOISE: Option<&'static Noise> = Some(&LASER_NOISE);
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         robot.laser.map(Laser::new).into_iter()

@@ -7,7 +7,7 @@ use crate::arena::Arena;
 use crate::arena::Light;
 use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Edge, Vec2};
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, finite, non_negative, positive};
@@ -111,8 +111,20 @@ impl LightSensor {
     }
 }
 
+/// The light sensors' noise source, `[noise] light` (reading units).
+pub const LIGHT_NOISE: Noise = Noise {
+    key: "light",
+    about: "Light sensor noise.",
+    stream: 5,
+    unit_level: 0.0,
+    quiet_at_zero: false,
+    fitted: |robot| !robot.light_sensors.is_empty(),
+    set: |robot, level| robot.light_sensors.iter_mut().for_each(|s| s.noise = level),
+    level: |robot| robot.light_sensors.first().map_or(0.0, |s| s.noise),
+};
+
 impl SensorKind for LightSensor {
-    const NOISE: Option<NoiseSource> = Some(NoiseSource::Light);
+    const NOISE: Option<&'static Noise> = Some(&LIGHT_NOISE);
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         let radius = robot.body.radius;

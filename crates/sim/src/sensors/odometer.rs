@@ -3,8 +3,21 @@
 use super::schedule::SensorTiming;
 use crate::angle::wrap_once;
 use crate::geometry::Pose;
+use crate::noise_source::Noise;
 use crate::scenario::values::{Check, non_negative};
 use serde::{Deserialize, Serialize};
+
+/// The odometer's noise source, `[noise] odometer` (m per wheel per step).
+pub const ODOMETER_NOISE: Noise = Noise {
+    key: "odometer",
+    about: "Odometer noise per wheel per step (m).",
+    stream: 2,
+    unit_level: 0.0001,
+    quiet_at_zero: false,
+    fitted: |_| true,
+    set: |robot, level| robot.odometer.noise = level,
+    level: |robot| robot.odometer.noise,
+};
 
 /// The odometer as declared in a scenario file. Every robot has one, as in ARSim.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

@@ -12,7 +12,7 @@
 
 use super::kind::{SensorKind, Surroundings};
 use super::schedule::SensorTiming;
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
 use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, count, non_negative, positive};
@@ -115,8 +115,21 @@ impl RangeAndBearing {
     }
 }
 
+/// The range-and-bearing sensor's noise source, `[noise] range_and_bearing` (reading units per
+/// sector).
+pub const RANGE_AND_BEARING_NOISE: Noise = Noise {
+    key: "range_and_bearing",
+    about: "Range-and-bearing noise.",
+    stream: 15,
+    unit_level: 0.0,
+    quiet_at_zero: true,
+    fitted: |robot| robot.range_and_bearing.is_some(),
+    set: |robot, level| robot.range_and_bearing.iter_mut().for_each(|s| s.noise = level),
+    level: |robot| robot.range_and_bearing.map_or(0.0, |s| s.noise),
+};
+
 impl SensorKind for RangeAndBearing {
-    const NOISE: Option<NoiseSource> = Some(NoiseSource::RangeAndBearing);
+    const NOISE: Option<&'static Noise> = Some(&RANGE_AND_BEARING_NOISE);
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         robot
