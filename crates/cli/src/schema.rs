@@ -1057,14 +1057,9 @@ fn network() -> Value {
 
 /// `[noise]`: the noise evolved with.
 fn noise() -> Value {
-    let noise_keys = [
-        ("ir", "IR noise, replacing every IR sensor's."),
-        ("odometer", "Odometer noise per wheel per step (m)."),
-        ("compass", "Compass noise (rad)."),
-        ("motor", "Motor torque noise (N m)."),
-        ("light", "Light sensor noise."),
-        ("laser", "Laser noise (m)."),
-        ("range_and_bearing", "Range-and-bearing noise."),
+    // Each source's sentence is declared beside its sensor (ares_sim::Noise::about).
+    let sources = ares_sim::NoiseSource::ALL.map(|s| (s.key(), s.noise().about));
+    let perturbations = [
         (
             "ir_gain",
             "Per-trial IR miscalibration: constants scaled by 1 + e, e ~ N(0, this).",
@@ -1074,6 +1069,7 @@ fn noise() -> Value {
             "Per-trial motor torque constant scaled by 1 + e, e ~ N(0, this).",
         ),
     ];
+    let noise_keys: Vec<_> = sources.into_iter().chain(perturbations).collect();
     table(
         "The noise evolved with; each level replaces that of every sensor of its kind.",
         noise_keys

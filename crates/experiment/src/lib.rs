@@ -36,6 +36,7 @@ pub mod error;
 pub mod experiment;
 mod experiment_check;
 mod fitness;
+mod noise;
 pub mod own_keys;
 mod start;
 pub mod task;

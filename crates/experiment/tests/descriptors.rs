@@ -111,10 +111,8 @@ fn noise_levels_share_the_experiments_derived_data() {
     let levels: Vec<Experiment> = [0.0, 0.05, 0.1, 0.2]
         .iter()
         .map(|&ir| {
-            let noise = NoiseConfig {
-                ir: Some(ir),
-                ..e.config().noise
-            };
+            let mut noise: NoiseConfig = e.config().noise;
+            *noise.slot("ir").unwrap() = Some(ir);
             e.with_noise(&noise).unwrap()
         })
         .collect();
@@ -130,5 +128,5 @@ fn noise_levels_share_the_experiments_derived_data() {
     let a = same.run_trial(&mut brain.clone(), &key, None);
     let b = rebuilt.run_trial(&mut brain.clone(), &key, None);
     assert_eq!(a.fitness.to_bits(), b.fitness.to_bits());
-    assert_eq!(levels[0].config().noise.ir, Some(0.0));
+    assert_eq!(levels[0].config().noise.get("ir"), Some(0.0));
 }

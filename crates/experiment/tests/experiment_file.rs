@@ -241,21 +241,17 @@ fn the_resolved_configuration_has_every_default_filled_in() {
     assert_eq!(c.output, "results");
     // Noise levels as numbers, those of the default robot.
     let n = c.noise;
-    for (source, level) in [
-        ("ir", n.ir),
-        ("odometer", n.odometer),
-        ("compass", n.compass),
-        ("motor", n.motor),
-    ] {
+    for source in ["ir", "odometer", "compass", "motor"] {
+        let level = n.get(source);
         let level = level.unwrap_or_else(|| panic!("noise.{source} is not filled in"));
         assert!(
             level.is_finite() && level >= 0.0,
             "noise.{source} = {level}"
         );
     }
-    assert_eq!(n.ir, Some(c.robot.ir_sensors[0].noise));
-    assert_eq!(n.odometer, Some(c.robot.odometer.noise));
-    assert_eq!(n.motor, Some(c.robot.motors.torque_noise));
+    assert_eq!(n.get("ir"), Some(c.robot.ir_sensors[0].noise));
+    assert_eq!(n.get("odometer"), Some(c.robot.odometer.noise));
+    assert_eq!(n.get("motor"), Some(c.robot.motors.torque_noise));
     // The brain's inputs from ARSim's two IR sensors.
     assert_eq!(c.brain.inputs, 2);
     assert_eq!(e.spec(), &c.brain);
@@ -303,7 +299,7 @@ fn the_resolved_configuration_checks_again_to_itself() {
     assert_eq!(again.config(), e.config());
     assert_eq!(again.fingerprint(), e.fingerprint());
     // The given IR noise reaches every IR sensor.
-    assert_eq!(e.config().noise.ir, Some(0.05));
+    assert_eq!(e.config().noise.get("ir"), Some(0.05));
     assert!(
         e.world_config()
             .robot
@@ -471,8 +467,8 @@ fn light_and_laser_noise_reach_their_sensors() {
     let robot = &e.world_config().robot;
     assert!(robot.light_sensors.iter().all(|s| s.noise == 0.03));
     assert_eq!(robot.laser.map(|l| l.noise), Some(0.02));
-    assert_eq!(e.config().noise.light, Some(0.03));
-    assert_eq!(e.config().noise.laser, Some(0.02));
+    assert_eq!(e.config().noise.get("light"), Some(0.03));
+    assert_eq!(e.config().noise.get("laser"), Some(0.02));
     let src = src.replace("light = 0.03", "light = -1");
     refused_at(&src, "noise.light", "light = -1");
 }

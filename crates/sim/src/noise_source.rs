@@ -111,7 +111,10 @@ const fn check_unique(all: &[&'static Noise; COUNT]) {
                 all[i].stream != all[j].stream,
                 "two noise sources share a stream number"
             );
-            assert!(!same(all[i].key, all[j].key), "two noise sources share a key");
+            assert!(
+                !same(all[i].key, all[j].key),
+                "two noise sources share a key"
+            );
             j += 1;
         }
         let mut p = 0;
@@ -190,7 +193,7 @@ impl NoiseSource {
     }
 
     /// Its declaration.
-    pub fn noise(self) -> &'static Noise {
+    pub const fn noise(self) -> &'static Noise {
         DECLARED[self.index()]
     }
 

@@ -19,17 +19,10 @@ use serde::{Deserialize, Serialize};
 pub const DEFAULT_SCALES: [f64; 5] = [0.0, 0.5, 1.0, 2.0, 4.0];
 
 /// ARSim v1.1.9's noise, the unit of the scales for a champion evolved without noise.
-pub const ARSIM_NOISE: NoiseConfig = NoiseConfig {
-    ir: Some(0.02),
-    odometer: Some(0.0001),
-    compass: Some(0.0),
-    motor: Some(0.0),
-    light: Some(0.0),
-    laser: Some(0.0),
-    range_and_bearing: Some(0.0),
-    ir_gain: Some(0.0),
-    motor_gain: Some(0.0),
-};
+///
+/// Each source declares its own level here beside its sensor (`unit_level` of
+/// [`ares_sim::Noise`]), so a new sensor's noise is in every grid without a word in this crate.
+pub const ARSIM_NOISE: NoiseConfig = NoiseConfig::unit_levels();
 
 /// What the scales of a grid multiply: the evolved noise, or ARSim's if that is all zero.
 pub fn scale_unit(evolved: &NoiseConfig) -> NoiseConfig {
@@ -154,54 +147,57 @@ mod tests {
     use super::*;
 
     fn evolved() -> NoiseConfig {
-        NoiseConfig {
-            ir: Some(0.02),
-            odometer: Some(0.0001),
-            compass: Some(0.0),
-            motor: Some(0.0),
-            light: Some(0.01),
-            laser: None,
-            range_and_bearing: None,
-            ir_gain: Some(0.1),
-            motor_gain: Some(0.0),
+        let mut noise = NoiseConfig::default();
+        let levels = [
+            ("ir", 0.02),
+            ("odometer", 0.0001),
+            ("compass", 0.0),
+            ("motor", 0.0),
+            ("light", 0.01),
+            ("ir_gain", 0.1),
+            ("motor_gain", 0.0),
+        ];
+        for (key, level) in levels {
+            *noise.slot(key).unwrap() = Some(level);
         }
+        noise
     }
 
     #[test]
     fn light_and_laser_are_sources_of_a_grid() {
         let g = parse_grid("light=0.05;laser=0.1,ir=0", &evolved()).unwrap();
-        assert_eq!(g[0].noise.light, Some(0.05));
-        assert_eq!(g[0].noise.ir, Some(0.02));
-        assert_eq!(g[1].noise.laser, Some(0.1));
-        assert_eq!(g[1].noise.light, Some(0.01));
+        assert_eq!(g[0].noise.get("light"), Some(0.05));
+        assert_eq!(g[0].noise.get("ir"), Some(0.02));
+        assert_eq!(g[1].noise.get("laser"), Some(0.1));
+        assert_eq!(g[1].noise.get("light"), Some(0.01));
     }
 
     #[test]
     fn scales_multiply_every_source() {
         let g = parse_grid("0, 2", &evolved()).unwrap();
         assert_eq!(g.len(), 2);
-        assert_eq!(g[0].noise.ir, Some(0.0));
-        assert_eq!(g[1].noise.ir, Some(0.04));
-        assert_eq!(g[1].noise.light, Some(0.02));
-        assert_eq!(g[1].noise.odometer, Some(0.0002));
+        assert_eq!(g[0].noise.get("ir"), Some(0.0));
+        assert_eq!(g[1].noise.get("ir"), Some(0.04));
+        assert_eq!(g[1].noise.get("light"), Some(0.02));
+        assert_eq!(g[1].noise.get("odometer"), Some(0.0002));
         assert_eq!(default_grid(&evolved()).len(), 5);
     }
 
     #[test]
     fn per_source_levels_keep_the_others() {
         let g = parse_grid("ir=0.1;odometer=0.5,ir=0", &evolved()).unwrap();
-        assert_eq!(g[0].noise.ir, Some(0.1));
-        assert_eq!(g[0].noise.odometer, Some(0.0001));
-        assert_eq!(g[1].noise.ir, Some(0.0));
-        assert_eq!(g[1].noise.odometer, Some(0.5));
+        assert_eq!(g[0].noise.get("ir"), Some(0.1));
+        assert_eq!(g[0].noise.get("odometer"), Some(0.0001));
+        assert_eq!(g[1].noise.get("ir"), Some(0.0));
+        assert_eq!(g[1].noise.get("odometer"), Some(0.5));
     }
 
     #[test]
     fn a_noise_free_champion_is_tested_under_arsims_noise() {
         let g = default_grid(&NoiseConfig::default());
-        assert_eq!(g[0].noise.ir, Some(0.0));
-        assert_eq!(g[2].noise.ir, Some(0.02));
-        assert_eq!(g[4].noise.odometer, Some(0.0004));
+        assert_eq!(g[0].noise.get("ir"), Some(0.0));
+        assert_eq!(g[2].noise.get("ir"), Some(0.02));
+        assert_eq!(g[4].noise.get("odometer"), Some(0.0004));
     }
 
     #[test]

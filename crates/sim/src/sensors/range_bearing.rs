@@ -124,7 +124,12 @@ pub const RANGE_AND_BEARING_NOISE: Noise = Noise {
     unit_level: 0.0,
     quiet_at_zero: true,
     fitted: |robot| robot.range_and_bearing.is_some(),
-    set: |robot, level| robot.range_and_bearing.iter_mut().for_each(|s| s.noise = level),
+    set: |robot, level| {
+        robot
+            .range_and_bearing
+            .iter_mut()
+            .for_each(|s| s.noise = level)
+    },
     level: |robot| robot.range_and_bearing.map_or(0.0, |s| s.noise),
 };
 
