@@ -110,79 +110,31 @@ pub(crate) struct Declared<'a> {
     pub timing: &'a mut SensorTiming,
 }
 
+impl<'a> Declared<'a> {
+    /// The table at `key`, read as `event`, whose own checks gave `check`.
+    pub fn new(key: String, event: String, check: Check, timing: &'a mut SensorTiming) -> Self {
+        Self {
+            key,
+            event,
+            check,
+            timing,
+        }
+    }
+}
+
 impl RobotConfig {
-    /// Hands every declared sensor's table to `f`, in the order of the brain inputs, then the
-    /// odometer's; stops at the first error `f` returns. The one list of the robot's sensor
-    /// tables that the scenario's checks and its written-out defaults go through.
+    /// Hands every declared sensor's table to `f`, in the order of the brain inputs (each
+    /// kind's [`crate::sensors::kind::Tables`]), then the odometer's; stops at the first error
+    /// `f` returns. The one list of the robot's sensor tables that the scenario's checks and
+    /// its written-out defaults go through.
     pub(crate) fn declared_sensors(&mut self, mut f: impl FnMut(Declared<'_>) -> Check) -> Check {
-        let mut each = |key: String, event: String, check: Check, timing| {
-            f(Declared {
-                key,
-                event,
-                check,
-                timing,
-            })
-        };
-        for (i, s) in self.ir_sensors.iter_mut().enumerate() {
-            let key = format!("robot.ir_sensors[{i}]");
-            each(
-                key.clone(),
-                format!("ir{} read", i + 1),
-                s.check(&key),
-                &mut s.timing,
-            )?;
-        }
-        for (i, s) in self.light_sensors.iter_mut().enumerate() {
-            let key = format!("robot.light_sensors[{i}]");
-            each(
-                key.clone(),
-                format!("light{} read", i + 1),
-                s.check(&key),
-                &mut s.timing,
-            )?;
-        }
-        if let Some(s) = &mut self.laser {
-            let key = "robot.laser";
-            each(key.into(), "laser read".into(), s.check(key), &mut s.timing)?;
-        }
-        if let Some(s) = &mut self.compass {
-            let key = "robot.compass";
-            each(
-                key.into(),
-                "compass read".into(),
-                s.check(key),
-                &mut s.timing,
-            )?;
-        }
-        for (i, s) in self.bumpers.iter_mut().enumerate() {
-            let key = format!("robot.bumpers[{i}]");
-            each(
-                key.clone(),
-                format!("bumper{} read", i + 1),
-                s.check(&key),
-                &mut s.timing,
-            )?;
-        }
-        if let Some(s) = &mut self.range_and_bearing {
-            let key = "robot.range_and_bearing";
-            let event = "range and bearing read";
-            each(key.into(), event.into(), s.check(key), &mut s.timing)?;
-        }
-        if let Some(s) = &mut self.goal_radar {
-            let key = "robot.goal_radar";
-            each(
-                key.into(),
-                "goal radar read".into(),
-                s.check(key),
-                &mut s.timing,
-            )?;
-        }
+        Sensor::tables(self, &mut f)?;
         let (key, s) = ("robot.odometer", &mut self.odometer);
-        each(
+        f(Declared::new(
             key.into(),
             "odometer read".into(),
             s.check(key),
             &mut s.timing,
-        )
+        ))
     }
 }

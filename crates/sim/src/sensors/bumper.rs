@@ -1,12 +1,12 @@
 //! A bumper: a binary contact sensor over an arc of the body's rim.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::schedule::SensorTiming;
 use crate::angle::wrap;
 use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, finite, non_negative, within};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -100,6 +100,22 @@ impl SensorKind for BumperConfig {
     #[inline]
     fn read(&self, at: &Surroundings<'_>, _noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
         out[0] = self.read_with_robots(at.centre, at.heading, at.body_radius, at.near, at.robots);
+    }
+}
+
+impl Tables for BumperConfig {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        for (i, s) in robot.bumpers.iter_mut().enumerate() {
+            let key = format!("robot.bumpers[{i}]");
+            let event = format!("bumper{} read", i + 1);
+            f(Declared::new(
+                key.clone(),
+                event,
+                s.check(&key),
+                &mut s.timing,
+            ))?;
+        }
+        Ok(())
     }
 }
 

@@ -1,11 +1,11 @@
 //! A compass: the heading with additive normal noise.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::schedule::SensorTiming;
 use crate::angle::wrap_once;
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, non_negative};
 use serde::{Deserialize, Serialize};
 
@@ -62,6 +62,21 @@ impl SensorKind for CompassConfig {
             0.0
         };
         out[0] = CompassConfig::read(self, at.heading, n);
+    }
+}
+
+impl Tables for CompassConfig {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        let Some(s) = &mut robot.compass else {
+            return Ok(());
+        };
+        let key = "robot.compass";
+        f(Declared::new(
+            key.into(),
+            "compass read".into(),
+            s.check(key),
+            &mut s.timing,
+        ))
     }
 }
 impl CompassConfig {

@@ -1,7 +1,7 @@
 //! The sensors a robot carries, of every kind, behind one enum: the registration list below is
 //! the single place that fixes the order of the brain inputs.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::{
     BumperConfig, CompassConfig, GoalRadarConfig, IrSensor, Laser, LightSensor, RangeAndBearing,
     SensorTiming,
@@ -9,7 +9,8 @@ use super::{
 use crate::arena::Arena;
 use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseStreams;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
+use crate::scenario::values::Check;
 
 /// Declares [`Sensor`] with one variant per registered kind, and its dispatch.
 macro_rules! registered_sensors {
@@ -35,6 +36,16 @@ macro_rules! registered_sensors {
                 let mut all = Vec::new();
                 $(all.extend(<$kind as SensorKind>::fitted(robot).map(Sensor::$variant));)*
                 all
+            }
+
+            /// Hands the tables of every registered kind on `robot` to `f`, kind by kind in
+            /// registration order (see [`Tables`]).
+            pub(crate) fn tables(
+                robot: &mut RobotConfig,
+                f: &mut dyn FnMut(Declared<'_>) -> Check,
+            ) -> Check {
+                $(<$kind as Tables>::tables(robot, f)?;)*
+                Ok(())
             }
 
             /// When it updates.

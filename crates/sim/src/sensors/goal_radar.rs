@@ -19,12 +19,12 @@
 //! 45-135 degrees, back, 225-315 degrees, are front, right, back, left once the maze is flipped
 //! so that y grows upwards; here they are always front, left, back, right in ares's frame.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::schedule::SensorTiming;
 use crate::geometry::Vec2;
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::polygon::check_coordinate;
 use crate::scenario::values::{Check, positive};
 use serde::{Deserialize, Serialize};
@@ -140,6 +140,21 @@ impl SensorKind for GoalRadarConfig {
     #[inline]
     fn read(&self, at: &Surroundings<'_>, _noise: &mut NoiseDraws<'_>, out: &mut [f64]) {
         self.read_at(at.centre, at.cos_h, at.sin_h, out);
+    }
+}
+
+impl Tables for GoalRadarConfig {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        let Some(s) = &mut robot.goal_radar else {
+            return Ok(());
+        };
+        let key = "robot.goal_radar";
+        f(Declared::new(
+            key.into(),
+            "goal radar read".into(),
+            s.check(key),
+            &mut s.timing,
+        ))
     }
 }
 

@@ -1,12 +1,12 @@
 //! Ray-traced IR proximity sensors, eqs. 1.48 to 1.52 of the chapter.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::ray::{fan, nearest_hit_with_robots, rotate};
 use super::schedule::SensorTiming;
 use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, count, finite, non_negative, positive, within};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -422,6 +422,22 @@ impl SensorKind for IrSensor {
             r = self.add_noise(r, noise.normal());
         }
         out[0] = r;
+    }
+}
+
+impl Tables for IrSensor {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        for (i, s) in robot.ir_sensors.iter_mut().enumerate() {
+            let key = format!("robot.ir_sensors[{i}]");
+            let event = format!("ir{} read", i + 1);
+            f(Declared::new(
+                key.clone(),
+                event,
+                s.check(&key),
+                &mut s.timing,
+            ))?;
+        }
+        Ok(())
     }
 }
 

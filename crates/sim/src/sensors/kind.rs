@@ -6,7 +6,8 @@ use crate::arena::Arena;
 use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
+use crate::scenario::values::Check;
 
 /// Where the robot is when its sensors are read, and what they can see from there.
 #[derive(Clone, Copy, Debug)]
@@ -98,4 +99,14 @@ pub trait SensorKind: Sized {
     /// the stream of its [`SensorKind::NOISE`] source (the draws' order is part of every
     /// recorded run: keep it when changing a sensor).
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]);
+}
+
+/// The tables of a kind of sensor in a scenario's `[robot]`, as the scenario's checks, its
+/// timing against dt and its written-out timing see them: implemented beside the kind, so that
+/// the robot's list of tables ([`RobotConfig`]'s `declared_sensors`) names no kind.
+pub(crate) trait Tables {
+    /// Hands each of this kind's tables on `robot` to `f`, in declared order (its key path,
+    /// e.g. `robot.laser`, the name of its read in timing reports, e.g. `laser read`, the
+    /// outcome of its own checks, and its timing); stops at the first error `f` returns.
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check;
 }

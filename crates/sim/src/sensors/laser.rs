@@ -4,13 +4,13 @@
 //! angles says (`angles`), as the six rangefinders of Lehman and Stanley's maze robot do
 //! (-90, -45, 0, 45, 90 and 180 degrees).
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::ray::{fan, nearest_hit_with_robots, rotate};
 use super::schedule::SensorTiming;
 use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, count, finite, non_negative, positive, problem, within};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -207,6 +207,21 @@ impl SensorKind for Laser {
                 *d = self.add_noise(*d, noise.normal());
             }
         }
+    }
+}
+
+impl Tables for Laser {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        let Some(s) = &mut robot.laser else {
+            return Ok(());
+        };
+        let key = "robot.laser";
+        f(Declared::new(
+            key.into(),
+            "laser read".into(),
+            s.check(key),
+            &mut s.timing,
+        ))
     }
 }
 

@@ -1,6 +1,6 @@
 //! Light (homing) sensors: photocells whose reading follows eq. 1.1, V = V0 cos(theta) / d^2.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::ray::rotate;
 use super::schedule::SensorTiming;
 use crate::arena::Arena;
@@ -9,7 +9,7 @@ use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, finite, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
@@ -163,6 +163,22 @@ impl SensorKind for LightSensor {
             r = self.add_noise(r, noise.normal());
         }
         out[0] = r;
+    }
+}
+
+impl Tables for LightSensor {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        for (i, s) in robot.light_sensors.iter_mut().enumerate() {
+            let key = format!("robot.light_sensors[{i}]");
+            let event = format!("light{} read", i + 1);
+            f(Declared::new(
+                key.clone(),
+                event,
+                s.check(&key),
+                &mut s.timing,
+            ))?;
+        }
+        Ok(())
     }
 }
 

@@ -10,11 +10,11 @@
 //! robots in the model it stands for, so nothing occludes a robot: walls and the robots in
 //! between are ignored.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::schedule::SensorTiming;
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, count, non_negative, positive};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -175,6 +175,21 @@ impl SensorKind for RangeAndBearing {
                 *r = self.add_noise(*r, noise.normal());
             }
         }
+    }
+}
+
+impl Tables for RangeAndBearing {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        let Some(s) = &mut robot.range_and_bearing else {
+            return Ok(());
+        };
+        let key = "robot.range_and_bearing";
+        f(Declared::new(
+            key.into(),
+            "range and bearing read".into(),
+            s.check(key),
+            &mut s.timing,
+        ))
     }
 }
 
