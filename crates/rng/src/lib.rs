@@ -183,5 +183,23 @@ mod tests {
         assert_eq!(v, GOLDEN);
     }
 
+    #[test]
+    fn a_purposes_stream_is_its_numbered_stream_and_no_two_share_one() {
+        let k = RngKey::individual(3, 1, 4).for_robot(2);
+        for p in Purpose::ALL {
+            let a: u64 = k.stream(p).random();
+            assert_eq!(a, k.numbered(p.number()).random::<u64>(), "{p:?}");
+            assert_eq!(
+                Purpose::ALL
+                    .iter()
+                    .filter(|q| q.number() == p.number())
+                    .count(),
+                1
+            );
+        }
+        assert_eq!(Purpose::Breeding.number(), 9);
+        assert_eq!(Purpose::Bootstrap.number(), 16);
+    }
+
     const GOLDEN: u64 = 1_909_849_311_801_240_084;
 }

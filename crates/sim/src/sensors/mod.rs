@@ -15,19 +15,22 @@
 //! robot carries, their timing, their inputs' count and names, their noise source, how far
 //! they look for edges and for other robots (a sensor that sees only robots, like
 //! [`range_bearing`], has an edge reach of 0 and a robot reach of its range), and their
-//! reading. Then add one line to the registration list in [`fitted`], where its inputs are to
-//! come among the others (a new kind goes last, so that robots without it keep every input's
-//! slot and every recorded trace). Its configuration checks its own values
-//! (`fn check(&self, key)`, beside the rest of the sensor, with the helpers of
-//! `scenario/values.rs`). Beside that the kind needs its field on [`crate::RobotConfig`] (and
-//! in its `Default`) and one entry in `RobotConfig::declared_sensors`, the list of tables that
-//! the scenario's checks (its `check`, its timing against dt) and its written-out timing go
-//! through. A sensor without noise ([`goal_radar`]) needs nothing more. A sensor with noise
-//! adds its [`crate::NoiseSource`]
-//! variant too, with a new [`crate::Purpose`] (the next free number: never renumber one),
-//! which gives it its own noise stream; then its field in the experiment's `[noise]` table
-//! (`NoiseConfig`, whose `SOURCES` list the checks, grids and reports go through) and its
-//! level in the validator's `ARSIM_NOISE`.
+//! reading; and `Tables` (in [`kind`]) beside it, which hands its scenario tables (key path,
+//! its own checks, its timing) to the scenario's checks and its written-out timing. Its
+//! configuration checks its own values (`fn check(&self, key)`, with the helpers of
+//! `scenario/values.rs`). Then add one line to the registration list in [`fitted`], where its
+//! inputs are to come among the others (a new kind goes last, so that robots without it keep
+//! every input's slot and every recorded trace), its `pub mod` line here, and its field on
+//! [`crate::RobotConfig`] (and in its `Default`).
+//!
+//! A sensor with noise declares its source in the same file: a [`crate::Noise`] (its `[noise]`
+//! key, a sentence with its unit, its random-stream number, the level it is validated at, and
+//! how a level is written into a robot), given as its [`SensorKind::NOISE`]. Every list of
+//! noise sources is made from those declarations: [`crate::NoiseSource::ALL`] and the world's
+//! streams here, the experiment's `[noise]` table, the validator's grids, the schema's
+//! `[noise]` keys. Its stream number is the next above every other's (never renumber one): the
+//! build stops when two sources share one, or one takes a [`crate::Purpose`]'s. A sensor
+//! without noise ([`goal_radar`]) declares none.
 
 pub mod bumper;
 pub mod compass;
