@@ -1,11 +1,11 @@
 //! A compass: the heading with additive normal noise.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::schedule::SensorTiming;
 use crate::angle::wrap_once;
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, non_negative};
 use serde::{Deserialize, Serialize};
 
@@ -27,8 +27,20 @@ impl CompassConfig {
     }
 }
 
+/// The compass's noise source, `[noise] compass` (rad).
+pub const COMPASS_NOISE: Noise = Noise {
+    key: "compass",
+    about: "Compass noise (rad).",
+    stream: 3,
+    unit_level: 0.0,
+    quiet_at_zero: false,
+    fitted: |robot| robot.compass.is_some(),
+    set: |robot, level| robot.compass.iter_mut().for_each(|c| c.noise = level),
+    level: |robot| robot.compass.map_or(0.0, |c| c.noise),
+};
+
 impl SensorKind for CompassConfig {
-    const NOISE: Option<NoiseSource> = Some(NoiseSource::Compass);
+    const NOISE: Option<&'static Noise> = Some(&COMPASS_NOISE);
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         robot.compass.into_iter()
@@ -50,6 +62,21 @@ impl SensorKind for CompassConfig {
             0.0
         };
         out[0] = CompassConfig::read(self, at.heading, n);
+    }
+}
+
+impl Tables for CompassConfig {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        let Some(s) = &mut robot.compass else {
+            return Ok(());
+        };
+        let key = "robot.compass";
+        f(Declared::new(
+            key.into(),
+            "compass read".into(),
+            s.check(key),
+            &mut s.timing,
+        ))
     }
 }
 impl CompassConfig {

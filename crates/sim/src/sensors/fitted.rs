@@ -1,15 +1,16 @@
 //! The sensors a robot carries, of every kind, behind one enum: the registration list below is
 //! the single place that fixes the order of the brain inputs.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::{
     BumperConfig, CompassConfig, GoalRadarConfig, IrSensor, Laser, LightSensor, RangeAndBearing,
     SensorTiming,
 };
 use crate::arena::Arena;
-use crate::noise_source::NoiseSource;
+use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseStreams;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
+use crate::scenario::values::Check;
 
 /// Declares [`Sensor`] with one variant per registered kind, and its dispatch.
 macro_rules! registered_sensors {
@@ -23,6 +24,11 @@ macro_rules! registered_sensors {
             $($(#[$doc])* $variant($kind),)*
         }
 
+        /// The noise source each registered kind declares, in registration order (None for a
+        /// kind without noise): with the odometer's and the motors', the list that
+        /// [`NoiseSource::ALL`] is made from.
+        pub(crate) const SENSOR_NOISE: &[Option<&Noise>] = &[$(<$kind as SensorKind>::NOISE,)*];
+
         impl Sensor {
             /// Every sensor `robot` carries: the kinds in registration order, each kind's
             /// sensors in declared order.
@@ -30,6 +36,16 @@ macro_rules! registered_sensors {
                 let mut all = Vec::new();
                 $(all.extend(<$kind as SensorKind>::fitted(robot).map(Sensor::$variant));)*
                 all
+            }
+
+            /// Hands the tables of every registered kind on `robot` to `f`, kind by kind in
+            /// registration order (see [`Tables`]).
+            pub(crate) fn tables(
+                robot: &mut RobotConfig,
+                f: &mut dyn FnMut(Declared<'_>) -> Check,
+            ) -> Check {
+                $(<$kind as Tables>::tables(robot, f)?;)*
+                Ok(())
             }
 
             /// When it updates.
@@ -56,7 +72,7 @@ macro_rules! registered_sensors {
             /// The noise source its noise is drawn from, if any.
             pub fn noise_source(&self) -> Option<NoiseSource> {
                 match self {
-                    $(Sensor::$variant(_) => <$kind as SensorKind>::NOISE,)*
+                    $(Sensor::$variant(_) => <$kind as SensorKind>::SOURCE,)*
                 }
             }
 
@@ -103,7 +119,7 @@ macro_rules! registered_sensors {
             ) {
                 match self {
                     $(Sensor::$variant(s) => {
-                        <$kind as SensorKind>::read(s, at, &mut streams.draws(<$kind as SensorKind>::NOISE), out)
+                        <$kind as SensorKind>::read(s, at, &mut streams.draws(<$kind as SensorKind>::SOURCE), out)
                     })*
                 }
             }
@@ -192,10 +208,11 @@ mod tests {
             .iter()
             .map(Sensor::noise_source)
             .collect();
-        use NoiseSource::{Compass, Ir, Laser, Light, RangeAndBearing};
-        let expected = [Ir, Ir, Light, Laser, Compass].map(Some);
+        let [ir, compass, light, laser, rab] =
+            ["ir", "compass", "light", "laser", "range_and_bearing"].map(NoiseSource::from_key);
+        let expected = [ir, ir, light, laser, compass];
         assert_eq!(sources[..5], expected);
-        assert_eq!(sources[5..], [None, None, Some(RangeAndBearing), None]);
+        assert_eq!(sources[5..], [None, None, rab, None]);
         for source in sources.into_iter().flatten() {
             assert!(source.fitted(&robot), "{source:?}");
         }

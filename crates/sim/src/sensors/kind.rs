@@ -4,9 +4,10 @@
 use super::schedule::SensorTiming;
 use crate::arena::Arena;
 use crate::geometry::{Disc, Edge, Vec2};
-use crate::noise_source::NoiseSource;
+use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
+use crate::scenario::values::Check;
 
 /// Where the robot is when its sensors are read, and what they can see from there.
 #[derive(Clone, Copy, Debug)]
@@ -45,8 +46,16 @@ pub struct Surroundings<'a> {
 /// The world reads every fitted sensor through [`super::Sensor`], in the order the kinds are
 /// registered there; each sensor's inputs take consecutive brain-input slots.
 pub trait SensorKind: Sized {
-    /// The noise source its noise is drawn from, if it has noise.
-    const NOISE: Option<NoiseSource>;
+    /// The noise source its noise is drawn from, if it has noise: declared beside the kind
+    /// (its key, stream and how a level is written), and so known to `[noise]` tables,
+    /// validation grids and the schema without a word elsewhere.
+    const NOISE: Option<&'static Noise>;
+
+    /// The [`NoiseSource`] of [`SensorKind::NOISE`] (not to be overridden).
+    const SOURCE: Option<NoiseSource> = match Self::NOISE {
+        Some(noise) => Some(NoiseSource::of(noise)),
+        None => None,
+    };
 
     /// Every sensor of this kind that `robot` carries, in declared order.
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self>;
@@ -90,4 +99,14 @@ pub trait SensorKind: Sized {
     /// the stream of its [`SensorKind::NOISE`] source (the draws' order is part of every
     /// recorded run: keep it when changing a sensor).
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]);
+}
+
+/// The tables of a kind of sensor in a scenario's `[robot]`, as the scenario's checks, its
+/// timing against dt and its written-out timing see them: implemented beside the kind, so that
+/// the robot's list of tables ([`RobotConfig`]'s `declared_sensors`) names no kind.
+pub(crate) trait Tables {
+    /// Hands each of this kind's tables on `robot` to `f`, in declared order (its key path,
+    /// e.g. `robot.laser`, the name of its read in timing reports, e.g. `laser read`, the
+    /// outcome of its own checks, and its timing); stops at the first error `f` returns.
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check;
 }

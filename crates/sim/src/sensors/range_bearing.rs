@@ -10,11 +10,11 @@
 //! robots in the model it stands for, so nothing occludes a robot: walls and the robots in
 //! between are ignored.
 
-use super::kind::{SensorKind, Surroundings};
+use super::kind::{SensorKind, Surroundings, Tables};
 use super::schedule::SensorTiming;
-use crate::noise_source::NoiseSource;
+use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::RobotConfig;
+use crate::robot::{Declared, RobotConfig};
 use crate::scenario::values::{Check, count, non_negative, positive};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -115,8 +115,26 @@ impl RangeAndBearing {
     }
 }
 
+/// The range-and-bearing sensor's noise source, `[noise] range_and_bearing` (reading units per
+/// sector).
+pub const RANGE_AND_BEARING_NOISE: Noise = Noise {
+    key: "range_and_bearing",
+    about: "Range-and-bearing noise.",
+    stream: 15,
+    unit_level: 0.0,
+    quiet_at_zero: true,
+    fitted: |robot| robot.range_and_bearing.is_some(),
+    set: |robot, level| {
+        robot
+            .range_and_bearing
+            .iter_mut()
+            .for_each(|s| s.noise = level)
+    },
+    level: |robot| robot.range_and_bearing.map_or(0.0, |s| s.noise),
+};
+
 impl SensorKind for RangeAndBearing {
-    const NOISE: Option<NoiseSource> = Some(NoiseSource::RangeAndBearing);
+    const NOISE: Option<&'static Noise> = Some(&RANGE_AND_BEARING_NOISE);
 
     fn fitted(robot: &RobotConfig) -> impl Iterator<Item = Self> {
         robot
@@ -157,6 +175,21 @@ impl SensorKind for RangeAndBearing {
                 *r = self.add_noise(*r, noise.normal());
             }
         }
+    }
+}
+
+impl Tables for RangeAndBearing {
+    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        let Some(s) = &mut robot.range_and_bearing else {
+            return Ok(());
+        };
+        let key = "robot.range_and_bearing";
+        f(Declared::new(
+            key.into(),
+            "range and bearing read".into(),
+            s.check(key),
+            &mut s.timing,
+        ))
     }
 }
 
