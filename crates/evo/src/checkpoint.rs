@@ -198,10 +198,10 @@ fn check_progress(p: &Progress, genes: Option<usize>) -> Result<(), String> {
         ));
     }
     // Far beyond any run, and far from overflowing as the run goes on.
-    if p.evaluations > MAX_COUNT || p.retests > MAX_COUNT {
+    if p.evaluations > MAX_COUNT || p.retests > MAX_COUNT || p.cost > MAX_COUNT {
         return Err(format!(
-            "{} evaluations and {} re-tests: more than 2^53, beyond any run",
-            p.evaluations, p.retests
+            "{} evaluations, {} re-tests and a cost of {}: more than 2^53, beyond any run",
+            p.evaluations, p.retests, p.cost
         ));
     }
     for (name, c) in [("best", &p.best), ("champion", &p.champion)] {

@@ -113,7 +113,7 @@ impl CostMeter {
         progress: &mut Progress,
     ) {
         let mine = executor.spent.load(Ordering::Relaxed) - self.spent_at_start;
-        progress.cost = self.before + executor.evaluator.total(mine);
+        progress.cost = self.before.saturating_add(executor.evaluator.total(mine));
     }
 }
 
