@@ -16,13 +16,15 @@
 //! ```
 //!
 //! Tuning, on `TUNING_TRIALS` trials of the experiment drawn with seed `TUNING_SEED` (never
-//! the seed of a validation: `ares validate --trials-seed K` with any other K, or the
-//! champion's own validation trials, which use another generation number): a grid over
-//! b in {0.4, 0.6, 0.8, 1.0} and each gain in {-2, -1, -0.5, 0, 0.5, 1, 2} on the first 20
-//! trials, then a coordinate search from the grid's best on all of them, each gain moved by
-//! +-step while that helps, the step halved from 0.5 down to 1/32.
+//! the seed of a report: `ares compare` and `ares validate` draw theirs with `--trials-seed K`
+//! and another generation number): CMA-ES with IPOP restarts (ares's own, its defaults) over
+//! the five gains, `b` in [-2, 2] and the others in [-10, 10], for `EVALUATIONS` evaluations,
+//! each of the same tuning trials; the best evaluation is the baseline.
 
-use ares_evo::{Champion, Evaluator, ParallelEvaluator};
+use ares_evo::{
+    AnyOptimizer, Budget, Champion, CmaesParams, EvalContext, Evaluator, Executor, OptimizerConfig,
+    ParallelEvaluator, SerialEvaluator,
+};
 use ares_experiment::{ChampionFile, Experiment, ExperimentConfig};
 use ares_sim::scenario::parse_toml;
 use serde::Serialize;
@@ -30,7 +32,15 @@ use std::path::{Path, PathBuf};
 
 const TUNING_SEED: u64 = 7_001;
 const TUNING_TRIALS: u64 = 100;
-const GRID_TRIALS: u64 = 20;
+const EVALUATIONS: u64 = 2_000;
+/// The range of each gain, in the order of [`Gains`].
+const BOUNDS: [(f64, f64); 5] = [
+    (-2.0, 2.0),
+    (-10.0, 10.0),
+    (-10.0, 10.0),
+    (-10.0, 10.0),
+    (-10.0, 10.0),
+];
 
 /// `[b, pf, ps, qf, qs]`.
 type Gains = [f64; 5];
@@ -61,9 +71,7 @@ struct Tuning {
     procedure: &'static str,
     tuning_seed: u64,
     tuning_trials: u64,
-    grid_trials: u64,
-    grid_best: Gains,
-    grid_best_fitness: f64,
+    bounds: [(f64, f64); 5],
     gains: Gains,
     gains_order: &'static str,
     fitness: f64,
@@ -82,6 +90,8 @@ fn baseline_experiment(file: &str) -> Result<Experiment, Box<dyn std::error::Err
     config.seed = TUNING_SEED;
     config.brain.hidden = Vec::new();
     config.brain.output_activation = ares_brain::Activation::Clamp;
+    // The gains' range (BOUNDS), wider than the evolved networks' weights.
+    config.brain.weight_bound = 10.0;
     let experiment =
         Experiment::from_config(config).map_err(|p| format!("{}: {}", p.key, p.message))?;
     assert_eq!(
@@ -92,64 +102,29 @@ fn baseline_experiment(file: &str) -> Result<Experiment, Box<dyn std::error::Err
     Ok(experiment)
 }
 
-/// The best gains of the grid on the first `GRID_TRIALS` trials, with their fitness;
-/// `evaluations` counts the gains scored.
-fn grid_search(
+/// The best gains CMA-ES finds in `EVALUATIONS` evaluations on all the tuning trials, with
+/// their fitness and the evaluations made.
+fn cmaes_search(
     experiment: &Experiment,
-    evaluator: &impl Evaluator,
-    evaluations: &mut u64,
-) -> (Gains, f64) {
-    let gains = [-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0];
-    let mut best = ([0.0; 5], f64::MIN);
-    for b in [0.4, 0.6, 0.8, 1.0] {
-        for pf in gains {
-            for ps in gains {
-                for qf in gains {
-                    for qs in gains {
-                        let g = [b, pf, ps, qf, qs];
-                        let f = score(experiment, evaluator, &g, GRID_TRIALS);
-                        *evaluations += 1;
-                        if f > best.1 {
-                            best = (g, f);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    best
-}
-
-/// The coordinate search from `start` on all `TUNING_TRIALS` trials: each gain moved by
-/// +-step while that helps, the step halved from 0.5 down to 1/32.
-fn coordinate_search(
-    experiment: &Experiment,
-    evaluator: &impl Evaluator,
-    start: Gains,
-    evaluations: &mut u64,
-) -> (Gains, f64) {
-    let mut current = (start, score(experiment, evaluator, &start, TUNING_TRIALS));
-    let mut step = 0.5;
-    while step >= 1.0 / 32.0 {
-        let mut improved = true;
-        while improved {
-            improved = false;
-            for k in 0..5 {
-                for sign in [1.0, -1.0] {
-                    let mut g = current.0;
-                    g[k] = (g[k] + sign * step).clamp(-5.0, 5.0);
-                    let f = score(experiment, evaluator, &g, TUNING_TRIALS);
-                    *evaluations += 1;
-                    if f > current.1 {
-                        current = (g, f);
-                        improved = true;
-                    }
-                }
-            }
-        }
-        step /= 2.0;
-    }
-    current
+    evaluator: &ParallelEvaluator,
+) -> Result<(Gains, f64, u64), Box<dyn std::error::Error>> {
+    let config = OptimizerConfig::Cmaes(CmaesParams {
+        generations: u64::MAX,
+        evaluations: EVALUATIONS,
+        ..CmaesParams::default()
+    });
+    let optimizer = AnyOptimizer::new(&config, BOUNDS.to_vec(), TUNING_SEED)?;
+    let fitness = |g: &[f64], _: &EvalContext| {
+        let gains: Gains = g.try_into().expect("five gains");
+        score(experiment, evaluator, &gains, TUNING_TRIALS)
+    };
+    // The trials run in parallel inside each evaluation; the generation runs serially.
+    let run = Executor::new(&optimizer, &fitness, &SerialEvaluator, TUNING_SEED);
+    let budget: Budget = config.budget();
+    let done = run.run(run.initial_state(), budget, &mut [])?;
+    let best = done.progress.best.ok_or("no evaluation")?;
+    let gains: Gains = best.genome[..].try_into()?;
+    Ok((gains, best.fitness, done.progress.evaluations))
 }
 
 /// Writes the champion file of the gains `g` (of tuning fitness `fitness`) to `dir`.
@@ -190,28 +165,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let experiment = baseline_experiment(file)?;
     let evaluator = ParallelEvaluator::new(0)?;
-    let mut evaluations = 0u64;
-
-    let grid_best = grid_search(&experiment, &evaluator, &mut evaluations);
-    let (g, fitness) = coordinate_search(&experiment, &evaluator, grid_best.0, &mut evaluations);
-    eprintln!(
-        "grid best {:?} {:.4}; tuned {g:?} {fitness:.4}",
-        grid_best.0, grid_best.1
-    );
+    let (g, fitness, evaluations) = cmaes_search(&experiment, &evaluator)?;
+    eprintln!("tuned {g:?} {fitness:.4} after {evaluations} evaluations");
 
     let dir = PathBuf::from(out);
     std::fs::create_dir_all(&dir)?;
     write_champion(&experiment, &evaluator, &g, fitness, &dir)?;
     let tuning = Tuning {
-        procedure: "grid (b in {0.4,0.6,0.8,1.0}, gains in {-2,-1,-0.5,0,0.5,1,2}) on the first \
-                    grid_trials tuning trials, then coordinate search (steps 0.5 to 1/32) on all \
-                    tuning_trials; tuning trials are the experiment's generation-0 trials of seed \
-                    tuning_seed",
+        procedure: "CMA-ES with IPOP restarts (ares's defaults) within bounds, the best of \
+                    `evaluations` evaluations, each the mean fitness on the same tuning_trials \
+                    trials: the experiment's generation-0 trials of seed tuning_seed",
         tuning_seed: TUNING_SEED,
         tuning_trials: TUNING_TRIALS,
-        grid_trials: GRID_TRIALS,
-        grid_best: grid_best.0,
-        grid_best_fitness: grid_best.1,
+        bounds: BOUNDS,
         gains: g,
         gains_order: "b, pf, ps, qf, qs",
         fitness,
