@@ -37,8 +37,9 @@ FUNCTIONS = {
     ),
 }
 
-# (function, dimension) pairs of the full comparison
-PROBLEMS = [("sphere", 10), ("ellipsoid", 10), ("rosenbrock", 10), ("rastrigin", 10), ("rastrigin", 30)]
+# (function, dimension) pairs of the full comparison: every function at 10, 20 and 40 dimensions
+DIMENSIONS = [10, 20, 40]
+PROBLEMS = [(function, dimension) for function in FUNCTIONS for dimension in DIMENSIONS]
 
 ARES_OPTIMIZERS = ["ga", "cmaes", "sep-cmaes", "openai-es"]
 
@@ -197,7 +198,7 @@ def main():
                         help="ares optimisers to run through the benchmark example (default %(default)s)")
     parser.add_argument("--functions", default=",".join(FUNCTIONS), help="comma list (default all)")
     parser.add_argument("--dimensions", default=None,
-                        help="comma list; default: 10 for every function and 30 for rastrigin")
+                        help="comma list; default: 10, 20 and 40 for every function")
     parser.add_argument("--seeds", default="1-10", help="e.g. 1-10 or 1,4,7 (default %(default)s)")
     parser.add_argument("--budget", type=int, default=100_000, help="evaluations per run (default %(default)s)")
     parser.add_argument("--out", default=None, help="JSON file for every run and the medians")
