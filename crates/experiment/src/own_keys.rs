@@ -31,7 +31,7 @@ pub fn check_own_keys(src: &str, config: &ExperimentConfig) -> Result<(), Proble
     let operators: Vec<(&str, &str, &str, bool)> = match &config.optimizer {
         OptimizerConfig::Ga(p) => {
             let tournament = p.selection == Selection::Tournament;
-            let creep = p.mutation == MutationKind::Creep;
+            let creep = p.mutation != MutationKind::Redraw;
             vec![
                 ("tournament_size", "selection", "tournament", tournament),
                 (

@@ -31,14 +31,15 @@ pub struct GaParams {
     /// Probability that a child is a crossover of two parents rather than a copy of the first
     /// one. Default 0.8; in \[0, 1\].
     pub crossover_probability: f64,
-    /// How a gene is mutated. Default [`MutationKind::Creep`].
+    /// How a gene is mutated. Default [`MutationKind::MultiScale`] (chosen by measurement on
+    /// test functions at 10, 20 and 40 genes, `bench/optimizers/README.md`).
     pub mutation: MutationKind,
     /// Probability that each gene of a child mutates. Default `None`, meaning
     /// 1 / genome length; otherwise in \[0, 1\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mutation_probability: Option<f64>,
     /// Standard deviation of a creep mutation, relative to the width `hi - lo` of the gene's
-    /// bounds. Default 0.05; finite and above 0.
+    /// bounds; with `multi-scale`, the largest of its widths. Default 0.1; finite and above 0.
     pub creep_width: f64,
     /// Number of best individuals copied unchanged into the next generation. Default 1; below
     /// `population`.
@@ -82,7 +83,17 @@ pub enum MutationKind {
     Creep,
     /// Draw the gene anew, uniformly within its bounds.
     Redraw,
+    /// Creep at a scale drawn anew for each mutation: add a normal deviate of standard
+    /// deviation `creep_width * 10^(-3u) * (hi - lo)`, `u` uniform in \[0, 1), then clamp to
+    /// the gene's bounds. The width is log-uniform over the three decades below `creep_width`
+    /// ([`MULTI_SCALE_DECADES`]), so one setting both explores and refines, as the Breeder
+    /// GA's mutation does with its sixteen binary scales (Mühlenbein and
+    /// Schlierkamp-Voosen 1993).
+    MultiScale,
 }
+
+/// The decades below `creep_width` that a [`MutationKind::MultiScale`] width spans.
+pub const MULTI_SCALE_DECADES: f64 = 3.0;
 
 impl Default for GaParams {
     fn default() -> Self {
@@ -95,9 +106,9 @@ impl Default for GaParams {
             tournament_probability: 1.0,
             crossover: Crossover::Uniform,
             crossover_probability: 0.8,
-            mutation: MutationKind::Creep,
+            mutation: MutationKind::MultiScale,
             mutation_probability: None,
-            creep_width: 0.05,
+            creep_width: 0.1,
             elites: 1,
         }
     }
@@ -209,7 +220,8 @@ mod tests {
         assert_eq!(p.crossover_probability, 0.8);
         assert_eq!(p.mutation_probability, None);
         assert_eq!(p.mutation_probability_for(8), 0.125);
-        assert_eq!(p.creep_width, 0.05);
+        assert_eq!(p.mutation, MutationKind::MultiScale);
+        assert_eq!(p.creep_width, 0.1);
         assert_eq!(p.elites, 1);
     }
 
@@ -303,6 +315,8 @@ mod tests {
         assert_eq!(p.crossover, Crossover::Uniform);
         assert_eq!(p.mutation, MutationKind::Redraw);
         assert_eq!(p.mutation_probability, Some(0.3));
+        let m: GaParams = serde_json::from_str(r#"{"mutation": "multi-scale"}"#).unwrap();
+        assert_eq!(m.mutation, MutationKind::MultiScale);
         assert_eq!(p.elites, 1);
         let e = serde_json::from_str::<GaParams>(r#"{"populaton": 20}"#).unwrap_err();
         assert!(e.to_string().contains("populaton"), "{e}");

@@ -68,12 +68,12 @@ pub struct NoveltyParams {
     pub crossover: Crossover,
     /// As `ga`'s `crossover_probability`. Default 0.8.
     pub crossover_probability: f64,
-    /// As `ga`'s `mutation`. Default `creep`.
+    /// As `ga`'s `mutation`. Default `creep` (not `ga`'s `multi-scale`).
     pub mutation: MutationKind,
     /// As `ga`'s `mutation_probability`. Default 1 / genome length.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mutation_probability: Option<f64>,
-    /// As `ga`'s `creep_width`. Default 0.05.
+    /// As `ga`'s `creep_width`. Default 0.05 (not `ga`'s 0.1).
     pub creep_width: f64,
     /// The most novel individuals copied unchanged into the next generation. Default 1.
     pub elites: usize,
@@ -102,9 +102,12 @@ impl Default for NoveltyParams {
             tournament_probability: ga.tournament_probability,
             crossover: ga.crossover,
             crossover_probability: ga.crossover_probability,
-            mutation: ga.mutation,
+            // Plain creep of width 0.05: the GA's defaults before they were re-chosen on test
+            // functions by fitness (`bench/optimizers/README.md`), kept for novelty, which
+            // that measurement did not cover.
+            mutation: MutationKind::Creep,
             mutation_probability: ga.mutation_probability,
-            creep_width: ga.creep_width,
+            creep_width: 0.05,
             elites: ga.elites,
             qd_offset: 0.0,
         }
