@@ -7,6 +7,8 @@ script under `nice -n 10`. See README.md in this folder for the exact setups.
 
     nice -n 10 python3 peers.py --tools pycma,deap --out peers.json
     nice -n 10 python3 peers.py --tools ares --ares openai-es --seeds 1-3 --out ares.json
+    nice -n 10 python3 peers.py --tools ares --ares ga --ares-tag old-defaults \
+        --ares-params '{"mutation": "creep", "creep_width": 0.05}' --update --out peers.json
 """
 
 import argparse
@@ -128,13 +130,15 @@ class AresRefused(Exception):
     """The benchmark example does not know this optimiser (yet)."""
 
 
-def run_ares(optimizer, function, dimension, seed, budget):
+def run_ares(optimizer, function, dimension, seed, budget, params=None):
     """One run of ares's benchmark example; returns its JSON line as a dict."""
     command = [
         "cargo", "run", "--quiet", "--release", "-p", "ares-evo", "--example", "benchmark", "--",
         "--optimizer", optimizer, "--function", function, "--dimension", str(dimension),
         "--evaluations", str(budget), "--seed", str(seed),
     ]
+    if params:
+        command += ["--params", params]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode == 2:
         raise AresRefused(done.stderr.strip())
@@ -196,6 +200,11 @@ def main():
     parser.add_argument("--tools", default="pycma,deap,ares", help="comma list of pycma, deap, ares (default all)")
     parser.add_argument("--ares", default=",".join(ARES_OPTIMIZERS),
                         help="ares optimisers to run through the benchmark example (default %(default)s)")
+    parser.add_argument("--ares-params", default=None,
+                        help="a JSON object of optimizer keys for the ares runs (e.g. the GA's old "
+                             "defaults); needs --ares-tag")
+    parser.add_argument("--ares-tag", default=None,
+                        help="suffix of the ares tool names with --ares-params: ares-NAME-TAG")
     parser.add_argument("--functions", default=",".join(FUNCTIONS), help="comma list (default all)")
     parser.add_argument("--dimensions", default=None,
                         help="comma list; default: 10, 20 and 40 for every function")
@@ -207,6 +216,8 @@ def main():
     args = parser.parse_args()
 
     tools = parse_list(args.tools, ["pycma", "deap", "ares"], "tools")
+    if (args.ares_params is None) != (args.ares_tag is None):
+        sys.exit("--ares-params and --ares-tag go together")
     ares = parse_list(args.ares, None, "ares")
     functions = parse_list(args.functions, list(FUNCTIONS), "functions")
     seeds = parse_seeds(args.seeds)
@@ -222,8 +233,10 @@ def main():
         elif tool == "deap":
             runners.append(("deap-easimple", lambda *a: _peer(run_deap, *a)))
         else:
+            suffix = f"-{args.ares_tag}" if args.ares_tag else ""
             for name in ares:
-                runners.append((f"ares-{name}", lambda *a, name=name: _ares(name, *a)))
+                runners.append((f"ares-{name}{suffix}",
+                                lambda *a, name=name: _ares(name, *a, params=args.ares_params)))
 
     previous = []
     if args.update and args.out and os.path.exists(args.out):
@@ -266,8 +279,8 @@ def _peer(run, function, dimension, seed, budget):
     return objective.best, objective.evaluations
 
 
-def _ares(name, function, dimension, seed, budget):
-    result = run_ares(name, function, dimension, seed, budget)
+def _ares(name, function, dimension, seed, budget, params=None):
+    result = run_ares(name, function, dimension, seed, budget, params)
     return float(result["best"]), int(result["evaluations"])
 
 
