@@ -887,13 +887,16 @@ fn ga() -> Vec<(&'static str, Value)> {
         ("tournament_probability", number_in("Probability that a tournament's best wins.", 1.0, 0.0, 1.0)),
         ("crossover", one_of("Recombination.", "uniform", &["uniform", "single-point"])),
         ("crossover_probability", number_in("Probability that a child is a crossover.", 0.8, 0.0, 1.0)),
-        ("mutation", one_of("Gene mutation.", "creep", &["creep", "redraw"])),
+        ("mutation", one_of("Gene mutation.", "multi-scale", MUTATIONS)),
         ("mutation_probability", json!({"type": "number", "description": "Per-gene mutation probability. Default 1 / genome length.", "minimum": 0, "maximum": 1})),
-        ("creep_width", positive("Creep standard deviation, relative to the gene's range.", 0.05)),
+        ("creep_width", positive("Creep standard deviation, relative to the gene's range (multi-scale: the largest).", 0.1)),
         ("elites", integer_from("Best individuals copied unchanged (below the population).", 1, 0)),
     ]);
     ga
 }
+
+/// The GA's mutation kinds.
+const MUTATIONS: &[&str] = &["creep", "multi-scale", "redraw"];
 
 /// OpenAI-ES's keys.
 fn openai_es() -> Vec<(&'static str, Value)> {
@@ -993,6 +996,19 @@ fn optimizer() -> Value {
     let cma_me = cma_me();
     let mut ns: Vec<(&str, Value)> = ga.iter().filter(|(k, _)| *k != "kind").cloned().collect();
     ns.insert(0, ("kind", json!({"const": "novelty-search"})));
+    // Novelty search keeps plain creep 0.05 as its default.
+    for (key, value) in ns.iter_mut() {
+        match *key {
+            "mutation" => *value = one_of("Gene mutation.", "creep", MUTATIONS),
+            "creep_width" => {
+                *value = positive(
+                    "Creep standard deviation, relative to the gene's range (multi-scale: the largest).",
+                    0.05,
+                )
+            }
+            _ => {}
+        }
+    }
     ns.extend(vec![
         ("k", integer_in("Nearest behaviours novelty averages over.", 15, 1, 1000)),
         ("archive", one_of("How behaviours enter the archive.", "threshold", &["threshold", "probability"])),
