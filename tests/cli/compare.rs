@@ -204,6 +204,12 @@ fn compare_two_groups_and_a_baseline_on_common_trials() {
             f64_of(&vs["median_difference"], "median difference"),
             quantile(&d, 0.5)
         );
+        // The sign test: SciPy's binomtest(k, n, 0.5), counted exactly here.
+        let above = d.iter().filter(|&&v| v > 0.0).count() as u64;
+        let below = d.iter().filter(|&&v| v < 0.0).count() as u64;
+        let p = f64_of(&vs["p"], "sign test p");
+        assert!((p - sign_test(above, below)).abs() < 1e-12, "{p}");
+        assert!(p_corrected_at_least(p, f64_of(&vs["p_corrected"], "corrected")));
     }
     // Champions of different groups and seeds met the very same trials: `ares validate` with
     // the same trials seed gives exactly the figures compare.json reports.
@@ -437,4 +443,17 @@ fn compare_corrects_every_pair_by_holm_or_by_benjamini_hochberg() {
         "{}",
         stderr(&out)
     );
+}
+
+/// Whether a Holm-corrected p value is at least the raw one (and at most 1).
+fn p_corrected_at_least(p: f64, corrected: f64) -> bool {
+    p <= corrected && corrected <= 1.0
+}
+
+/// The two-sided sign test's p value, from exact binomial counts.
+fn sign_test(above: u64, below: u64) -> f64 {
+    let n = above + below;
+    let choose = |k: u64| (0..k).fold(1u128, |c, i| c * u128::from(n - i) / u128::from(i + 1));
+    let tail: u128 = (0..=above.min(below)).map(choose).sum();
+    (2.0 * tail as f64 / 2f64.powi(n as i32)).min(1.0)
 }

@@ -392,8 +392,14 @@ fn table(c: &Comparison, threads: usize, seconds: f64) -> String {
         for g in &b.groups {
             let _ = writeln!(
                 t,
-                "{} vs baseline: {} of {} runs beat it, median difference {:+.4}",
-                g.group, g.beat, g.n, g.median_difference
+                "{} vs baseline: {} of {} runs beat it, median difference {:+.4}, sign test p = {:.4}, {} p = {:.4}",
+                g.group,
+                g.beat,
+                g.n,
+                g.median_difference,
+                g.p,
+                correction_label(c.correction),
+                g.p_corrected
             );
         }
     }

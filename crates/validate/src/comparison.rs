@@ -150,6 +150,18 @@ pub struct BaselineGroup {
     pub n: usize,
     /// The median over its runs of (run's fresh mean fitness - the baseline's).
     pub median_difference: f64,
+    /// The two-sided sign test of its runs above against below the baseline
+    /// ([`sign_test`](crate::sign_test::sign_test)).
+    #[serde(default = "one")]
+    pub p: f64,
+    /// `p` corrected over every group ([`Comparison::correction`]).
+    #[serde(default = "one")]
+    pub p_corrected: f64,
+}
+
+/// A p value read from a report written before it had one.
+fn one() -> f64 {
+    1.0
 }
 
 /// The baseline champion on the same trials.
@@ -290,11 +302,16 @@ pub fn pair_report(
 /// Group `g` against a baseline of fresh mean fitness `baseline`.
 pub fn baseline_group(g: &GroupReport, baseline: f64) -> Result<BaselineGroup, ValidateError> {
     let differences: Vec<f64> = g.fitnesses().iter().map(|f| f - baseline).collect();
+    let beat = differences.iter().filter(|&&d| d > 0.0).count();
+    let below = differences.iter().filter(|&&d| d < 0.0).count();
+    let p = crate::sign_test::sign_test(beat as u64, below as u64);
     Ok(BaselineGroup {
         group: g.name.clone(),
-        beat: differences.iter().filter(|&&d| d > 0.0).count(),
+        beat,
         n: g.n,
         median_difference: spread(&differences, "fitness", &g.name)?.median,
+        p,
+        p_corrected: p,
     })
 }
 
@@ -401,6 +418,12 @@ impl Comparison {
         }
         if let Some(search) = &mut self.search {
             search.correct(correction);
+        }
+        if let Some(baseline) = &mut self.baseline {
+            let raw: Vec<f64> = baseline.groups.iter().map(|g| g.p).collect();
+            for (group, q) in baseline.groups.iter_mut().zip(correction.adjust(&raw)) {
+                group.p_corrected = q;
+            }
         }
     }
 }

@@ -48,6 +48,7 @@ pub mod noise_grid;
 pub mod quantiles;
 pub mod replay;
 pub mod search;
+pub mod sign_test;
 pub mod stats;
 pub mod validation;
 
