@@ -209,7 +209,10 @@ fn compare_two_groups_and_a_baseline_on_common_trials() {
         let below = d.iter().filter(|&&v| v < 0.0).count() as u64;
         let p = f64_of(&vs["p"], "sign test p");
         assert!((p - sign_test(above, below)).abs() < 1e-12, "{p}");
-        assert!(p_corrected_at_least(p, f64_of(&vs["p_corrected"], "corrected")));
+        assert!(p_corrected_at_least(
+            p,
+            f64_of(&vs["p_corrected"], "corrected")
+        ));
     }
     // Champions of different groups and seeds met the very same trials: `ares validate` with
     // the same trials seed gives exactly the figures compare.json reports.

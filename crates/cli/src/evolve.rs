@@ -542,7 +542,7 @@ fn evolve(
     }
     record.write(dir)?;
     let measure = experiment.measure_champion() && !node.skip_measure;
-    let mut progress = ProgressBar::new(budget.generations, done_before, quiet)
+    let mut progress = ProgressBar::new(budget, &state.progress, quiet)
         .with_measure_trials(experiment.config().task.measure_trials);
     let mut curve = FitnessCurveWriter::new(dir.join(FITNESS_FILE), dir.join(FITNESS_LOG_FILE));
     let mut champion = ChampionWriter::new(dir.join(CHAMPION_FILE), experiment)

@@ -401,26 +401,30 @@ fn the_comparison_and_reality_gap_experiments_differ_only_where_they_say() {
             .config()
             .clone()
     };
-    // obstacle-avoidance-{ga,cmaes,openai-es}: the same but for the optimiser (and name); the
-    // main job is the CMA-ES one.
+    // obstacle-avoidance-{ga,cmaes,openai-es}: the same but for the optimiser (and name), at
+    // equal compute; the main job is the CMA-ES one with 60 selection trials.
     let main = load("obstacle-avoidance");
+    assert_eq!(main.task.selection_trials, 60);
     let kinds = ["ga", "cmaes", "openai-es"];
     for kind in kinds {
         let mut c = load(&format!("obstacle-avoidance-{kind}"));
         assert_eq!(c.optimizer.kind(), kind);
+        let budget = c.optimizer.budget();
         assert_eq!(
-            c.optimizer.budget().evaluations,
-            6000,
-            "{kind}: equal budgets"
+            (budget.cost, budget.evaluations),
+            (25_000_000, 0),
+            "{kind}: equal robot-step budgets"
         );
+        assert_eq!(c.task.selection_trials, 20, "{kind}");
         if kind == "cmaes" {
             assert_eq!(c.optimizer, main.optimizer);
         }
         c.name = main.name.clone();
         c.optimizer = main.optimizer.clone();
+        c.task.selection_trials = main.task.selection_trials;
         assert_eq!(
             c, main,
-            "{kind} differs from the main job beyond its optimiser"
+            "{kind} differs from the main job beyond its optimiser and selection trials"
         );
     }
     // reality-gap/{zero,half,real,double}: the same but for the noise, which scales.
