@@ -951,6 +951,36 @@ fn bench_small_run_reports_every_workload() {
     }
 }
 
+/// The lone-robot workloads report the same work for any number of worlds stepped together:
+/// only the rates may differ.
+#[test]
+fn bench_reports_the_same_work_for_any_lanes() {
+    let work = |lanes: &str| {
+        let out = ares_ok([
+            "bench",
+            "--workload",
+            "epuck-noise",
+            "--evaluations",
+            "5",
+            "--repeats",
+            "1",
+            "--steps",
+            "300",
+            "--lanes",
+            lanes,
+        ]);
+        let line = out.lines().nth(1).unwrap_or_default().to_string();
+        line.split_once("; ")
+            .map(|(_, w)| w.to_string())
+            .unwrap_or(line)
+    };
+    let alone = work("1");
+    assert!(alone.contains("steps and"), "{alone}");
+    assert_eq!(work("3"), alone);
+    assert_eq!(work("8"), alone);
+    assert_eq!(stdout(&ares(["bench", "--lanes", "0"])), "");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Shipped scenarios
 // ---------------------------------------------------------------------------------------------

@@ -3,9 +3,9 @@
 
 use crate::Failure;
 use crate::output::write_stdout;
-use ares_sim::World;
-use ares_sim::benchmark::{Coverage, Workload, evaluate_all};
+use ares_sim::benchmark::{Coverage, Workload, evaluate_batched};
 use ares_sim::swarm_benchmark::{SwarmWorkload, evaluate_swarm};
+use ares_sim::{World, WorldBatch};
 use clap::Args;
 use std::time::Instant;
 
@@ -28,8 +28,16 @@ pub struct BenchArgs {
     /// Timed repeats of the whole loop; the median is reported.
     #[arg(long, default_value_t = 5)]
     repeats: usize,
+    /// Worlds of the lone-robot workloads stepped together, stage by stage (1: one after
+    /// another). Every figure but the speed is the same for any number.
+    #[arg(long, default_value_t = BATCH_LANES)]
+    lanes: usize,
 }
 
+/// Worlds stepped together unless told (see [`WorldBatch`]): enough for a core to overlap
+/// their chains of dependent work, few enough that their state stays in the first-level cache.
+/// The figures do not depend on it, only the speed.
+const BATCH_LANES: usize = 8;
 /// Evaluations per repeat of the lone-robot workloads unless told.
 const EVALUATIONS: usize = 200;
 /// Steps per evaluation of the lone-robot workloads unless told.
@@ -51,9 +59,10 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             args.workload
         )));
     };
-    if args.evaluations == Some(0) || args.steps == Some(0) || args.repeats == 0 {
+    if args.evaluations == Some(0) || args.steps == Some(0) || args.repeats == 0 || args.lanes == 0
+    {
         return Err(Failure::bad_input(
-            "--evaluations, --steps and --repeats must each be at least 1",
+            "--evaluations, --steps, --repeats and --lanes must each be at least 1",
         ));
     }
     if !workloads.is_empty() {
@@ -76,15 +85,16 @@ fn lone_robots(args: &BenchArgs, workloads: &[Workload]) -> Result<(), Failure> 
     for &w in workloads {
         let config = w.world_config();
         let poses = w.start_poses(evaluations, 2026);
-        let mut world = World::new(&config, &Default::default());
-        let mut brain = w.brain();
+        let lanes = args.lanes.min(poses.len());
+        let mut batch = WorldBatch::new(vec![World::new(&config, &Default::default()); lanes]);
+        let mut brains = vec![w.brain(); lanes];
         // The warm-up also measures the work: how much of the arena the robots cover.
-        let mut cells = Coverage::new(&config, COVERAGE_CELL);
-        let work = evaluate_all(&mut world, &mut brain, &poses, steps, Some(&mut cells));
+        let cells = Coverage::new(&config, COVERAGE_CELL);
+        let work = evaluate_batched(&mut batch, &mut brains, &poses, steps, Some(&cells));
         let mut rates = Vec::with_capacity(args.repeats);
         for _ in 0..args.repeats {
             let started = Instant::now();
-            let totals = evaluate_all(&mut world, &mut brain, &poses, steps, None);
+            let totals = evaluate_batched(&mut batch, &mut brains, &poses, steps, None);
             rates.push(totals.steps as f64 / started.elapsed().as_secs_f64().max(1e-9));
         }
         rates.sort_by(f64::total_cmp);

@@ -6,6 +6,7 @@
 //! reports how far they went and how much of the arena they covered beside the speed.
 
 use crate::arena::ArenaPreset;
+use crate::batch::{BatchRuns, WorldBatch};
 use crate::body::Body;
 use crate::brains::LinearBrain;
 use crate::geometry::{Pose, Vec2};
@@ -14,7 +15,7 @@ use crate::profile::PhysicsProfile;
 use crate::rng::{Purpose, RngKey};
 use crate::robot::RobotConfig;
 use crate::sensors::{IrNoiseKind, IrSensorConfig};
-use crate::world::{World, WorldConfig};
+use crate::world::{StepOutcome, World, WorldConfig};
 use rand::RngExt;
 
 /// A benchmark workload.
@@ -230,9 +231,63 @@ impl Coverage {
     }
 }
 
+/// What one evaluation did, summed in step order (the same alone and in a batch).
+#[derive(Clone, Copy, Debug, Default)]
+struct Evaluation {
+    steps: u64,
+    contact_steps: u64,
+    collided: bool,
+    distance: f64,
+    sensing_steps: u64,
+    cells_visited: u64,
+}
+
+impl Evaluation {
+    /// Notes a step that did `outcome` and moved the robot from `before` to where `world` has
+    /// it now; `coverage`, if kept, marks its cell. Returns whether the evaluation goes on.
+    fn observe(
+        &mut self,
+        before: Pose,
+        world: &World,
+        outcome: StepOutcome,
+        coverage: Option<&mut Coverage>,
+        steps: u64,
+    ) -> bool {
+        let after = world.state().pose;
+        self.distance += ((after.x - before.x).powi(2) + (after.y - before.y).powi(2)).sqrt();
+        self.steps += 1;
+        self.contact_steps += u64::from(outcome.collided);
+        self.collided |= outcome.collided;
+        if let Some(c) = coverage {
+            c.visit(Vec2::new(after.x, after.y));
+            self.sensing_steps += u64::from(world.edges_in_reach() > 0);
+        }
+        !outcome.terminated && self.steps < steps
+    }
+
+    /// Adds it to `totals` (evaluations are added in their order).
+    fn add_to(&self, totals: &mut LoopTotals) {
+        totals.steps += self.steps;
+        totals.collisions += u64::from(self.collided);
+        totals.contact_steps += self.contact_steps;
+        totals.distance += self.distance;
+        totals.cells_visited += self.cells_visited;
+        totals.sensing_steps += self.sensing_steps;
+    }
+}
+
+/// The noise streams of evaluation `i`.
+fn evaluation_key(i: usize) -> RngKey {
+    RngKey {
+        trial: i as u64,
+        ..RngKey::default()
+    }
+}
+
 /// Runs one evaluation of `steps` steps from each start pose, resetting the world in between
 /// (each with the noise streams of its own trial number). With `coverage`, also counts the cells
 /// each evaluation visits (which costs a little per step: keep it out of timed loops).
+/// [`evaluate_batched`] gives the same totals faster.
 pub fn evaluate_all(
     world: &mut World,
     brain: &mut LinearBrain,
@@ -242,38 +297,97 @@ pub fn evaluate_all(
 ) -> LoopTotals {
     let mut totals = LoopTotals::default();
     for (i, &pose) in poses.iter().enumerate() {
-        world.reset(
-            pose,
-            &RngKey {
-                trial: i as u64,
-                ..RngKey::default()
-            },
-        );
+        world.reset(pose, &evaluation_key(i));
         if let Some(c) = coverage.as_deref_mut() {
             c.clear();
             c.visit(Vec2::new(pose.x, pose.y));
         }
-        let mut collided = false;
+        let mut eval = Evaluation::default();
         for _ in 0..steps {
             let before = world.state().pose;
             let outcome = world.step(brain);
-            let after = world.state().pose;
-            totals.distance += ((after.x - before.x).powi(2) + (after.y - before.y).powi(2)).sqrt();
-            totals.steps += 1;
-            totals.contact_steps += u64::from(outcome.collided);
-            collided |= outcome.collided;
-            if let Some(c) = coverage.as_deref_mut() {
-                c.visit(Vec2::new(after.x, after.y));
-                totals.sensing_steps += u64::from(world.edges_in_reach() > 0);
-            }
-            if outcome.terminated {
+            if !eval.observe(before, world, outcome, coverage.as_deref_mut(), steps) {
                 break;
             }
         }
-        totals.collisions += u64::from(collided);
         if let Some(c) = coverage.as_deref() {
-            totals.cells_visited += c.count();
+            eval.cells_visited = c.count();
         }
+        eval.add_to(&mut totals);
+    }
+    totals
+}
+
+/// The evaluations of [`evaluate_batched`], as [`BatchRuns`].
+struct Evaluations<'a> {
+    poses: &'a [Pose],
+    steps: u64,
+    /// Per lane: the evaluation under way, and the pose before its last step.
+    lanes: Vec<(Evaluation, Pose)>,
+    /// Per lane, if the cells visited are counted.
+    coverage: Option<Vec<Coverage>>,
+    /// Per evaluation, once it has ended.
+    done: Vec<Evaluation>,
+}
+
+impl BatchRuns<LinearBrain> for Evaluations<'_> {
+    fn start(&mut self, lane: usize, run: usize, world: &mut World, _brain: &mut LinearBrain) {
+        let pose = self.poses[run];
+        world.reset(pose, &evaluation_key(run));
+        self.lanes[lane] = (Evaluation::default(), pose);
+        if let Some(c) = self.coverage.as_mut().map(|c| &mut c[lane]) {
+            c.clear();
+            c.visit(Vec2::new(pose.x, pose.y));
+        }
+    }
+
+    fn observe(&mut self, lane: usize, world: &World, outcome: StepOutcome) -> bool {
+        let (eval, before) = &mut self.lanes[lane];
+        let coverage = self.coverage.as_mut().map(|c| &mut c[lane]);
+        let goes_on = eval.observe(*before, world, outcome, coverage, self.steps);
+        *before = world.state().pose;
+        goes_on
+    }
+
+    fn finish(&mut self, lane: usize, run: usize, _world: &World) {
+        let mut eval = self.lanes[lane].0;
+        if let Some(c) = self.coverage.as_ref().map(|c| &c[lane]) {
+            eval.cells_visited = c.count();
+        }
+        self.done[run] = eval;
+    }
+}
+
+/// [`evaluate_all`] with the evaluations stepped together in `batch`'s lanes (each lane with
+/// its own brain, `brains[lane]`): the same totals, to the bit, for any batch size. With
+/// `coverage` (a grid to copy for each lane), also counts the cells visited.
+///
+/// # Panics
+///
+/// If `brains` is shorter than the batch, or `steps` is 0 (a batch steps each run at least
+/// once).
+pub fn evaluate_batched(
+    batch: &mut WorldBatch,
+    brains: &mut [LinearBrain],
+    poses: &[Pose],
+    steps: u64,
+    coverage: Option<&Coverage>,
+) -> LoopTotals {
+    assert!(
+        steps > 0,
+        "evaluate_batched needs at least one step per evaluation"
+    );
+    let mut evaluations = Evaluations {
+        poses,
+        steps,
+        lanes: vec![(Evaluation::default(), Pose::default()); batch.len()],
+        coverage: coverage.map(|c| vec![c.clone(); batch.len()]),
+        done: vec![Evaluation::default(); poses.len()],
+    };
+    batch.run_all(brains, poses.len(), &mut evaluations);
+    let mut totals = LoopTotals::default();
+    for eval in &evaluations.done {
+        eval.add_to(&mut totals);
     }
     totals
 }

@@ -8,6 +8,8 @@
 //! `arsim-1.1.9` (exactly what ARSim v1.1.9 computes).
 //!
 //! A [`World`] is built once and stepped many times; [`World::step`] allocates nothing.
+//! Independent worlds step faster together, stage by stage, in a [`WorldBatch`], with the same
+//! bits as alone.
 //!
 //! ```
 //! use ares_sim::{Scenario, run};
@@ -28,6 +30,7 @@
 
 pub mod angle;
 pub mod arena;
+pub mod batch;
 pub mod benchmark;
 pub mod body;
 pub mod brain;
@@ -57,6 +60,7 @@ mod world_config;
 
 pub use arena::{Arena, ArenaPreset, Light};
 pub use ares_rng::{self as rng, Purpose, RngKey};
+pub use batch::{BatchRuns, WorldBatch};
 pub use body::Body;
 pub use brain::Brain;
 pub use brains::BrainConfig;

@@ -68,7 +68,7 @@ struct Timed {
 }
 
 /// What one step did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StepOutcome {
     /// Whether the body touched an edge after the move.
     pub collided: bool,
@@ -104,9 +104,9 @@ pub struct World {
     grid: Arc<EdgeGrid>,
     /// The edges within the reach plus the skin of where the survey last listed them (`listed`):
     /// a superset of those within reach now, copied out contiguously for the ray loops.
-    near: Vec<Edge>,
+    near: Reserved<Edge>,
     /// For each `near` edge, the bits of the sensors that may see it.
-    near_sight: Vec<u64>,
+    near_sight: Reserved<u64>,
     /// The bits of the sensors with an edge in sight.
     in_sight: u64,
     /// The sensors' sight discs, each widened by the skin.
@@ -134,6 +134,33 @@ pub struct World {
     collided: bool,
     signals: [f64; 2],
     torques: [f64; 2],
+}
+
+/// A list the survey refills at every step, made at the largest length it can take: its clone
+/// keeps that capacity (a `Vec`'s clone has only its length), so that a cloned world, such as
+/// the lanes of a [`crate::WorldBatch`], allocates nothing in its steps either.
+#[derive(Debug)]
+struct Reserved<T>(Vec<T>);
+
+impl<T: Clone> Clone for Reserved<T> {
+    fn clone(&self) -> Self {
+        let mut list = Vec::with_capacity(self.0.capacity());
+        list.extend_from_slice(&self.0);
+        Self(list)
+    }
+}
+
+impl<T> std::ops::Deref for Reserved<T> {
+    type Target = Vec<T>;
+    fn deref(&self) -> &Vec<T> {
+        &self.0
+    }
+}
+
+impl<T> std::ops::DerefMut for Reserved<T> {
+    fn deref_mut(&mut self) -> &mut Vec<T> {
+        &mut self.0
+    }
 }
 
 /// The bank of the IR sensors that lead `sensors`, each updating every step with its own
@@ -307,8 +334,8 @@ impl World {
             odometer_schedule: schedule(&robot.odometer.timing, dt),
             odometer_reading: start,
             readings: vec![0.0; inputs],
-            near: Vec::with_capacity(grid.longest_list()),
-            near_sight: Vec::with_capacity(grid.longest_list()),
+            near: Reserved(Vec::with_capacity(grid.longest_list())),
+            near_sight: Reserved(Vec::with_capacity(grid.longest_list())),
             in_sight: 0,
             sights,
             skin,
@@ -371,13 +398,7 @@ impl World {
     /// compute the motor torques, move the robot, check for collisions.
     pub fn step<B: Brain + ?Sized>(&mut self, brain: &mut B) -> StepOutcome {
         let before = self.sense_and_move(brain, &[]);
-        if self.collided && !self.stop_on_collision {
-            self.stop_at(before);
-        }
-        StepOutcome {
-            collided: self.collided,
-            terminated: self.collided && self.stop_on_collision,
-        }
+        self.settle(before)
     }
 
     /// The step up to the collision check with the edges: read the sensors (which also see
@@ -390,14 +411,57 @@ impl World {
         robots: &[Disc],
     ) -> Pose {
         self.read_sensors(robots);
+        self.think(brain);
+        self.move_and_survey()
+    }
+
+    /// The brain's stage of a step: the readings in, the motor signals out (non-finite ones
+    /// replaced by 0). A [`crate::WorldBatch`] runs it for all its worlds between their
+    /// sensors and their moves.
+    #[inline]
+    pub(crate) fn think<B: Brain + ?Sized>(&mut self, brain: &mut B) {
         let signals = brain.step(&self.readings, self.dt);
         self.signals = signals.map(|s| if s.is_finite() { s } else { 0.0 });
+    }
+
+    /// The last stage of a step: torques, the move, and the survey of the edges at the new
+    /// pose (a collision is noted, not yet acted on). Returns the pose before the move.
+    #[inline]
+    pub(crate) fn move_and_survey(&mut self) -> Pose {
+        let before = self.move_body();
+        self.check_contacts();
+        before
+    }
+
+    /// The motors' torques and the move (the first half of [`World::move_and_survey`]).
+    /// Returns the pose before the move.
+    #[inline]
+    pub(crate) fn move_body(&mut self) -> Pose {
         self.torques = self.motor_torques();
         let before = self.state.pose;
         self.advance();
         self.steps += 1;
-        self.collided = self.survey();
         before
+    }
+
+    /// The survey of the edges at the new pose (the second half of
+    /// [`World::move_and_survey`]): notes whether the body touches one.
+    #[inline]
+    pub(crate) fn check_contacts(&mut self) {
+        self.collided = self.survey();
+    }
+
+    /// After [`World::move_and_survey`]: without `stop_on_collision` a colliding robot stays
+    /// where it was (`before`); returns what the step did. The end of [`World::step`].
+    #[inline]
+    pub(crate) fn settle(&mut self, before: Pose) -> StepOutcome {
+        if self.collided && !self.stop_on_collision {
+            self.stop_at(before);
+        }
+        StepOutcome {
+            collided: self.collided,
+            terminated: self.collided && self.stop_on_collision,
+        }
     }
 
     /// Marks the current pose as colliding (a team's robot touching another robot).
@@ -409,7 +473,7 @@ impl World {
     /// the odometer integrates the step's wheel displacements. The leading IR sensors are read
     /// in one pass when they qualify (see [`IrBank`]), with the readings and noise draws of
     /// reading them one by one.
-    fn read_sensors(&mut self, robots: &[Disc]) {
+    pub(crate) fn read_sensors(&mut self, robots: &[Disc]) {
         let k = self.steps;
         let st = self.state;
         let mut at = Surroundings {
@@ -587,7 +651,7 @@ impl World {
         let (cos_h, sin_h) = (self.state.cos_h, self.state.sin_h);
         self.near_sight.clear();
         let mut in_sight = 0;
-        for edge in &self.near {
+        for edge in self.near.iter() {
             let mask = self.sights.mask(&BodyEdge::new(edge, centre, cos_h, sin_h));
             self.near_sight.push(mask);
             in_sight |= mask;

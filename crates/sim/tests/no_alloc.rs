@@ -1,7 +1,7 @@
 //! The world step allocates nothing: a counting global allocator sees zero allocations across
 //! thousands of steps and resets, with every kind of sensor, noise on every source, and every
 //! benchmark workload; nor does a team's step, for the swarm workloads and for a team with every
-//! kind of sensor.
+//! kind of sensor; nor does a batch's step (see [`WorldBatch`]).
 
 // A global allocator can only be written with `unsafe impl`; it forwards to the system one.
 #![allow(unsafe_code)]
@@ -9,7 +9,7 @@
 use ares_sim::benchmark::Workload;
 use ares_sim::brains::LinearBrain;
 use ares_sim::swarm_benchmark::SwarmWorkload;
-use ares_sim::{Brain, Pose, RngKey, Scenario, Swarm, World};
+use ares_sim::{BatchRuns, Brain, Pose, RngKey, Scenario, StepOutcome, Swarm, World, WorldBatch};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::Path;
@@ -101,6 +101,78 @@ fn allocations_while_stepping_a_team<B: Brain>(
     ALLOCATIONS.load(Ordering::Relaxed)
 }
 
+/// Allocations made while stepping `batch` with `brains` `steps` steps from each lane's reset
+/// to `starts` (lane i from start i modulo their number), lane 0 retired half-way through each
+/// round; then while [`WorldBatch::run_all`] feeds it `runs` runs of `steps` steps.
+fn allocations_while_stepping_a_batch<B: Brain>(
+    batch: &mut WorldBatch,
+    brains: &mut [B],
+    starts: &[Pose],
+    steps: usize,
+) -> usize {
+    let mut outcomes = vec![StepOutcome::default(); batch.len()];
+    let mut runs = Runs {
+        starts,
+        steps,
+        taken: vec![0; batch.len()],
+        total: 0,
+    };
+    ALLOCATIONS.store(0, Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
+    for round in 0..2 {
+        for lane in 0..batch.len() {
+            let key = RngKey {
+                trial: (round * batch.len() + lane) as u64,
+                ..RngKey::default()
+            };
+            batch
+                .world_mut(lane)
+                .reset(starts[lane % starts.len()], &key);
+            batch.set_live(lane, true);
+        }
+        for step in 0..steps {
+            if step == steps / 2 {
+                batch.set_live(0, false);
+            }
+            batch.step(brains, &mut outcomes);
+        }
+    }
+    batch.run_all(brains, 3 * batch.len() + 1, &mut runs);
+    COUNTING.with(|c| c.set(false));
+    assert!(batch.world(1).steps() > 0, "the batch must really step");
+    assert_eq!(runs.total, (3 * batch.len() + 1) * steps, "every run ran");
+    std::hint::black_box(&outcomes);
+    ALLOCATIONS.load(Ordering::Relaxed)
+}
+
+/// Runs of [`allocations_while_stepping_a_batch`]: `steps` steps from a start each.
+struct Runs<'a> {
+    starts: &'a [Pose],
+    steps: usize,
+    taken: Vec<usize>,
+    total: usize,
+}
+
+impl<B: Brain> BatchRuns<B> for Runs<'_> {
+    fn start(&mut self, lane: usize, run: usize, world: &mut World, brain: &mut B) {
+        let key = RngKey {
+            trial: run as u64,
+            ..RngKey::default()
+        };
+        world.reset(self.starts[run % self.starts.len()], &key);
+        brain.reset(&key);
+        self.taken[lane] = 0;
+    }
+
+    fn observe(&mut self, lane: usize, _world: &World, _outcome: StepOutcome) -> bool {
+        self.taken[lane] += 1;
+        self.total += 1;
+        self.taken[lane] < self.steps
+    }
+
+    fn finish(&mut self, _lane: usize, _run: usize, _world: &World) {}
+}
+
 // One test only: the counter is global, and tests in one binary run on parallel threads.
 #[test]
 fn stepping_and_resetting_allocate_nothing() {
@@ -117,6 +189,10 @@ fn stepping_and_resetting_allocate_nothing() {
         let starts = w.start_poses(5, 1);
         let n = allocations_while_stepping(&mut world, &mut brain, &starts, 1000);
         assert_eq!(n, 0, "{}: {n} allocations", w.name());
+        let mut batch = WorldBatch::new(vec![world; 5]);
+        let mut brains = vec![brain; 5];
+        let n = allocations_while_stepping_a_batch(&mut batch, &mut brains, &starts, 300);
+        assert_eq!(n, 0, "{} in a batch: {n} allocations", w.name());
     }
 
     let toml = r#"
@@ -178,6 +254,10 @@ fn stepping_and_resetting_allocate_nothing() {
     ];
     let n = allocations_while_stepping(&mut world, &mut *brain, &starts, 3000);
     assert_eq!(n, 0, "all sensors: {n} allocations");
+    let mut batch = WorldBatch::new(vec![world; 3]);
+    let mut brains: Vec<_> = (0..3).map(|_| scenario.brain()).collect();
+    let n = allocations_while_stepping_a_batch(&mut batch, &mut brains, &starts, 1000);
+    assert_eq!(n, 0, "all sensors in a batch: {n} allocations");
 
     // The deceptive maze: the laser's listed rays and the goal radar, in many walls.
     let maze = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -18,18 +18,8 @@ impl World {
     /// world checks for a collision.
     pub fn act(&mut self, signals: [f64; 2]) -> StepOutcome {
         self.signals = signals.map(|s| if s.is_finite() { s } else { 0.0 });
-        self.torques = self.motor_torques();
-        let before = self.state.pose;
-        self.advance();
-        self.steps += 1;
-        self.collided = self.survey();
-        if self.collided && !self.stop_on_collision {
-            self.stop_at(before);
-        }
-        StepOutcome {
-            collided: self.collided,
-            terminated: self.collided && self.stop_on_collision,
-        }
+        let before = self.move_and_survey();
+        self.settle(before)
     }
 }
 
