@@ -28,7 +28,6 @@
 //! ```
 
 use crate::brain::Brain;
-use crate::geometry::Pose;
 use crate::world::{StepOutcome, World};
 
 /// K independent worlds, each in a *lane*, stepped together stage by stage (see the module
@@ -41,8 +40,6 @@ pub struct WorldBatch {
     live: Vec<bool>,
     /// The run each lane holds in [`WorldBatch::run_all`].
     lane_run: Vec<usize>,
-    /// Each lane's pose before its move, kept from the move to the collision check.
-    before: Vec<Pose>,
     /// The outcomes of the last step, one per lane, for [`WorldBatch::run_all`].
     outcomes: Vec<StepOutcome>,
 }
@@ -71,7 +68,6 @@ impl WorldBatch {
             worlds,
             live: vec![true; k],
             lane_run: vec![0; k],
-            before: vec![Pose::default(); k],
             outcomes: vec![StepOutcome::default(); k],
         }
     }
@@ -122,33 +118,23 @@ impl WorldBatch {
     pub fn step<B: Brain>(&mut self, brains: &mut [B], outcomes: &mut [StepOutcome]) {
         let k = self.worlds.len();
         let (brains, outcomes) = (&mut brains[..k], &mut outcomes[..k]);
-        let live = &self.live[..k];
-        for (world, &l) in self.worlds.iter_mut().zip(live) {
-            if l {
-                world.read_sensors(&[]);
-            }
+        let (worlds, live) = (&mut self.worlds[..], &self.live[..k]);
+        for (world, _) in worlds.iter_mut().zip(live).filter(|(_, l)| **l) {
+            world.read_sensors(&[]);
         }
-        for ((world, brain), &l) in self.worlds.iter_mut().zip(brains).zip(live) {
-            if l {
-                world.think(brain);
-            }
+        for ((world, brain), _) in worlds.iter_mut().zip(brains).zip(live).filter(|(_, l)| **l) {
+            world.think(brain);
         }
-        for ((world, before), &l) in self.worlds.iter_mut().zip(&mut self.before).zip(live) {
-            if l {
-                *before = world.move_body();
-            }
-        }
-        for (((world, outcome), &before), &l) in self
-            .worlds
+        // The move and the collision check in one stage: split, the check's wait on the new
+        // pose is hidden no better and the batch's own loops cost 20 instructions a step more.
+        for ((world, outcome), _) in worlds
             .iter_mut()
             .zip(outcomes)
-            .zip(&self.before)
             .zip(live)
+            .filter(|(_, l)| **l)
         {
-            if l {
-                world.check_contacts();
-                *outcome = world.settle(before);
-            }
+            let before = world.move_and_survey();
+            *outcome = world.settle(before);
         }
     }
 

@@ -428,27 +428,12 @@ impl World {
     /// pose (a collision is noted, not yet acted on). Returns the pose before the move.
     #[inline]
     pub(crate) fn move_and_survey(&mut self) -> Pose {
-        let before = self.move_body();
-        self.check_contacts();
-        before
-    }
-
-    /// The motors' torques and the move (the first half of [`World::move_and_survey`]).
-    /// Returns the pose before the move.
-    #[inline]
-    pub(crate) fn move_body(&mut self) -> Pose {
         self.torques = self.motor_torques();
         let before = self.state.pose;
         self.advance();
         self.steps += 1;
-        before
-    }
-
-    /// The survey of the edges at the new pose (the second half of
-    /// [`World::move_and_survey`]): notes whether the body touches one.
-    #[inline]
-    pub(crate) fn check_contacts(&mut self) {
         self.collided = self.survey();
+        before
     }
 
     /// After [`World::move_and_survey`]: without `stop_on_collision` a colliding robot stays
