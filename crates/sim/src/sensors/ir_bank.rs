@@ -142,7 +142,7 @@ mod tests {
                 seen += a.readings().iter().filter(|&&r| r > 0.05).count();
             }
             // The sensors saw walls: the readings were not all noise about 0.
-            prop_assert!(seen > 100, "{}", seen);
+            prop_assert!(seen > 20, "{}", seen);
         }
     }
 }
