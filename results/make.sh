@@ -16,25 +16,27 @@ for e in obstacle-avoidance homing exploration wall-following; do
 done
 $ares replay results/obstacle-avoidance --html results/obstacle-avoidance/replay.html
 
-# The baseline to beat: a hand-tuned Braitenberg obstacle avoider.
+# The baseline to beat: a linear Braitenberg obstacle avoider, its five gains tuned by CMA-ES
+# on 100 trials of its own seed (7001).
 rm -rf results/baselines/braitenberg
 target/release/examples/tune_braitenberg experiments/obstacle-avoidance.toml results/baselines/braitenberg
 $ares validate results/baselines/braitenberg --quiet
 
-# The optimisers on obstacle avoidance: 10 replicates each, equal budgets.
+# The optimisers on obstacle avoidance: 20 replicates each on the reporting seeds 201-220, 25
+# million robot-steps each, and the main job's setting; 200 fresh trials of seed 5000.
 for k in ga cmaes openai-es; do
   rm -rf "results/optimizers/$k"
-  $ares evolve "experiments/obstacle-avoidance-$k.toml" --replicates 10 --seed 1 \
+  $ares evolve "experiments/obstacle-avoidance-$k.toml" --replicates 20 --seed 201 \
     --out "results/optimizers/$k" --quiet
 done
-rm -rf results/optimizers/ga-old-defaults
-$ares evolve bench/optimizers/obstacle-avoidance-ga-old-defaults.toml --replicates 10 --seed 1 \
-  --out results/optimizers/ga-old-defaults --quiet
+rm -rf results/optimizers/cmaes-selection-60
+$ares evolve experiments/obstacle-avoidance.toml --replicates 20 --seed 201 \
+  --out results/optimizers/cmaes-selection-60 --quiet
 $ares compare --group ga=results/optimizers/ga --group cmaes=results/optimizers/cmaes \
-  --group openai-es=results/optimizers/openai-es --baseline results/baselines/braitenberg \
+  --group openai-es=results/optimizers/openai-es \
+  --group cmaes-selection-60=results/optimizers/cmaes-selection-60 \
+  --baseline results/baselines/braitenberg --trials 200 --trials-seed 5000 \
   --out results/optimizers --quiet
-$ares compare --group ga=results/optimizers/ga --group ga-old-defaults=results/optimizers/ga-old-defaults \
-  --baseline results/baselines/braitenberg --out results/optimizers/ga-defaults --quiet
 
 # The reality gap: 10 replicates per evolved level, every champion at every level.
 for v in zero half real double; do

@@ -7,6 +7,9 @@ Mann-Whitney U (two-sided) and Vargha-Delaney A12.
 
     for s in $(seq 1 10); do python3 python/examples/cma_obstacle_avoidance.py --seed $s; done > cma.log
     python3 bench/python/cma_vs_ares.py cma.log
+
+It reads the 6000-evaluation study of seeds 1-10 that results/optimizers held at commit 46a2b38
+(`git worktree add ../ares-46a2b38 46a2b38` and run both there); today's study budgets robot-steps.
 """
 import json
 import re

@@ -25,7 +25,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--experiment", default="experiments/obstacle-avoidance.toml")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--evaluations", type=int, default=6000, help="budget (the main job's)")
+    p.add_argument("--evaluations", type=int, default=6000, help="budget of evaluations")
     p.add_argument("--trials", type=int, default=None, help="per evaluation (default: the file's)")
     p.add_argument("--fresh-trials", type=int, default=100)
     p.add_argument("--fresh-seed", type=int, default=1000)
