@@ -90,7 +90,7 @@ pub enum MutationKind {
     /// Creep at a scale drawn anew for each mutation: add a normal deviate of standard
     /// deviation `creep_width * 10^(-3u) * (hi - lo)`, `u` uniform in \[0, 1), then clamp to
     /// the gene's bounds. The width is log-uniform over the three decades below `creep_width`
-    /// ([`MULTI_SCALE_DECADES`]), so one setting both explores and refines, as the Breeder
+    /// (three: `MULTI_SCALE_DECADES`), so one setting both explores and refines, as the Breeder
     /// GA's mutation does with its sixteen binary scales (Mühlenbein and
     /// Schlierkamp-Voosen 1993).
     MultiScale,
