@@ -416,47 +416,51 @@ fn motors() -> Value {
     )
 }
 
+/// The schema of the `[robot]` sensor table `key` (one of `ares_sim::robot::SENSOR_TABLES`);
+/// a kind without one here is described as any table, so a new sensor needs no line in this
+/// file to be accepted.
+fn sensor_table(key: &str) -> Value {
+    match key {
+        "ir_sensors" => tables(
+            "IR sensors. Omitted: ARSim's two at +-0.7854 rad; [] for none.",
+            ir_sensor(),
+        ),
+        "light_sensors" => tables("Light sensors.", light_sensor()),
+        "laser" => laser(),
+        "compass" => compass(),
+        "bumpers" => tables("Bumpers.", bumper()),
+        "range_and_bearing" => range_and_bearing(),
+        "goal_radar" => goal_radar(),
+        _ => {
+            json!({"description": format!("The `{key}` sensor's table (or tables)."), "type": ["object", "array"]})
+        }
+    }
+}
+
 /// `[robot]`; `with_pose`: whether `x`, `y`, `heading` may be given.
 fn robot() -> Value {
-    let ir = ir_sensor();
-    let light = light_sensor();
-    let laser = laser();
-    let goal_radar = goal_radar();
-    let compass = compass();
-    let bumper = bumper();
-    let rab = range_and_bearing();
-    let odometer = odometer();
-    let body = body();
-    let motors = motors();
+    let mut keys = vec![
+        (
+            "x",
+            number_in("Start x (m).", -0.2, -COORDINATE, COORDINATE),
+        ),
+        ("y", number_in("Start y (m).", 0.0, -COORDINATE, COORDINATE)),
+        (
+            "heading",
+            number("Start heading (rad, anticlockwise from +x).", 0.0),
+        ),
+        ("body", body()),
+        ("motors", motors()),
+    ];
+    keys.extend(
+        ares_sim::robot::SENSOR_TABLES
+            .iter()
+            .map(|&key| (key, sensor_table(key))),
+    );
+    keys.push(("odometer", odometer()));
     table(
         "The robot: hardware, and the lone robot's start pose.",
-        vec![
-            (
-                "x",
-                number_in("Start x (m).", -0.2, -COORDINATE, COORDINATE),
-            ),
-            ("y", number_in("Start y (m).", 0.0, -COORDINATE, COORDINATE)),
-            (
-                "heading",
-                number("Start heading (rad, anticlockwise from +x).", 0.0),
-            ),
-            ("body", body),
-            ("motors", motors),
-            (
-                "ir_sensors",
-                tables(
-                    "IR sensors. Omitted: ARSim's two at +-0.7854 rad; [] for none.",
-                    ir,
-                ),
-            ),
-            ("light_sensors", tables("Light sensors.", light)),
-            ("laser", laser),
-            ("compass", compass),
-            ("bumpers", tables("Bumpers.", bumper)),
-            ("range_and_bearing", rab),
-            ("goal_radar", goal_radar),
-            ("odometer", odometer),
-        ],
+        keys,
     )
 }
 
@@ -1208,6 +1212,23 @@ mod tests {
         assert_eq!(
             s["properties"]["brain"]["oneOf"].as_array().unwrap().len(),
             3
+        );
+    }
+
+    #[test]
+    fn every_registered_sensor_table_has_its_schema_and_a_new_one_is_accepted() {
+        let robot = &scenario()["properties"]["robot"]["properties"];
+        for key in ares_sim::robot::SENSOR_TABLES {
+            let table = &robot[*key];
+            assert!(
+                !table.to_string().contains("sensor's table (or tables)"),
+                "{key}: {table}"
+            );
+        }
+        assert_eq!(
+            sensor_table("sonar")["type"],
+            json!(["object", "array"]),
+            "a kind without a schema here is any table"
         );
     }
 }

@@ -3,86 +3,73 @@
 use crate::body::Body;
 use crate::motor::DcMotor;
 use crate::scenario::values::Check;
-use crate::sensors::fitted::input_names;
-use crate::sensors::{
-    BumperConfig, CompassConfig, GoalRadarConfig, IrSensorConfig, LaserConfig, LightSensorConfig,
-    OdometerConfig, RangeAndBearingConfig, Sensor, SensorTiming,
-};
+use crate::sensors::fitted::{input_names, sensor_registry};
+use crate::sensors::{OdometerConfig, Sensor, SensorTiming};
 use serde::{Deserialize, Serialize};
 
-/// A robot as declared in a scenario file.
-///
-/// The brain's inputs are, in this order: the IR sensors, the light sensors, the laser's rays,
-/// the compass, the bumpers, the range-and-bearing sectors, the goal radar's four slices (each in
-/// declared order; the order of
-/// [`crate::sensors::fitted`]'s registration list), then the odometer's x, y and heading if
-/// `odometer.brain_input` is set.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RobotConfig {
-    /// Start x (m). Default -0.2 (TestRunRobot's).
-    pub x: f64,
-    /// Start y (m). Default 0.
-    pub y: f64,
-    /// Start heading (rad, anticlockwise from +x). Default 0.
-    pub heading: f64,
-    /// Mass, size and damping.
-    pub body: Body,
-    /// Both DC motors and their gears.
-    pub motors: DcMotor,
-    /// IR proximity sensors. Default: ARSim's two, at +0.7854 and -0.7854 rad.
-    pub ir_sensors: Vec<IrSensorConfig>,
-    /// Light (homing) sensors. Default none.
-    pub light_sensors: Vec<LightSensorConfig>,
-    /// A laser range finder, if fitted. Default none.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub laser: Option<LaserConfig>,
-    /// A compass, if fitted. Default none.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub compass: Option<CompassConfig>,
-    /// Bumpers. Default none.
-    pub bumpers: Vec<BumperConfig>,
-    /// A range-and-bearing sensor (the other robots of a team, sector by sector), if fitted.
-    /// Default none.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub range_and_bearing: Option<RangeAndBearingConfig>,
-    /// A goal radar (four slices, one lit where the goal lies), if fitted. Default none.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub goal_radar: Option<GoalRadarConfig>,
-    /// The odometer (always fitted).
-    pub odometer: OdometerConfig,
+/// A field's default: the registration list's, or its type's.
+macro_rules! or_default {
+    () => {
+        Default::default()
+    };
+    ($default:expr) => {
+        $default
+    };
 }
 
-impl Default for RobotConfig {
-    // ARSim's sensor angles are the literal 0.7854, not pi/4.
-    #[allow(clippy::approx_constant)]
-    fn default() -> Self {
-        Self {
-            x: -0.2,
-            y: 0.0,
-            heading: 0.0,
-            body: Body::default(),
-            motors: DcMotor::default(),
-            ir_sensors: vec![
-                IrSensorConfig {
-                    angle: 0.7854,
-                    ..IrSensorConfig::default()
-                },
-                IrSensorConfig {
-                    angle: -0.7854,
-                    ..IrSensorConfig::default()
-                },
-            ],
-            light_sensors: Vec::new(),
-            laser: None,
-            compass: None,
-            bumpers: Vec::new(),
-            range_and_bearing: None,
-            goal_radar: None,
-            odometer: OdometerConfig::default(),
+/// Declares [`RobotConfig`] with one field per registered sensor kind (the registration list
+/// in [`crate::sensors::fitted`]), in its order.
+macro_rules! robot_config {
+    ($($(#[$doc:meta])* $variant:ident($kind:ty) $field:ident: $table:ty $(= $default:expr)?,)*) => {
+        /// A robot as declared in a scenario file.
+        ///
+        /// The brain's inputs are, in this order: the IR sensors, the light sensors, the laser's
+        /// rays, the compass, the bumpers, the range-and-bearing sectors, the goal radar's four
+        /// slices (each in declared order; the order of [`crate::sensors::fitted`]'s
+        /// registration list), then the odometer's x, y and heading if `odometer.brain_input`
+        /// is set.
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct RobotConfig {
+            /// Start x (m). Default -0.2 (TestRunRobot's).
+            pub x: f64,
+            /// Start y (m). Default 0.
+            pub y: f64,
+            /// Start heading (rad, anticlockwise from +x). Default 0.
+            pub heading: f64,
+            /// Mass, size and damping.
+            pub body: Body,
+            /// Both DC motors and their gears.
+            pub motors: DcMotor,
+            $(
+                $(#[$doc])*
+                #[serde(skip_serializing_if = "crate::sensors::kind::unfitted")]
+                pub $field: $table,
+            )*
+            /// The odometer (always fitted).
+            pub odometer: OdometerConfig,
         }
-    }
+
+        impl Default for RobotConfig {
+            fn default() -> Self {
+                Self {
+                    x: -0.2,
+                    y: 0.0,
+                    heading: 0.0,
+                    body: Body::default(),
+                    motors: DcMotor::default(),
+                    $($field: or_default!($($default)?),)*
+                    odometer: OdometerConfig::default(),
+                }
+            }
+        }
+
+        /// The `[robot]` keys of the sensor tables, in registration order.
+        pub const SENSOR_TABLES: &[&str] = &[$(stringify!($field),)*];
+    };
 }
+
+sensor_registry!(robot_config);
 
 impl RobotConfig {
     /// Names of the brain's inputs, in order: those of the fitted sensors (ir1.., light1..,

@@ -1,11 +1,8 @@
 //! The sensors a robot carries, of every kind, behind one enum: the registration list below is
 //! the single place that fixes the order of the brain inputs.
 
+use super::SensorTiming;
 use super::kind::{SensorKind, Surroundings, Tables};
-use super::{
-    BumperConfig, CompassConfig, GoalRadarConfig, IrSensor, Laser, LightSensor, RangeAndBearing,
-    SensorTiming,
-};
 use crate::arena::Arena;
 use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseStreams;
@@ -14,7 +11,7 @@ use crate::scenario::values::Check;
 
 /// Declares [`Sensor`] with one variant per registered kind, and its dispatch.
 macro_rules! registered_sensors {
-    ($($(#[$doc:meta])* $variant:ident($kind:ty),)*) => {
+    ($($(#[$doc:meta])* $variant:ident($kind:ty) $field:ident: $table:ty $(= $default:expr)?,)*) => {
         /// One fitted sensor of any registered kind.
         // An explicit tag: the step's dispatch is then one byte load and a jump, where the
         // niche in a variant's fields would cost a dozen instructions per sensor per step.
@@ -127,23 +124,36 @@ macro_rules! registered_sensors {
     };
 }
 
-// The registration list: the brain inputs come in this order.
-registered_sensors! {
-    /// An IR proximity sensor.
-    Ir(IrSensor),
-    /// A light sensor (photocell).
-    Light(LightSensor),
-    /// The laser range finder.
-    Laser(Laser),
-    /// The compass.
-    Compass(CompassConfig),
-    /// A bumper.
-    Bumper(BumperConfig),
-    /// The range-and-bearing sensor (last, so that robots without it keep every input's slot).
-    RangeAndBearing(RangeAndBearing),
-    /// The goal radar (after the others, so that robots without it keep every input's slot).
-    GoalRadar(GoalRadarConfig),
+/// The registration list, the one place that names every sensor kind: per kind its variant of
+/// [`Sensor`] with its runtime type, then its field of [`RobotConfig`] (its `[robot]` table)
+/// with the field's type and, if not the type's default, its default. The brain inputs come in
+/// this order; a new kind goes last, so that robots without it keep every input's slot and
+/// every recorded trace. `sensor_registry!(m)` hands the list to the macro `m`: the [`Sensor`]
+/// enum here and [`RobotConfig`] (in `robot.rs`) are made from it.
+macro_rules! sensor_registry {
+    ($callback:ident) => {
+        $callback! {
+            /// IR proximity sensors. Default: ARSim's two, at +0.7854 and -0.7854 rad.
+            Ir(crate::sensors::ir::IrSensor) ir_sensors: Vec<crate::sensors::ir::IrSensorConfig> = crate::sensors::ir::arsim_pair(),
+            /// Light (homing) sensors, photocells. Default none.
+            Light(crate::sensors::light::LightSensor) light_sensors: Vec<crate::sensors::light::LightSensorConfig>,
+            /// A laser range finder, if fitted. Default none.
+            Laser(crate::sensors::laser::Laser) laser: Option<crate::sensors::laser::LaserConfig>,
+            /// A compass, if fitted. Default none.
+            Compass(crate::sensors::compass::CompassConfig) compass: Option<crate::sensors::compass::CompassConfig>,
+            /// Bumpers. Default none.
+            Bumper(crate::sensors::bumper::BumperConfig) bumpers: Vec<crate::sensors::bumper::BumperConfig>,
+            /// A range-and-bearing sensor (the other robots of a team, sector by sector), if fitted.
+            /// Default none.
+            RangeAndBearing(crate::sensors::range_bearing::RangeAndBearing) range_and_bearing: Option<crate::sensors::range_bearing::RangeAndBearingConfig>,
+            /// A goal radar (four slices, one lit where the goal lies), if fitted. Default none.
+            GoalRadar(crate::sensors::goal_radar::GoalRadarConfig) goal_radar: Option<crate::sensors::goal_radar::GoalRadarConfig>,
+        }
+    };
 }
+pub(crate) use sensor_registry;
+
+sensor_registry!(registered_sensors);
 
 /// The names of the inputs of `sensors`, in order: each kind's sensors numbered from 1.
 pub fn input_names(sensors: &[Sensor]) -> Vec<String> {
@@ -162,7 +172,10 @@ pub fn input_names(sensors: &[Sensor]) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sensors::{GoalRadarConfig, LaserConfig, LightSensorConfig, RangeAndBearingConfig};
+    use crate::sensors::{
+        BumperConfig, CompassConfig, GoalRadarConfig, LaserConfig, LightSensorConfig,
+        RangeAndBearingConfig,
+    };
 
     fn every_kind() -> RobotConfig {
         RobotConfig {

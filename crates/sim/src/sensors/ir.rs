@@ -22,6 +22,18 @@ pub enum IrNoiseKind {
     Additive,
 }
 
+/// ARSim's two IR sensors, at +0.7854 and -0.7854 rad: a robot's default.
+// ARSim's sensor angles are the literal 0.7854, not pi/4.
+#[allow(clippy::approx_constant)]
+pub(crate) fn arsim_pair() -> Vec<IrSensorConfig> {
+    [0.7854, -0.7854]
+        .map(|angle| IrSensorConfig {
+            angle,
+            ..IrSensorConfig::default()
+        })
+        .to_vec()
+}
+
 /// An IR sensor as declared in a scenario file. Defaults are ARSim's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -110,3 +110,27 @@ pub(crate) trait Tables {
     /// outcome of its own checks, and its timing); stops at the first error `f` returns.
     fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check;
 }
+
+/// A `[robot]` sensor field: a list of tables, or one optional table.
+pub(crate) trait SensorField {
+    /// Whether the field is left out of a written robot: an absent optional table is; a list
+    /// is always written, empty or not (as robots have always been written).
+    fn unfitted(&self) -> bool;
+}
+
+impl<T> SensorField for Vec<T> {
+    fn unfitted(&self) -> bool {
+        false
+    }
+}
+
+impl<T> SensorField for Option<T> {
+    fn unfitted(&self) -> bool {
+        self.is_none()
+    }
+}
+
+/// [`SensorField::unfitted`], for serde's `skip_serializing_if`.
+pub(crate) fn unfitted<F: SensorField>(field: &F) -> bool {
+    field.unfitted()
+}

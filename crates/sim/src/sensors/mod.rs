@@ -18,10 +18,11 @@
 //! reading; and `Tables` (in [`kind`]) beside it, which hands its scenario tables (key path,
 //! its own checks, its timing) to the scenario's checks and its written-out timing. Its
 //! configuration checks its own values (`fn check(&self, key)`, with the helpers of
-//! `scenario/values.rs`). Then add one line to the registration list in [`fitted`], where its
-//! inputs are to come among the others (a new kind goes last, so that robots without it keep
-//! every input's slot and every recorded trace), its `pub mod` line here, and its field on
-//! [`crate::RobotConfig`] (and in its `Default`).
+//! `scenario/values.rs`). Then add its `pub mod` line here and one line to the registration
+//! list in [`fitted`] (`sensor_registry!`), where its inputs are to come among the others (a
+//! new kind goes last, so that robots without it keep every input's slot and every recorded
+//! trace): its [`Sensor`] variant with its runtime type, and its [`crate::RobotConfig`] field
+//! with the field's type and, if not the type's, its default.
 //!
 //! A sensor with noise declares its source in the same file: a [`crate::Noise`] (its `[noise]`
 //! key, a sentence with its unit, its random-stream number, the level it is validated at, and
