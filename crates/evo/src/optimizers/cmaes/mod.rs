@@ -373,19 +373,63 @@ impl CmaEs {
             fitness.len()
         );
         let st = Strategy::new(n, lambda, self.separable);
+        let samples = self.selected_samples(&s, generation, genomes, order, st.weights.len());
+        let best = Self::record_best(&mut s, generation, genomes, fitness);
+        s.generations += 1;
+        s.evaluations += lambda as u64;
 
-        // Recover the samples behind the mu best genomes (only they enter the update).
-        let mu = st.weights.len();
-        let mut samples: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); lambda];
+        let (y_w, z_w) = recombine(&st, order, &samples, n);
+        for (m, y) in s.mean.iter_mut().zip(&y_w) {
+            *m += s.sigma * y;
+        }
+        let (norm_sigma, h_sigma) = self.update_paths(&mut s, &st, &y_w, &z_w);
+        self.update_covariance(&mut s, &st, order, &samples, h_sigma);
+        adapt_sigma(&mut s, &st, norm_sigma, self.params.sigma);
+
+        s.generations_since_restart += 1;
+        let window = self.history_len(lambda);
+        s.best_history.push(fitness[best]);
+        if s.best_history.len() > window {
+            s.best_history.remove(0);
+        }
+        let condition = self.decompose(&mut s, &st);
+        let met = self.termination(&s, fitness, condition, window);
+        if met.is_some() {
+            s.last_termination = met;
+        }
+        self.restart_on(s, met, generation)
+    }
+
+    /// The samples (z, y) behind the `mu` first genomes of `order` (only they enter the
+    /// update); the others are left empty.
+    fn selected_samples(
+        &self,
+        s: &CmaesState,
+        generation: u64,
+        genomes: &[Vec<f64>],
+        order: &[usize],
+        mu: usize,
+    ) -> Vec<(Vec<f64>, Vec<f64>)> {
+        let mut samples: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); genomes.len()];
         for &k in &order[..mu] {
-            samples[k] = self.draw(&s, generation, k);
+            samples[k] = self.draw(s, generation, k);
             debug_assert!(
-                bits(&self.genome_of(&Self::genotype(&s, &samples[k].1))) == bits(&genomes[k]),
+                bits(&self.genome_of(&Self::genotype(s, &samples[k].1))) == bits(&genomes[k]),
                 "cmaes: genome {k} of generation {generation} is not the one asked for"
             );
         }
-        // The best by fitness (the first of `order` when ranked by fitness), ties by lower index.
-        let best = (0..lambda).fold(0, |b, k| if fitness[k] > fitness[b] { k } else { b });
+        samples
+    }
+
+    /// Keeps the best genome by fitness (ties by lower index) if it beats the best so far;
+    /// returns its index.
+    fn record_best(
+        s: &mut CmaesState,
+        generation: u64,
+        genomes: &[Vec<f64>],
+        fitness: &[f64],
+    ) -> usize {
+        let best = (0..fitness.len()).fold(0, |b, k| if fitness[k] > fitness[b] { k } else { b });
         if s.best.as_ref().is_none_or(|b| fitness[best] > b.fitness) {
             s.best = Some(Champion {
                 genome: genomes[best].clone(),
@@ -396,25 +440,21 @@ impl CmaEs {
                 measured_fitness: None,
             });
         }
-        s.generations += 1;
-        s.evaluations += lambda as u64;
+        best
+    }
 
-        // Weighted recombination of the mu best steps y and their z.
-        let mut y_w = vec![0.0; n];
-        let mut z_w = vec![0.0; n];
-        for (w, &k) in st.weights.iter().zip(order) {
-            let (z, y) = &samples[k];
-            for i in 0..n {
-                y_w[i] += w * y[i];
-                z_w[i] += w * z[i];
-            }
-        }
-        for (m, y) in s.mean.iter_mut().zip(&y_w) {
-            *m += s.sigma * y;
-        }
-
-        // Step-size path, with C^(-1/2) y_w = B D^-1 B^T B D z_w = B z_w.
-        let whitened = self.rotate(&s, &z_w);
+    /// The step-size path (with C^(-1/2) y_w = B D^-1 B^T B D z_w = B z_w) and the covariance
+    /// path, stalled (h_sigma false) while ||p_sigma|| is large; returns ||p_sigma|| and
+    /// h_sigma.
+    fn update_paths(
+        &self,
+        s: &mut CmaesState,
+        st: &Strategy,
+        y_w: &[f64],
+        z_w: &[f64],
+    ) -> (f64, bool) {
+        let n = self.genome_len();
+        let whitened = self.rotate(s, z_w);
         let cs = st.c_sigma;
         let path_sigma_gain = (cs * (2.0 - cs) * st.mu_eff).sqrt();
         for (p, w) in s.path_sigma.iter_mut().zip(&whitened) {
@@ -422,7 +462,6 @@ impl CmaEs {
         }
         let norm_sigma = s.path_sigma.iter().map(|p| p * p).sum::<f64>().sqrt();
 
-        // Covariance path, stalled (h_sigma = 0) while ||p_sigma|| is large.
         let g = s.generations_since_restart as f64;
         let h_sigma = norm_sigma / (1.0 - (1.0 - cs).powf(2.0 * (g + 1.0))).sqrt()
             < (1.4 + 2.0 / (n as f64 + 1.0)) * st.chi_n;
@@ -432,11 +471,23 @@ impl CmaEs {
         } else {
             0.0
         };
-        for (p, y) in s.path_c.iter_mut().zip(&y_w) {
+        for (p, y) in s.path_c.iter_mut().zip(y_w) {
             *p = (1.0 - cc) * *p + path_c_gain * y;
         }
+        (norm_sigma, h_sigma)
+    }
 
-        // Rank-one and rank-mu updates (the weights sum to 1).
+    /// The rank-one and rank-mu updates of the covariance (the weights sum to 1).
+    fn update_covariance(
+        &self,
+        s: &mut CmaesState,
+        st: &Strategy,
+        order: &[usize],
+        samples: &[(Vec<f64>, Vec<f64>)],
+        h_sigma: bool,
+    ) {
+        let n = self.genome_len();
+        let cc = st.c_c;
         let delta_h = if h_sigma { 0.0 } else { cc * (2.0 - cc) };
         let keep = 1.0 + st.c_1 * delta_h - st.c_1 - st.c_mu;
         let selected: Vec<(f64, &[f64])> = st
@@ -466,44 +517,44 @@ impl CmaEs {
                 }
             }
         }
+    }
 
-        // Cumulative step-size adaptation.
-        let sigma0 = self.params.sigma;
-        s.sigma *= ((cs / st.d_sigma) * (norm_sigma / st.chi_n - 1.0)).exp();
-        // The cap never falls below the floor, however small the starting sigma.
-        let cap = (MAX_SIGMA_FACTOR * sigma0).max(MIN_SIGMA);
-        s.sigma = s.sigma.clamp(MIN_SIGMA, cap);
-
-        s.generations_since_restart += 1;
-        let window = self.history_len(lambda);
-        s.best_history.push(fitness[best]);
-        if s.best_history.len() > window {
-            s.best_history.remove(0);
-        }
-
-        let condition = if self.separable
-            || s.generations_since_restart - s.decomposed_at >= self.eigen_interval(&st, n)
+    /// Decomposes the covariance when it is due (every generation for the diagonal one);
+    /// returns the condition number of a fresh decomposition.
+    fn decompose(&self, s: &mut CmaesState, st: &Strategy) -> Option<f64> {
+        let n = self.genome_len();
+        if !(self.separable
+            || s.generations_since_restart - s.decomposed_at >= self.eigen_interval(st, n))
         {
-            let d = if self.separable {
-                eigen::decompose_diagonal(&mut s.covariance)
-            } else {
-                eigen::decompose_full(&mut s.covariance, n)
-            };
-            s.basis = d.basis;
-            s.scales = d.scales;
-            s.decomposed_at = s.generations_since_restart;
-            Some(d.condition)
+            return None;
+        }
+        let d = if self.separable {
+            eigen::decompose_diagonal(&mut s.covariance)
         } else {
-            None
+            eigen::decompose_full(&mut s.covariance, n)
         };
+        s.basis = d.basis;
+        s.scales = d.scales;
+        s.decomposed_at = s.generations_since_restart;
+        Some(d.condition)
+    }
 
+    /// The first termination criterion the state meets, if any.
+    fn termination(
+        &self,
+        s: &CmaesState,
+        fitness: &[f64],
+        condition: Option<f64>,
+        window: usize,
+    ) -> Option<Termination> {
+        let n = self.genome_len();
         let variances: Vec<f64> = (0..n)
             .map(|i| s.covariance[if self.separable { i } else { i * n + i }])
             .collect();
-        let met = termination::first_met(&Snapshot {
+        termination::first_met(&Snapshot {
             mean: &s.mean,
             sigma: s.sigma,
-            initial_sigma: sigma0,
+            initial_sigma: self.params.sigma,
             variances: &variances,
             basis: &s.basis,
             scales: &s.scales,
@@ -513,29 +564,64 @@ impl CmaEs {
             condition,
             tol_fun: self.params.tol_fun,
             tol_x: self.params.tol_x,
-        });
-        if met.is_some() {
-            s.last_termination = met;
-        }
+        })
+    }
+
+    /// The state after `met`: an IPOP restart with a larger population when a criterion is
+    /// met and restarts remain, else `s` unchanged; with `met` passed on.
+    fn restart_on(
+        &self,
+        s: CmaesState,
+        met: Option<Termination>,
+        generation: u64,
+    ) -> (CmaesState, Option<Termination>) {
+        let n = self.genome_len();
         let may_restart =
             self.params.restarts == Restarts::Ipop && s.restart < self.params.restart_limit(n);
-        if met.is_some() && may_restart {
-            let restart = s.restart + 1;
-            let key = RngKey {
-                seed: self.seed,
-                generation,
-                ..RngKey::default()
-            };
-            let lambda = self.params.restart_population(n, restart);
-            let mut fresh = self.fresh(lambda, &mut key.stream(Purpose::Restart));
-            fresh.restart = restart;
-            fresh.generations = s.generations;
-            fresh.evaluations = s.evaluations;
-            fresh.last_termination = s.last_termination;
-            return (fresh, met);
+        if met.is_none() || !may_restart {
+            return (s, met);
         }
-        (s, met)
+        let restart = s.restart + 1;
+        let key = RngKey {
+            seed: self.seed,
+            generation,
+            ..RngKey::default()
+        };
+        let lambda = self.params.restart_population(n, restart);
+        let mut fresh = self.fresh(lambda, &mut key.stream(Purpose::Restart));
+        fresh.restart = restart;
+        fresh.generations = s.generations;
+        fresh.evaluations = s.evaluations;
+        fresh.last_termination = s.last_termination;
+        (fresh, met)
     }
+}
+
+/// Weighted recombination of the `mu` best steps y and their z, in the order of `order`.
+fn recombine(
+    st: &Strategy,
+    order: &[usize],
+    samples: &[(Vec<f64>, Vec<f64>)],
+    n: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut y_w = vec![0.0; n];
+    let mut z_w = vec![0.0; n];
+    for (w, &k) in st.weights.iter().zip(order) {
+        let (z, y) = &samples[k];
+        for i in 0..n {
+            y_w[i] += w * y[i];
+            z_w[i] += w * z[i];
+        }
+    }
+    (y_w, z_w)
+}
+
+/// Cumulative step-size adaptation, sigma kept within [MIN_SIGMA, the cap]; the cap never
+/// falls below the floor, however small the starting `sigma0`.
+fn adapt_sigma(s: &mut CmaesState, st: &Strategy, norm_sigma: f64, sigma0: f64) {
+    s.sigma *= ((st.c_sigma / st.d_sigma) * (norm_sigma / st.chi_n - 1.0)).exp();
+    let cap = (MAX_SIGMA_FACTOR * sigma0).max(MIN_SIGMA);
+    s.sigma = s.sigma.clamp(MIN_SIGMA, cap);
 }
 
 #[cfg(test)]
