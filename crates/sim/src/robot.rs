@@ -111,8 +111,8 @@ impl<'a> Declared<'a> {
 
 impl RobotConfig {
     /// Hands every declared sensor's table to `f`, in the order of the brain inputs (each
-    /// kind's [`crate::sensors::kind::Tables`]), then the odometer's; stops at the first error
-    /// `f` returns. The one list of the robot's sensor tables that the scenario's checks and
+    /// field's tables, by `SensorField::tables`), then the odometer's; stops at the first
+    /// error `f` returns. The one list of the robot's sensor tables that the scenario's checks and
     /// its written-out defaults go through.
     pub(crate) fn declared_sensors(&mut self, mut f: impl FnMut(Declared<'_>) -> Check) -> Check {
         Sensor::tables(self, &mut f)?;

@@ -6,7 +6,7 @@ use crate::angle::wrap;
 use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::{Declared, RobotConfig};
+use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, finite, non_negative, within};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -104,18 +104,14 @@ impl SensorKind for BumperConfig {
 }
 
 impl Tables for BumperConfig {
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
-        for (i, s) in robot.bumpers.iter_mut().enumerate() {
-            let key = format!("robot.bumpers[{i}]");
-            let event = format!("bumper{} read", i + 1);
-            f(Declared::new(
-                key.clone(),
-                event,
-                s.check(&key),
-                &mut s.timing,
-            ))?;
-        }
-        Ok(())
+    const EVENT: &'static str = "bumper";
+
+    fn check_table(&self, key: &str) -> Check {
+        self.check(key)
+    }
+
+    fn timing(&mut self) -> &mut SensorTiming {
+        &mut self.timing
     }
 }
 

@@ -5,7 +5,7 @@ use super::schedule::SensorTiming;
 use crate::angle::wrap_once;
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::{Declared, RobotConfig};
+use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, non_negative};
 use serde::{Deserialize, Serialize};
 
@@ -66,17 +66,14 @@ impl SensorKind for CompassConfig {
 }
 
 impl Tables for CompassConfig {
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
-        let Some(s) = &mut robot.compass else {
-            return Ok(());
-        };
-        let key = "robot.compass";
-        f(Declared::new(
-            key.into(),
-            "compass read".into(),
-            s.check(key),
-            &mut s.timing,
-        ))
+    const EVENT: &'static str = "compass";
+
+    fn check_table(&self, key: &str) -> Check {
+        self.check(key)
+    }
+
+    fn timing(&mut self) -> &mut SensorTiming {
+        &mut self.timing
     }
 }
 impl CompassConfig {

@@ -2,7 +2,7 @@
 //! the single place that fixes the order of the brain inputs.
 
 use super::SensorTiming;
-use super::kind::{SensorKind, Surroundings, Tables};
+use super::kind::{SensorField, SensorKind, Surroundings};
 use crate::arena::Arena;
 use crate::noise_source::{Noise, NoiseSource};
 use crate::noise_streams::NoiseStreams;
@@ -36,12 +36,12 @@ macro_rules! registered_sensors {
             }
 
             /// Hands the tables of every registered kind on `robot` to `f`, kind by kind in
-            /// registration order (see [`Tables`]).
+            /// registration order (see [`super::kind::Tables`]).
             pub(crate) fn tables(
                 robot: &mut RobotConfig,
                 f: &mut dyn FnMut(Declared<'_>) -> Check,
             ) -> Check {
-                $(<$kind as Tables>::tables(robot, f)?;)*
+                $(robot.$field.tables(stringify!($field), f)?;)*
                 Ok(())
             }
 

@@ -24,7 +24,7 @@ use super::schedule::SensorTiming;
 use crate::geometry::Vec2;
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::{Declared, RobotConfig};
+use crate::robot::RobotConfig;
 use crate::scenario::polygon::check_coordinate;
 use crate::scenario::values::{Check, positive};
 use serde::{Deserialize, Serialize};
@@ -144,17 +144,14 @@ impl SensorKind for GoalRadarConfig {
 }
 
 impl Tables for GoalRadarConfig {
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
-        let Some(s) = &mut robot.goal_radar else {
-            return Ok(());
-        };
-        let key = "robot.goal_radar";
-        f(Declared::new(
-            key.into(),
-            "goal radar read".into(),
-            s.check(key),
-            &mut s.timing,
-        ))
+    const EVENT: &'static str = "goal radar";
+
+    fn check_table(&self, key: &str) -> Check {
+        self.check(key)
+    }
+
+    fn timing(&mut self) -> &mut SensorTiming {
+        &mut self.timing
     }
 }
 

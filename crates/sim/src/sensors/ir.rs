@@ -6,7 +6,7 @@ use super::schedule::SensorTiming;
 use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::{Declared, RobotConfig};
+use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, count, finite, non_negative, positive, within};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -437,19 +437,15 @@ impl SensorKind for IrSensor {
     }
 }
 
-impl Tables for IrSensor {
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
-        for (i, s) in robot.ir_sensors.iter_mut().enumerate() {
-            let key = format!("robot.ir_sensors[{i}]");
-            let event = format!("ir{} read", i + 1);
-            f(Declared::new(
-                key.clone(),
-                event,
-                s.check(&key),
-                &mut s.timing,
-            ))?;
-        }
-        Ok(())
+impl Tables for IrSensorConfig {
+    const EVENT: &'static str = "ir";
+
+    fn check_table(&self, key: &str) -> Check {
+        self.check(key)
+    }
+
+    fn timing(&mut self) -> &mut SensorTiming {
+        &mut self.timing
     }
 }
 

@@ -101,14 +101,18 @@ pub trait SensorKind: Sized {
     fn read(&self, at: &Surroundings<'_>, noise: &mut NoiseDraws<'_>, out: &mut [f64]);
 }
 
-/// The tables of a kind of sensor in a scenario's `[robot]`, as the scenario's checks, its
-/// timing against dt and its written-out timing see them: implemented beside the kind, so that
-/// the robot's list of tables ([`RobotConfig`]'s `declared_sensors`) names no kind.
+/// One sensor table of a scenario's `[robot]` (a kind's configuration), as the scenario's
+/// checks, its timing against dt and its written-out timing see it: implemented beside the
+/// kind, so that the robot's list of tables ([`RobotConfig`]'s `declared_sensors`) names no
+/// kind.
 pub(crate) trait Tables {
-    /// Hands each of this kind's tables on `robot` to `f`, in declared order (its key path,
-    /// e.g. `robot.laser`, the name of its read in timing reports, e.g. `laser read`, the
-    /// outcome of its own checks, and its timing); stops at the first error `f` returns.
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check;
+    /// The name of its read in timing reports, before ` read` (and the table's number in a
+    /// list): e.g. `laser`, `ir`.
+    const EVENT: &'static str;
+    /// The outcome of its own value checks; `key` is its key path.
+    fn check_table(&self, key: &str) -> Check;
+    /// Its timing, checked against dt by the caller (and filled in by `resolved`).
+    fn timing(&mut self) -> &mut SensorTiming;
 }
 
 /// A `[robot]` sensor field: a list of tables, or one optional table.
@@ -116,17 +120,46 @@ pub(crate) trait SensorField {
     /// Whether the field is left out of a written robot: an absent optional table is; a list
     /// is always written, empty or not (as robots have always been written).
     fn unfitted(&self) -> bool;
+
+    /// Hands each of its tables to `f`, in declared order: its key path (`robot.<field>`, or
+    /// `robot.<field>[i]` in a list), its read's name, its checks' outcome and its timing;
+    /// stops at the first error `f` returns.
+    fn tables(&mut self, field: &str, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check;
 }
 
-impl<T> SensorField for Vec<T> {
+impl<T: Tables> SensorField for Vec<T> {
     fn unfitted(&self) -> bool {
         false
     }
+
+    fn tables(&mut self, field: &str, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        for (i, table) in self.iter_mut().enumerate() {
+            let key = format!("robot.{field}[{i}]");
+            let check = table.check_table(&key);
+            let event = format!("{}{} read", T::EVENT, i + 1);
+            f(Declared::new(key, event, check, table.timing()))?;
+        }
+        Ok(())
+    }
 }
 
-impl<T> SensorField for Option<T> {
+impl<T: Tables> SensorField for Option<T> {
     fn unfitted(&self) -> bool {
         self.is_none()
+    }
+
+    fn tables(&mut self, field: &str, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
+        let Some(table) = self else {
+            return Ok(());
+        };
+        let key = format!("robot.{field}");
+        let check = table.check_table(&key);
+        f(Declared::new(
+            key,
+            format!("{} read", T::EVENT),
+            check,
+            table.timing(),
+        ))
     }
 }
 

@@ -10,7 +10,7 @@ use super::schedule::SensorTiming;
 use crate::geometry::{Disc, Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::{Declared, RobotConfig};
+use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, count, finite, non_negative, positive, problem, within};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -210,18 +210,15 @@ impl SensorKind for Laser {
     }
 }
 
-impl Tables for Laser {
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
-        let Some(s) = &mut robot.laser else {
-            return Ok(());
-        };
-        let key = "robot.laser";
-        f(Declared::new(
-            key.into(),
-            "laser read".into(),
-            s.check(key),
-            &mut s.timing,
-        ))
+impl Tables for LaserConfig {
+    const EVENT: &'static str = "laser";
+
+    fn check_table(&self, key: &str) -> Check {
+        self.check(key)
+    }
+
+    fn timing(&mut self) -> &mut SensorTiming {
+        &mut self.timing
     }
 }
 

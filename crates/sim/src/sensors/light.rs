@@ -9,7 +9,7 @@ use crate::edge_grid::EdgeGrid;
 use crate::geometry::{Edge, Vec2};
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::{Declared, RobotConfig};
+use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, finite, non_negative, positive};
 use serde::{Deserialize, Serialize};
 
@@ -166,19 +166,15 @@ impl SensorKind for LightSensor {
     }
 }
 
-impl Tables for LightSensor {
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
-        for (i, s) in robot.light_sensors.iter_mut().enumerate() {
-            let key = format!("robot.light_sensors[{i}]");
-            let event = format!("light{} read", i + 1);
-            f(Declared::new(
-                key.clone(),
-                event,
-                s.check(&key),
-                &mut s.timing,
-            ))?;
-        }
-        Ok(())
+impl Tables for LightSensorConfig {
+    const EVENT: &'static str = "light";
+
+    fn check_table(&self, key: &str) -> Check {
+        self.check(key)
+    }
+
+    fn timing(&mut self) -> &mut SensorTiming {
+        &mut self.timing
     }
 }
 

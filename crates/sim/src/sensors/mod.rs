@@ -15,8 +15,8 @@
 //! robot carries, their timing, their inputs' count and names, their noise source, how far
 //! they look for edges and for other robots (a sensor that sees only robots, like
 //! [`range_bearing`], has an edge reach of 0 and a robot reach of its range), and their
-//! reading; and `Tables` (in [`kind`]) beside it, which hands its scenario tables (key path,
-//! its own checks, its timing) to the scenario's checks and its written-out timing. Its
+//! reading; and `Tables` (in [`kind`]) for its configuration: the name of its read, its own
+//! checks and its timing, which the scenario's checks and its written-out timing go through. Its
 //! configuration checks its own values (`fn check(&self, key)`, with the helpers of
 //! `scenario/values.rs`). Then add its `pub mod` line here and one line to the registration
 //! list in [`fitted`] (`sensor_registry!`), where its inputs are to come among the others (a

@@ -14,7 +14,7 @@ use super::kind::{SensorKind, Surroundings, Tables};
 use super::schedule::SensorTiming;
 use crate::noise_source::Noise;
 use crate::noise_streams::NoiseDraws;
-use crate::robot::{Declared, RobotConfig};
+use crate::robot::RobotConfig;
 use crate::scenario::values::{Check, count, non_negative, positive};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -178,18 +178,15 @@ impl SensorKind for RangeAndBearing {
     }
 }
 
-impl Tables for RangeAndBearing {
-    fn tables(robot: &mut RobotConfig, f: &mut dyn FnMut(Declared<'_>) -> Check) -> Check {
-        let Some(s) = &mut robot.range_and_bearing else {
-            return Ok(());
-        };
-        let key = "robot.range_and_bearing";
-        f(Declared::new(
-            key.into(),
-            "range and bearing read".into(),
-            s.check(key),
-            &mut s.timing,
-        ))
+impl Tables for RangeAndBearingConfig {
+    const EVENT: &'static str = "range and bearing";
+
+    fn check_table(&self, key: &str) -> Check {
+        self.check(key)
+    }
+
+    fn timing(&mut self) -> &mut SensorTiming {
+        &mut self.timing
     }
 }
 
