@@ -9,6 +9,8 @@
 
 #[path = "fuzz/mutate.rs"]
 mod mutate;
+#[path = "fuzz/timed_run.rs"]
+mod timed_run;
 
 use ares_evo::AnyOptimizer;
 use ares_experiment::{Experiment, ExperimentError};
@@ -17,7 +19,6 @@ use mutate::Mutation;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 use toml::Table;
 
@@ -263,22 +264,7 @@ impl Drop for Scratch {
 
 /// Runs `ares` with `args`; None if it outlived [`BINARY_TIME`] (then it is killed).
 fn ares(args: &[&std::ffi::OsStr]) -> Option<std::process::Output> {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ares"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run ares");
-    let start = Instant::now();
-    while child.try_wait().expect("wait for ares").is_none() {
-        if start.elapsed() > BINARY_TIME {
-            let _ = child.kill();
-            let _ = child.wait();
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    Some(child.wait_with_output().expect("ares's output"))
+    timed_run::ares_within(BINARY_TIME, args)
 }
 
 /// Exit 0 with every `outputs` written, or exit 2 with one error at `file`:line and none of

@@ -11,6 +11,8 @@
 
 #[path = "fuzz/json_mutate.rs"]
 mod json_mutate;
+#[path = "fuzz/timed_run.rs"]
+mod timed_run;
 
 use ares_evo::{AnyOptimizer, Budget, Checkpoint, Executor, Optimizer, SerialEvaluator};
 use ares_experiment::{ChampionFile, Experiment};
@@ -20,7 +22,7 @@ use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
@@ -244,23 +246,7 @@ proptest! {
 
 /// Runs `ares` with `args`; None if it outlived [`CASE_TIME`] (then it is killed).
 fn ares(args: &[&std::ffi::OsStr]) -> Option<std::process::Output> {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ares"))
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run ares");
-    let start = Instant::now();
-    while child.try_wait().expect("wait for ares").is_none() {
-        if start.elapsed() > CASE_TIME {
-            let _ = child.kill();
-            let _ = child.wait();
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    Some(child.wait_with_output().expect("ares's output"))
+    timed_run::ares_within(CASE_TIME, args)
 }
 
 /// Every regular file of `dir` (links not followed, hidden files aside) with its bytes.
