@@ -1,6 +1,7 @@
 //! The neurons' activation functions, and how an output neuron's activation becomes a motor
 //! signal.
 
+use ares_sim::math;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -35,8 +36,8 @@ impl Activation {
     #[inline]
     pub fn apply(self, x: f64) -> f64 {
         match self {
-            Activation::Tanh => x.tanh(),
-            Activation::Logistic => 1.0 / (1.0 + (-x).exp()),
+            Activation::Tanh => math::tanh(x),
+            Activation::Logistic => 1.0 / (1.0 + math::exp(-x)),
             Activation::Linear => x,
             Activation::Clamp => x.clamp(-1.0, 1.0),
         }

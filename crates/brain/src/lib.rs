@@ -13,6 +13,7 @@
 //! ```
 //! use ares_brain::{Activation, NetworkKind, NetworkSpec};
 //! use ares_sim::Brain;
+//! use ares_sim::math::tanh; // the portable tanh every network uses
 //!
 //! // Two IR sensors straight to the two motors, no hidden layer.
 //! let spec = NetworkSpec { inputs: 2, ..NetworkSpec::default() };
@@ -22,8 +23,8 @@
 //! let genome = [0.5, -0.25, -0.25, 0.5, 0.25, 0.25];
 //! let mut brain = spec.decode(&genome).unwrap();
 //! let [left, right] = brain.step(&[1.0, 2.0], 0.01);
-//! assert_eq!(left, (0.25f64 + 0.5 * 1.0 - 0.25 * 2.0).tanh()); // tanh(0.25)
-//! assert_eq!(right, (0.25f64 - 0.25 * 1.0 + 0.5 * 2.0).tanh()); // tanh(1)
+//! assert_eq!(left, tanh(0.25f64 + 0.5 * 1.0 - 0.25 * 2.0)); // tanh(0.25)
+//! assert_eq!(right, tanh(0.25f64 - 0.25 * 1.0 + 0.5 * 2.0)); // tanh(1)
 //! assert_eq!(brain.encode(), genome);
 //!
 //! // A CTRNN of 3 neurons for the same robot.

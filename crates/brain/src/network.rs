@@ -80,13 +80,32 @@ fn finite_or_zero(x: f64) -> f64 {
 }
 
 /// bias + sum_k w_k x_k, accumulated from the bias in order.
-#[inline]
+#[inline(always)]
 fn weighted_sum(bias: f64, weights: &[f64], x: &[f64]) -> f64 {
+    let x = &x[..weights.len()];
     let mut s = bias;
-    for (w, x) in weights.iter().zip(x) {
-        s += w * x;
+    for k in 0..weights.len() {
+        s += weights[k] * x[k];
     }
     s
+}
+
+/// Each of `out`'s net inputs through `activation`, non-finite results replaced by 0; the
+/// function is chosen once for the layer, not per neuron.
+#[inline(always)]
+fn activate(activation: Activation, out: &mut [f64]) {
+    match activation {
+        Activation::Tanh => {
+            for y in out {
+                *y = finite_or_zero(ares_sim::math::tanh(*y));
+            }
+        }
+        other => {
+            for y in out {
+                *y = finite_or_zero(other.apply(*y));
+            }
+        }
+    }
 }
 
 impl Network {
@@ -255,24 +274,35 @@ fn step_layered(
     let hidden = context.len();
     context.copy_from_slice(&act[..hidden]);
     for layer in layers {
+        let (m, n) = (layer.senders, layer.neurons);
         let (before, rest) = act.split_at_mut(layer.out);
-        let out = &mut rest[..layer.neurons];
+        let out = &mut rest[..n];
         let x = match layer.source {
             None => input,
-            Some(s) => &before[s..s + layer.senders],
+            Some(s) => &before[s..s + m],
         };
-        let (m, n) = (layer.senders, layer.neurons);
-        for (i, y) in out.iter_mut().enumerate() {
-            let mut s = weighted_sum(
-                genes[layer.biases + i],
-                &genes[layer.weights + i * m..][..m],
-                x,
-            );
-            if let Some(r) = layer.recurrent {
-                s = weighted_sum(s, &genes[r + i * n..][..n], &context[layer.out..][..n]);
-            }
-            *y = finite_or_zero(layer.activation.apply(s));
+        out.copy_from_slice(&genes[layer.biases..][..n]);
+        add_products(out, &genes[layer.weights..][..n * m], x);
+        if let Some(r) = layer.recurrent {
+            add_products(out, &genes[r..][..n * n], &context[layer.out..][..n]);
         }
+        activate(layer.activation, out);
+    }
+}
+
+/// Adds to each `sums[i]` the products of row i of `weights` (one row of `x.len()` weights
+/// per sum) with `x`, in order.
+#[inline(always)]
+fn add_products(sums: &mut [f64], weights: &[f64], x: &[f64]) {
+    if x.is_empty() {
+        return;
+    }
+    for (s, row) in sums.iter_mut().zip(weights.chunks_exact(x.len())) {
+        let mut sum = *s;
+        for (w, x) in row.iter().zip(x) {
+            sum += w * x;
+        }
+        *s = sum;
     }
 }
 
@@ -360,6 +390,7 @@ impl Brain for Network {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ares_sim::math::tanh;
 
     fn key() -> RngKey {
         RngKey::default()
@@ -395,8 +426,8 @@ mod tests {
         assert_eq!(net.neuron_count(), 2);
         let [l, r] = net.step(&[1.0, 2.0], 0.01);
         // Net inputs 0.25 + 0.5 - 0.5 = 0.25 and 0.25 - 0.25 + 1 = 1, exactly.
-        assert_eq!(l, 0.25f64.tanh());
-        assert_eq!(r, 1f64.tanh());
+        assert_eq!(l, tanh(0.25f64));
+        assert_eq!(r, tanh(1f64));
         assert!((l - 0.24491866240370913).abs() < 1e-16);
         assert!((r - 0.7615941559557649).abs() < 1e-16);
         assert_eq!(net.activations(), &[l, r]);
@@ -446,8 +477,8 @@ mod tests {
         let mut net = spec.decode(&genome).unwrap();
         assert_eq!(net.neuron_count(), 4);
         let [l, r] = net.step(&[0.3, 0.1], 0.01);
-        let h0 = (0.0 + 1.0 * 0.3 - 0.1f64).tanh(); // tanh(0.2), weight -1
-        let h1 = (-0.5 + 0.5 * 0.3 + 0.5 * 0.1f64).tanh(); // tanh(-0.3)
+        let h0 = tanh(0.0 + 1.0 * 0.3 - 0.1f64); // tanh(0.2), weight -1
+        let h1 = tanh(-0.5 + 0.5 * 0.3 + 0.5 * 0.1f64); // tanh(-0.3)
         assert_eq!(l, 0.1 + 2.0 * h0 + 0.0 * h1);
         assert_eq!(r, 0.0 - h0 + 1.0 * h1); // weight -1 on h0
         assert!((l - 0.494750640449808).abs() < 1e-14, "{l}");
@@ -509,9 +540,9 @@ mod tests {
     fn elman_output_depends_on_the_previous_input() {
         let mut net = elman();
         let first = net.step(&[1.0], 0.01)[0];
-        assert_eq!(first, 1f64.tanh());
+        assert_eq!(first, tanh(1f64));
         let second = net.step(&[1.0], 0.01)[0];
-        assert_eq!(second, (1.0 + 0.5 * 1f64.tanh()).tanh());
+        assert_eq!(second, tanh(1.0 + 0.5 * tanh(1f64)));
         assert!(second - first > 0.1, "{first} {second}");
 
         let mut a = elman();
@@ -520,8 +551,8 @@ mod tests {
         b.step(&[-1.0], 0.01);
         let ya = a.step(&[0.5], 0.01)[0];
         let yb = b.step(&[0.5], 0.01)[0];
-        assert_eq!(ya, (0.5 + 0.5 * 1f64.tanh()).tanh());
-        assert_eq!(yb, (0.5 - 0.5 * 1f64.tanh()).tanh());
+        assert_eq!(ya, tanh(0.5 + 0.5 * tanh(1f64)));
+        assert_eq!(yb, tanh(0.5 - 0.5 * tanh(1f64)));
         assert!(ya - yb > 0.5, "{ya} {yb}");
     }
 
@@ -535,7 +566,7 @@ mod tests {
         net.reset(&key());
         assert_eq!(net.activations(), &[0.0, 0.0, 0.0]);
         assert_eq!(net.step(&[0.5], 0.01), fresh);
-        assert_eq!(fresh, [0.5f64.tanh(), 0.5f64.tanh()]);
+        assert_eq!(fresh, [tanh(0.5f64), tanh(0.5f64)]);
     }
 
     #[test]
@@ -642,7 +673,7 @@ mod tests {
             net.step(&[0.25], dt);
         }
         assert!((net.state[0] - 0.5).abs() < 1e-12, "{}", net.state[0]);
-        assert!((net.activations()[0] - 0.5f64.tanh()).abs() < 1e-12);
+        assert!((net.activations()[0] - tanh(0.5f64)).abs() < 1e-12);
     }
 
     #[test]
@@ -665,7 +696,7 @@ mod tests {
         ];
         let mut net = spec.decode(&genome).unwrap();
         let dt = 0.01;
-        let s = |y: f64, g: f64, theta: f64| (g * (y + theta)).tanh();
+        let s = |y: f64, g: f64, theta: f64| tanh(g * (y + theta));
         // After decoding the state is 0 and the firing rates are tanh(g theta).
         assert_eq!(
             net.activations(),
@@ -691,8 +722,8 @@ mod tests {
         assert_eq!((net.state[0], net.state[1]), (z0, z1));
         let (g0, g1) = (s(z0, 1.5, 0.2), s(z1, 0.7, -0.4));
         let (ol, or) = (
-            (0.05 + 1.0 * g0 + -0.5 * g1).tanh(),
-            (-0.1 + 0.25 * g0 + 2.0 * g1).tanh(),
+            tanh(0.05 + 1.0 * g0 + -0.5 * g1),
+            tanh(-0.1 + 0.25 * g0 + 2.0 * g1),
         );
         assert_eq!([l, r], [ol, or]);
         assert_eq!(net.activations(), &[g0, g1, ol, or]);

@@ -24,7 +24,7 @@ impl Vec2 {
     /// The unit vector at `angle` radians anticlockwise from +x.
     #[inline]
     pub fn from_angle(angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = crate::math::sin_cos(angle);
         Self { x: c, y: s }
     }
 

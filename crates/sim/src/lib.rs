@@ -39,6 +39,7 @@ pub mod edge_grid;
 pub mod error;
 pub mod export;
 pub mod geometry;
+pub mod math;
 pub mod model_error;
 pub mod motor;
 pub mod neighbour_grid;

@@ -376,7 +376,7 @@ impl World {
     /// Puts the robot at rest at `start`, clears every reading and restarts the noise streams
     /// from `key`. Allocates nothing.
     pub fn reset(&mut self, start: Pose, key: &RngKey) {
-        let (sin_h, cos_h) = start.heading.sin_cos();
+        let (sin_h, cos_h) = crate::math::sin_cos(start.heading);
         self.state = RobotState {
             pose: start,
             cos_h,
@@ -538,7 +538,7 @@ impl World {
         st.v += v_dot * dt;
         st.phidot += phi_ddot * dt;
         let heading = wrap_once(st.pose.heading + st.phidot * dt);
-        let (sin_h, cos_h) = heading.sin_cos();
+        let (sin_h, cos_h) = crate::math::sin_cos(heading);
         // Everything after waits on the sine and cosine: make the next step's draws meanwhile
         // (a step is far longer than what the core holds in flight, so they cost time anywhere
         // else). They are the same draws as made one by one.

@@ -131,7 +131,7 @@ fn the_narrowest_passages_are_wider_than_the_robot() {
 /// The radar's slice for a robot at `centre` heading `heading`.
 fn lit(radar: &GoalRadarConfig, centre: Vec2, heading: f64) -> usize {
     let mut out = [f64::NAN; 4];
-    let (sin_h, cos_h) = heading.sin_cos();
+    let (sin_h, cos_h) = ares_sim::math::sin_cos(heading);
     radar.read_at(centre, cos_h, sin_h, &mut out);
     let on: Vec<usize> = (0..4).filter(|&i| out[i] == 1.0).collect();
     assert_eq!(on.len(), 1, "{out:?}");

@@ -90,7 +90,7 @@ fn check(
     for step in 0..1500 {
         // The readings a step takes are those of the pose it starts from.
         let before = world.state().pose;
-        let (sin_h, cos_h) = before.heading.sin_cos();
+        let (sin_h, cos_h) = ares_sim::math::sin_cos(before.heading);
         let expected: Vec<f64> = reference
             .iter()
             .map(|s| s.read(Vec2::new(before.x, before.y), cos_h, sin_h, edges, &[]))

@@ -71,8 +71,9 @@ fn every_swarm_trace_is_unchanged() {
     assert_eq!(got, EXPECTED);
 }
 
-/// The hashes recorded when the workloads were added (name, hash).
+/// The hashes (name, hash), re-recorded when the step's sine and cosine became ares's own
+/// (`ares_sim::math`) instead of the C library's.
 const EXPECTED: [(&str, u64); 2] = [
-    ("swarm-10", 0xbf0ab9de7ecc62f9),
-    ("swarm-100", 0xb21bb9a0bfa88ba7),
+    ("swarm-10", 0x459541eb09bf33ed),
+    ("swarm-100", 0x9c97c555c0849e93),
 ];

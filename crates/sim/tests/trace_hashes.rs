@@ -1,8 +1,7 @@
 //! Golden traces: every shipped scenario, the Enki comparison scenarios, an every-sensor fixture
 //! and the benchmark workloads run to a hash of their full trace (every reading, pose, speed,
-//! signal, torque and odometer estimate of every step, bit for bit). The hashes were recorded
-//! with the code before the sensor seam, so any change to what a sensor reads, to the order of
-//! the brain inputs or to the order of noise draws shows up here.
+//! signal, torque and odometer estimate of every step, bit for bit). Any change to what a
+//! sensor reads, to the order of the brain inputs or to the order of noise draws shows up here.
 
 use ares_sim::benchmark::Workload;
 use ares_sim::{Brain, RngKey, Scenario, World};
@@ -95,21 +94,20 @@ fn toml_files(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// The hashes recorded before the sensor seam (name, hash), and those of scenarios shipped
-/// since, recorded when they came.
+/// The hashes (name, hash), re-recorded when the step's sine and cosine and the brains'
+/// activations became ares's own (`ares_sim::math`) instead of the C library's.
 const EXPECTED: &[(&str, u64)] = &[
-    ("arsim-default.toml", 0xb5657ae094e0965f),
-    // Recorded when the maze came (the goal radar and the laser's listed angles).
-    ("deceptive-maze.toml", 0x48ab286fe2a2857e),
-    ("khepera-timing.toml", 0xfc2dc8d08f90b752),
-    ("light-homing.toml", 0xe33b850aa7802da2),
-    ("random-walk.toml", 0x03b21944e90809c3),
-    ("all-sensors.toml", 0xd18f390df1162695),
-    ("enki-epuck-moving-noise.toml", 0xb6bd40e07f9438b1),
-    ("enki-epuck-moving.toml", 0xdb83d0ade82d89b7),
-    ("bench:arsim-default", 0x7da64cede2400011),
-    ("bench:epuck", 0x12f5f2556f1f4099),
-    ("bench:epuck-noise", 0x539c579acdbbf5e6),
+    ("arsim-default.toml", 0x6d1dc85361d40a20),
+    ("deceptive-maze.toml", 0xdeaf7fed5b0e00b7),
+    ("khepera-timing.toml", 0x0de7a5944c2f90f2),
+    ("light-homing.toml", 0x1debcb24af6f8da3),
+    ("random-walk.toml", 0x430fe71ce66675fb),
+    ("all-sensors.toml", 0x92934aca1d7bfcdd),
+    ("enki-epuck-moving-noise.toml", 0x76a973b466c93b6d),
+    ("enki-epuck-moving.toml", 0xfb87c7af8b899451),
+    ("bench:arsim-default", 0xb58e7db5fb9504f0),
+    ("bench:epuck", 0x16219a1129268270),
+    ("bench:epuck-noise", 0x97c8d156a99d2e60),
 ];
 
 #[test]

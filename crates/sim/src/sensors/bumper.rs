@@ -74,7 +74,8 @@ impl BumperConfig {
     /// Whether a contact at `offset` from the centre lies on the bumper's arc.
     fn bears(&self, offset: Vec2, heading: f64) -> bool {
         self.width >= 2.0 * std::f64::consts::PI
-            || wrap(offset.y.atan2(offset.x) - heading - self.angle).abs() <= self.width / 2.0
+            || wrap(crate::math::atan2(offset.y, offset.x) - heading - self.angle).abs()
+                <= self.width / 2.0
     }
 }
 

@@ -162,7 +162,7 @@ mod tests {
 
     /// The slice atan2 gives, for bearings off the borders.
     fn by_angle(ahead: f64, left: f64) -> usize {
-        let bearing = left.atan2(ahead);
+        let bearing = crate::math::atan2(left, ahead);
         ((bearing / FRAC_PI_2 + 0.5).floor() as i64).rem_euclid(4) as usize
     }
 
@@ -186,7 +186,7 @@ mod tests {
         for i in 0..720 {
             // Avoid the borders, every 90 degrees from 45.
             let bearing = -PI + (f64::from(i) + 0.37) * TAU / 720.0;
-            let (left, ahead) = bearing.sin_cos();
+            let (left, ahead) = crate::math::sin_cos(bearing);
             assert_eq!(
                 GoalRadarConfig::slice(3.0 * ahead, 3.0 * left),
                 by_angle(ahead, left),

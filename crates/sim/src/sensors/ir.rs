@@ -116,7 +116,7 @@ const SIGHT_MARGIN: (f64, f64) = (1e-9, 1e-9);
 /// and axis `axis`: up to an opening of 2 pi / 3 the circle through the apex and the arc's two
 /// ends (the smallest such disc up to pi / 2), beyond it the range's circle about the apex.
 fn sight_disc(mount: Vec2, axis: Vec2, opening: f64, range: f64) -> Disc {
-    let cos_half = (opening / 2.0).clamp(0.0, PI).cos();
+    let cos_half = crate::math::cos((opening / 2.0).clamp(0.0, PI));
     let (centre, radius) = if cos_half > 0.5 {
         let circum = range / (2.0 * cos_half);
         (mount + axis * circum, circum)
@@ -135,7 +135,7 @@ impl IrSensor {
         let rays = fan(0.0, config.opening, config.rays)
             .map(|kappa| IrRay {
                 dir: Vec2::from_angle(config.angle + kappa),
-                cos_kappa: kappa.cos(),
+                cos_kappa: crate::math::cos(kappa),
             })
             .collect();
         let axis = Vec2::from_angle(config.angle);

@@ -78,8 +78,9 @@ impl Odometer {
         let dphi = -(d_left - d_right) / (2.0 * radius);
         let e = &mut self.estimate;
         e.heading = wrap_once(e.heading + dphi);
-        e.x += ds * e.heading.cos();
-        e.y += ds * e.heading.sin();
+        let (sin_h, cos_h) = crate::math::sin_cos(e.heading);
+        e.x += ds * cos_h;
+        e.y += ds * sin_h;
     }
 }
 

@@ -103,7 +103,7 @@ impl RangeAndBearing {
             // The offset in the body frame: x ahead, y to the left.
             let ahead = offset.x * cos_h + offset.y * sin_h;
             let left = offset.y * cos_h - offset.x * sin_h;
-            let slot = &mut out[self.sector(left.atan2(ahead))];
+            let slot = &mut out[self.sector(crate::math::atan2(left, ahead))];
             *slot = slot.max(1.0 - d_sq.sqrt() / self.config.range);
         }
     }
