@@ -9,7 +9,8 @@
 //!
 //! Their errors against the exact functions, measured over fine grids and the edges against a
 //! double-double reference (`crates/sim/tests/math_error.rs`), are in [`MAX_ULPS`]. They are
-//! also faster than glibc's: `tanh` takes about a third of its instructions.
+//! also cheaper than glibc's: in the main job `tanh` takes 51 instructions a call against
+//! glibc's 111, `sin_cos` 69 against 123 (docs/speed.md).
 
 /// The largest error, in units in the last place of the exact value, measured for `exp`,
 /// `tanh`, `sin` and `cos` (`crates/sim/tests/math_error.rs` checks each against it).
