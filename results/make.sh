@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Remakes every shipped result with the commands results/README.md lists (about 25 minutes on
-# the 2-core development machine).
+# Remakes every shipped result with the commands results/README.md lists (about 2 hours 20
+# minutes on the 2-core development machine, half of it the deceptive maze).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
@@ -64,11 +64,11 @@ $ares compare --group range-and-bearing=results/dispersion/dispersion \
   --group ir-only=results/dispersion/dispersion-ir --out results/dispersion --quiet
 $ares replay results/dispersion/dispersion/seed-1 --html results/dispersion/replay.html
 
-# The deceptive maze (Lehman and Stanley 2011): 10 replicates per method at 250,000
+# The deceptive maze (Lehman and Stanley 2011): 20 replicates per method at 250,000
 # evaluations each, compared by how they searched.
 for m in novelty-search map-elites ga cmaes; do
   rm -rf "results/deceptive-maze/$m"
-  $ares evolve "experiments/deceptive-maze-$m.toml" --replicates 10 --seed 1 \
+  $ares evolve "experiments/deceptive-maze-$m.toml" --replicates 20 --seed 1 \
     --out "results/deceptive-maze/$m" --quiet
 done
 $ares compare --group novelty-search=results/deceptive-maze/novelty-search \
