@@ -37,6 +37,8 @@ mod team_outputs;
 mod team_replay;
 #[path = "cli/teams.rs"]
 mod teams;
+#[path = "fuzz/timed_run.rs"]
+mod timed_run;
 #[path = "cli/tooling.rs"]
 mod tooling;
 #[path = "cli/validate.rs"]

@@ -4,41 +4,24 @@
 //! the file and line (or the argument) and nothing written.
 
 use super::{TempDir, ares, ares_ok, stderr};
-use std::ffi::OsStr;
+use std::ffi::{OsStr, OsString};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Output;
+use std::time::Duration;
 
 /// How long a command may take before it counts as hung (each takes about a second).
 const TIMEOUT: Duration = Duration::from_secs(90);
 
-/// Runs `ares` with `args`, killing it and failing the test if it outlives [`TIMEOUT`].
+/// Runs `ares` with `args`, failing the test if it outlives [`TIMEOUT`] (then it is killed).
 fn ares_within<I, S>(args: I) -> Output
 where
     I: IntoIterator<Item = S>,
     S: AsRef<OsStr>,
 {
-    let args: Vec<String> = args
-        .into_iter()
-        .map(|a| a.as_ref().to_string_lossy().into_owned())
-        .collect();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ares"))
-        .args(&args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run the ares binary");
-    let start = Instant::now();
-    while child.try_wait().expect("wait for ares").is_none() {
-        if start.elapsed() > TIMEOUT {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("ares {args:?} hung: still running after {TIMEOUT:?}");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().expect("collect ares's output")
+    let args: Vec<OsString> = args.into_iter().map(|a| a.as_ref().to_owned()).collect();
+    let refs: Vec<&OsStr> = args.iter().map(OsString::as_os_str).collect();
+    crate::timed_run::ares_within(TIMEOUT, &refs)
+        .unwrap_or_else(|| panic!("ares {args:?} hung: still running after {TIMEOUT:?}"))
 }
 
 /// A tiny GA experiment writing into `output`, with `extra` appended (whole tables).

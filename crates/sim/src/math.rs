@@ -71,6 +71,16 @@ pub fn exp(x: f64) -> f64 {
     }
 }
 
+/// sum_i c_i z^(n-1-i) by Horner's rule, from the highest power's coefficient `c[0]` down.
+#[inline(always)]
+fn horner(c: &[f64], z: f64) -> f64 {
+    let mut p = c[0];
+    for c in &c[1..] {
+        p = p * z + c;
+    }
+    p
+}
+
 /// e^r for |r| <= ln 2 / 2: the Taylor polynomial of degree 13, by Horner's rule.
 #[inline(always)]
 fn exp_taylor(r: f64) -> f64 {
@@ -88,11 +98,7 @@ fn exp_taylor(r: f64) -> f64 {
         4.166_666_666_666_666_4e-2,
         1.666_666_666_666_666_6e-1,
     ];
-    let mut p = C[0];
-    for c in &C[1..] {
-        p = p * r + c;
-    }
-    ((p * r + 0.5) * r + 1.0) * r + 1.0
+    ((horner(&C, r) * r + 0.5) * r + 1.0) * r + 1.0
 }
 
 /// tanh(x), within [`MAX_ULPS`].
@@ -141,11 +147,7 @@ fn tanh_taylor(a: f64) -> f64 {
         -3.333_333_333_333_333e-1,
     ];
     let z = a * a;
-    let mut p = C[0];
-    for c in &C[1..] {
-        p = p * z + c;
-    }
-    a + a * z * p
+    a + a * z * horner(&C, z)
 }
 
 /// The sine and cosine of `x`, each within [`MAX_ULPS`].
@@ -207,11 +209,7 @@ fn sin_taylor(r: f64) -> f64 {
         -1.666_666_666_666_666_6e-1,
     ];
     let z = r * r;
-    let mut p = S[0];
-    for c in &S[1..] {
-        p = p * z + c;
-    }
-    r + r * z * p
+    r + r * z * horner(&S, z)
 }
 
 /// cos r for |r| <= pi/4 (and a little beyond): 1 - (r^2/2 - r^4 C(r^2)), to r^16.
@@ -228,11 +226,7 @@ fn cos_taylor(r: f64) -> f64 {
         4.166_666_666_666_666_4e-2,
     ];
     let z = r * r;
-    let mut p = C[0];
-    for c in &C[1..] {
-        p = p * z + c;
-    }
-    1.0 - (0.5 * z - z * z * p)
+    1.0 - (0.5 * z - z * z * horner(&C, z))
 }
 
 /// The angle of the point (x, y) from the x axis, in [-pi, pi]: musl's `atan2` (the `libm`
