@@ -272,7 +272,9 @@ fn step_layered(
 ) {
     // The context units: the hidden activations of the previous step (empty if feedforward).
     let hidden = context.len();
-    context.copy_from_slice(&act[..hidden]);
+    if hidden > 0 {
+        context.copy_from_slice(&act[..hidden]);
+    }
     for layer in layers {
         let (m, n) = (layer.senders, layer.neurons);
         let (before, rest) = act.split_at_mut(layer.out);
@@ -281,12 +283,48 @@ fn step_layered(
             None => input,
             Some(s) => &before[s..s + m],
         };
-        out.copy_from_slice(&genes[layer.biases..][..n]);
-        add_products(out, &genes[layer.weights..][..n * m], x);
+        let biases = &genes[layer.biases..][..n];
+        weigh(out, biases, &genes[layer.weights..][..n * m], x);
         if let Some(r) = layer.recurrent {
             add_products(out, &genes[r..][..n * n], &context[layer.out..][..n]);
         }
         activate(layer.activation, out);
+    }
+}
+
+/// Sets each `sums[i]` to `biases[i]` plus the products of row i of `weights` (one row of
+/// `x.len()` weights per sum) with `x`, added in order. Rows of up to 8 senders, an evolved
+/// controller's usual layers, go through a kernel of that width, unrolled with no tests
+/// inside a row: the same sums in the same order for fewer instructions.
+#[inline(always)]
+fn weigh(sums: &mut [f64], biases: &[f64], weights: &[f64], x: &[f64]) {
+    match x.len() {
+        1 => weigh_rows::<1>(sums, biases, weights, x),
+        2 => weigh_rows::<2>(sums, biases, weights, x),
+        3 => weigh_rows::<3>(sums, biases, weights, x),
+        4 => weigh_rows::<4>(sums, biases, weights, x),
+        5 => weigh_rows::<5>(sums, biases, weights, x),
+        6 => weigh_rows::<6>(sums, biases, weights, x),
+        7 => weigh_rows::<7>(sums, biases, weights, x),
+        8 => weigh_rows::<8>(sums, biases, weights, x),
+        _ => {
+            sums.copy_from_slice(biases);
+            add_products(sums, weights, x);
+        }
+    }
+}
+
+/// [`weigh`] for rows of exactly `M` senders.
+#[inline(always)]
+fn weigh_rows<const M: usize>(sums: &mut [f64], biases: &[f64], weights: &[f64], x: &[f64]) {
+    let x: &[f64; M] = x.try_into().expect("M senders");
+    for ((s, &bias), row) in sums.iter_mut().zip(biases).zip(weights.chunks_exact(M)) {
+        let row: &[f64; M] = row.try_into().expect("rows of M weights");
+        let mut sum = bias;
+        for j in 0..M {
+            sum += row[j] * x[j];
+        }
+        *s = sum;
     }
 }
 
@@ -762,5 +800,71 @@ mod tests {
         a.step(&[0.1, 0.3], f64::NAN);
         assert!(a.state.iter().all(|y| *y == 0.0));
         assert!(a.activations().iter().all(|x| x.is_finite()));
+    }
+
+    /// A layered network's step as plainly written as possible: each neuron's bias, plus its
+    /// weights times the senders in order, plus (recurrent) its context weights times the
+    /// previous step's activations in order, through the activation function.
+    fn reference_step(net: &Network, context: &[f64], inputs: &[f64]) -> Vec<f64> {
+        let Plan::Layered(layers) = &net.plan else {
+            unreachable!("a layered network")
+        };
+        let g = &net.genes;
+        let mut act = vec![0.0; net.act.len()];
+        for layer in layers {
+            let (m, n) = (layer.senders, layer.neurons);
+            for i in 0..n {
+                let mut sum = g[layer.biases + i];
+                for j in 0..m {
+                    let x = match layer.source {
+                        None => inputs[j],
+                        Some(s) => act[s + j],
+                    };
+                    sum += g[layer.weights + i * m + j] * x;
+                }
+                if let Some(r) = layer.recurrent {
+                    for j in 0..n {
+                        sum += g[r + i * n + j] * context[layer.out + j];
+                    }
+                }
+                act[layer.out + i] = finite_or_zero(layer.activation.apply(sum));
+            }
+        }
+        act
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+        /// Every layer width, through the fixed-width kernels (1 to 8 senders) and the
+        /// general loop (more), gives the plain sums bit for bit, feedforward and recurrent,
+        /// over several steps.
+        #[test]
+        fn layered_steps_equal_the_plain_sums(
+            inputs in 1usize..12,
+            hidden in proptest::collection::vec(1usize..11, 0..3),
+            recurrent in proptest::bool::ANY,
+            seed in 0u64..1_000_000,
+        ) {
+            let recurrent = recurrent && !hidden.is_empty();
+            let spec = NetworkSpec {
+                kind: if recurrent { NetworkKind::Recurrent } else { NetworkKind::Feedforward },
+                inputs,
+                hidden,
+                ..NetworkSpec::default()
+            };
+            let n = spec.genome_len();
+            let unit = |k: u64| ((seed.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(k) >> 11) as f64 / (1u64 << 53) as f64);
+            let genes: Vec<f64> = (0..n as u64).map(|k| (unit(k) - 0.5) * 4.0).collect();
+            let mut net = Network::from_checked(spec, genes);
+            for step in 0..4u64 {
+                let x: Vec<f64> = (0..inputs as u64).map(|k| unit(1000 + 100 * step + k)).collect();
+                let context = net.act.clone();
+                let expected = reference_step(&net, &context, &x);
+                net.step(&x, 0.01);
+                for (k, (a, b)) in net.activations().iter().zip(&expected).enumerate() {
+                    proptest::prop_assert_eq!(a.to_bits(), b.to_bits(), "step {}, neuron {}", step, k);
+                }
+            }
+        }
     }
 }
