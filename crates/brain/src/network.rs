@@ -853,7 +853,13 @@ mod tests {
                 ..NetworkSpec::default()
             };
             let n = spec.genome_len();
-            let unit = |k: u64| ((seed.wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(k) >> 11) as f64 / (1u64 << 53) as f64);
+            // SplitMix64's finaliser of (seed, k): a uniform draw in [0, 1) per k.
+            let unit = |k: u64| {
+                let mut z = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ k.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+                z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+                (z ^ (z >> 31)) as f64 / 2f64.powi(64)
+            };
             let genes: Vec<f64> = (0..n as u64).map(|k| (unit(k) - 0.5) * 4.0).collect();
             let mut net = Network::from_checked(spec, genes);
             for step in 0..4u64 {
