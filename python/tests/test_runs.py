@@ -35,10 +35,11 @@ def test_replicates_and_seed(tiny, tmp_path):
 
 
 def test_ctrl_c_stops_cleanly_and_resume_gives_the_uninterrupted_bits(tiny, tmp_path):
-    # 400 generations: long enough (seconds) for the interrupt to land mid-run even on a
-    # loaded machine, where the watching thread may wait long for a core.
+    # 2000 generations (about 6 s on 2 cores): long enough for the interrupt to land mid-run
+    # even on a loaded machine, where the watching thread may wait long for a core (400, a
+    # second's run, once finished before it did).
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    ares.evolve(tiny, out=whole, generations=400)
+    ares.evolve(tiny, out=whole, generations=2000)
 
     def logged():
         log = cut / "fitness.jsonl"
@@ -52,14 +53,14 @@ def test_ctrl_c_stops_cleanly_and_resume_gives_the_uninterrupted_bits(tiny, tmp_
 
     threading.Thread(target=interrupt_after_two_generations, daemon=True).start()
     with pytest.raises(KeyboardInterrupt):
-        ares.evolve(tiny, out=cut, generations=400)
+        ares.evolve(tiny, out=cut, generations=2000)
     stopped = len(ares.Run(cut).fitness_log())
-    assert 2 <= stopped < 400  # it stopped early, after a checkpoint
+    assert 2 <= stopped < 2000  # it stopped early, after a checkpoint
     ares.resume(cut)
     assert champion(cut)["genome"] == champion(whole)["genome"]
     a = [json.loads(line)["best"] for line in (cut / "fitness.jsonl").read_text().splitlines()]
     b = [json.loads(line)["best"] for line in (whole / "fitness.jsonl").read_text().splitlines()]
-    assert a == b and len(a) == 400
+    assert a == b and len(a) == 2000
 
 
 def test_replay_gives_the_trace_and_the_evaluations_fitness(tiny, tiny_run, tiny_champion):
