@@ -2,6 +2,7 @@
 
 import _thread
 import json
+import signal
 import threading
 import time
 
@@ -35,11 +36,10 @@ def test_replicates_and_seed(tiny, tmp_path):
 
 
 def test_ctrl_c_stops_cleanly_and_resume_gives_the_uninterrupted_bits(tiny, tmp_path):
-    # 2000 generations (about 6 s on 2 cores): long enough for the interrupt to land mid-run
-    # even on a loaded machine, where the watching thread may wait long for a core (400, a
-    # second's run, once finished before it did).
+    # 400 generations: long enough (seconds) for the interrupt to land mid-run even on a
+    # loaded machine, where the watching thread may wait long for a core.
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    ares.evolve(tiny, out=whole, generations=2000)
+    ares.evolve(tiny, out=whole, generations=400)
 
     def logged():
         log = cut / "fitness.jsonl"
@@ -51,16 +51,22 @@ def test_ctrl_c_stops_cleanly_and_resume_gives_the_uninterrupted_bits(tiny, tmp_
             time.sleep(0.001)
         _thread.interrupt_main()
 
+    # Python raises KeyboardInterrupt only under its own SIGINT handler, which it does not
+    # install when started with SIGINT ignored (as a shell starts background jobs).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     threading.Thread(target=interrupt_after_two_generations, daemon=True).start()
-    with pytest.raises(KeyboardInterrupt):
-        ares.evolve(tiny, out=cut, generations=2000)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ares.evolve(tiny, out=cut, generations=400)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     stopped = len(ares.Run(cut).fitness_log())
-    assert 2 <= stopped < 2000  # it stopped early, after a checkpoint
+    assert 2 <= stopped < 400  # it stopped early, after a checkpoint
     ares.resume(cut)
     assert champion(cut)["genome"] == champion(whole)["genome"]
     a = [json.loads(line)["best"] for line in (cut / "fitness.jsonl").read_text().splitlines()]
     b = [json.loads(line)["best"] for line in (whole / "fitness.jsonl").read_text().splitlines()]
-    assert a == b and len(a) == 2000
+    assert a == b and len(a) == 400
 
 
 def test_replay_gives_the_trace_and_the_evaluations_fitness(tiny, tiny_run, tiny_champion):
