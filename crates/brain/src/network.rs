@@ -391,8 +391,13 @@ impl Brain for Network {
     /// motor signals in [-1, 1] by [`Activation::to_motor`]. `dt` (s) is the CTRNN's Euler
     /// step; the other kinds ignore it.
     fn step(&mut self, inputs: &[f64], dt: f64) -> [f64; 2] {
-        for (k, slot) in self.input.iter_mut().enumerate() {
-            *slot = inputs.get(k).copied().map_or(0.0, finite_or_zero);
+        let given = inputs.len().min(self.input.len());
+        let (read, missing) = self.input.split_at_mut(given);
+        for (slot, &x) in read.iter_mut().zip(inputs) {
+            *slot = finite_or_zero(x);
+        }
+        for slot in missing {
+            *slot = 0.0;
         }
         match &self.plan {
             Plan::Layered(layers) => step_layered(
