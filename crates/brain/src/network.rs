@@ -79,15 +79,12 @@ fn finite_or_zero(x: f64) -> f64 {
     if x.is_finite() { x } else { 0.0 }
 }
 
-/// bias + sum_k w_k x_k, accumulated from the bias in order.
+/// bias + sum_k w_k x_k, accumulated from the bias in order: [`add_products`] for one sum.
 #[inline(always)]
 fn weighted_sum(bias: f64, weights: &[f64], x: &[f64]) -> f64 {
-    let x = &x[..weights.len()];
-    let mut s = bias;
-    for k in 0..weights.len() {
-        s += weights[k] * x[k];
-    }
-    s
+    let mut sum = [bias];
+    add_products(&mut sum, weights, &x[..weights.len()]);
+    sum[0]
 }
 
 /// Each of `out`'s net inputs through `activation`, non-finite results replaced by 0; the
